@@ -147,6 +147,34 @@ void dogbox_progress(const dogbox_ctx *ctx, const char *stage, long done, long t
  * and returns err->status. */
 dogbox_status dogbox_ctx_fail(dogbox_ctx *ctx, const dogbox_error *err);
 
+/* ------------------------------------------------------------ files
+ *
+ * Every file dogbox writes goes through these (or is checked by them when a
+ * library writes it), so that a short write (a full disk, a file-size limit
+ * with SIGXFSZ ignored), a failed close or a failed fsync fails the call with
+ * DOGBOX_IO naming the file, and a reader never sees a half-written file. */
+
+/* Writes data to path through path.tmp: every byte written (a short write
+ * retried, an error refused), fsync'd, closed, then renamed over path. On
+ * failure path.tmp is removed and path is left as it was. */
+dogbox_status dogbox_file_write(const char *path, const void *data, size_t len,
+                                dogbox_error *err);
+
+/* fsync of a file (or a folder) that is already written. */
+dogbox_status dogbox_file_sync(const char *path, dogbox_error *err);
+
+/* Reads the whole of path (a regular file, a pipe or a device) into a new
+ * NUL-terminated buffer (*text, caller frees; *len excludes the NUL). A file
+ * of more than max bytes is refused with DOGBOX_BAD_INPUT naming the limit,
+ * without reading past it (so /dev/zero ends); one that cannot be opened or
+ * read is DOGBOX_IO. what names the file's role in messages ("car file"). */
+dogbox_status dogbox_file_read(const char *path, size_t max, const char *what, char **text,
+                               size_t *len, dogbox_error *err);
+
+/* The value is finite, else DOGBOX_NUMERICAL: "QUANTITY is not a finite
+ * number (got nan)". The last check of a result before anyone prints it. */
+dogbox_status dogbox_check_finite(dogbox_error *err, const char *quantity, double value);
+
 /* The dogbox version ("0.1.0"). */
 const char *dogbox_version(void);
 

@@ -1,6 +1,7 @@
 /* car.c — car file loading and validation; see io_car.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "io_car.h"
+#include "io_internal.h"
 
 #include <errno.h>
 #include <math.h>
@@ -8,7 +9,6 @@
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
-#include <yaml.h>
 
 /* ------------------------------------------------------------------ schema */
 
@@ -607,124 +607,17 @@ const char *io_car_default_path(void) {
 
 /* ------------------------------------------------------------- node tree */
 
-typedef enum { N_SCALAR, N_SEQ, N_MAP } node_kind;
+/* The car file's YAML limits (io_car.h states them). */
+static const io_yaml_limits CAR_LIMITS = {IO_CAR_MAX_DEPTH, IO_CAR_MAX_ALIASES, IO_CAR_MAX_NODES,
+                                          IO_CAR_MAX_ITEMS};
 
-typedef struct node {
-  node_kind kind;
-  char *key;   /* set when the node is a mapping value */
-  char *value; /* scalars */
-  int plain;   /* scalar written without quotes */
-  int line, col;   /* of the value (of the key for mappings and sequences) */
-  int kline, kcol; /* of the key, when the node is a mapping value */
-  const char *origin; /* file name or the --set text */
-  int cli;            /* 1: from a --set option (origin is its KEY=VALUE) */
-  struct node **kids;
-  size_t n;
-} node;
-
-static void node_free(node *n) {
-  if (!n) return;
-  for (size_t k = 0; k < n->n; ++k) node_free(n->kids[k]);
-  free(n->kids);
-  free(n->key);
-  free(n->value);
-  free(n);
-}
-
-static void add_err(io_car_errors *e, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void add_err(io_car_errors *e, const char *fmt, ...) {
-  if (e->count >= (int)(sizeof e->lines / sizeof e->lines[0])) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(e->lines[e->count++], sizeof e->lines[0], fmt, ap);
-  va_end(ap);
-}
-
-static node *convert(yaml_document_t *doc, yaml_node_t *y, const char *origin, int cli,
-                     io_car_errors *errs, int depth) {
-  if (!y || depth > 64) return NULL;
-  node *n = calloc(1, sizeof *n);
-  if (!n) return NULL;
-  n->cli = cli;
-  n->line = (int)y->start_mark.line + 1;
-  n->col = (int)y->start_mark.column + 1;
-  n->origin = origin;
-  if (y->type == YAML_SCALAR_NODE) {
-    n->kind = N_SCALAR;
-    n->value = strndup((const char *)y->data.scalar.value, y->data.scalar.length);
-    n->plain = y->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
-  } else if (y->type == YAML_SEQUENCE_NODE) {
-    n->kind = N_SEQ;
-    size_t cnt = (size_t)(y->data.sequence.items.top - y->data.sequence.items.start);
-    n->kids = calloc(cnt ? cnt : 1, sizeof *n->kids);
-    for (size_t k = 0; k < cnt; ++k) {
-      yaml_node_t *c = yaml_document_get_node(doc, y->data.sequence.items.start[k]);
-      n->kids[n->n++] = convert(doc, c, origin, cli, errs, depth + 1);
-    }
-  } else {
-    n->kind = N_MAP;
-    size_t cnt = (size_t)(y->data.mapping.pairs.top - y->data.mapping.pairs.start);
-    n->kids = calloc(cnt ? cnt : 1, sizeof *n->kids);
-    for (size_t k = 0; k < cnt; ++k) {
-      yaml_node_pair_t *pr = &y->data.mapping.pairs.start[k];
-      yaml_node_t *kn = yaml_document_get_node(doc, pr->key);
-      yaml_node_t *vn = yaml_document_get_node(doc, pr->value);
-      if (!kn || kn->type != YAML_SCALAR_NODE) {
-        add_err(errs, "%s:%d:%d: a mapping key must be a plain name", origin,
-                kn ? (int)kn->start_mark.line + 1 : n->line, kn ? (int)kn->start_mark.column + 1 : n->col);
-        continue;
-      }
-      const char *key = (const char *)kn->data.scalar.value;
-      int dup = 0;
-      for (size_t j = 0; j < n->n; ++j)
-        if (n->kids[j] && strcmp(n->kids[j]->key, key) == 0) {
-          add_err(errs, "%s:%d:%d: key '%s' appears twice in this mapping (first at line %d)",
-                  origin, (int)kn->start_mark.line + 1, (int)kn->start_mark.column + 1, key,
-                  n->kids[j]->line);
-          dup = 1;
-        }
-      if (dup) continue;
-      node *c = convert(doc, vn, origin, cli, errs, depth + 1);
-      if (!c) continue;
-      c->key = strdup(key);
-      /* report a value by the position of its key: that is what a user looks for */
-      c->line = c->kline = (int)kn->start_mark.line + 1;
-      c->col = c->kcol = (int)kn->start_mark.column + 1;
-      if (c->kind == N_SCALAR) c->col = (int)vn->start_mark.column + 1;
-      n->kids[n->n++] = c;
-    }
-  }
-  return n;
-}
+#define node_free io_yaml_free
+#define add_err io_errs_add
 
 /* Parses YAML text; returns the root node or NULL with an error. */
 static node *parse_yaml(const unsigned char *text, size_t len, const char *origin, int cli,
                         io_car_errors *errs) {
-  yaml_parser_t parser;
-  yaml_document_t doc;
-  if (!yaml_parser_initialize(&parser)) {
-    add_err(errs, "%s: cannot start the YAML parser", origin);
-    return NULL;
-  }
-  yaml_parser_set_input_string(&parser, text, len);
-  if (!yaml_parser_load(&parser, &doc)) {
-    if (cli)
-      add_err(errs, "--set %s: the value is not valid YAML: %s", origin,
-              parser.problem ? parser.problem : "syntax error");
-    else
-      add_err(errs, "%s:%zu:%zu: not valid YAML: %s%s%s", origin, parser.problem_mark.line + 1,
-              parser.problem_mark.column + 1, parser.problem ? parser.problem : "syntax error",
-              parser.context ? " " : "", parser.context ? parser.context : "");
-    yaml_parser_delete(&parser);
-    return NULL;
-  }
-  yaml_node_t *root = yaml_document_get_root_node(&doc);
-  node *n = NULL;
-  if (!root) add_err(errs, "%s: the file is empty (expected a mapping of sections)", origin);
-  else n = convert(&doc, root, origin, cli, errs, 0);
-  yaml_document_delete(&doc);
-  yaml_parser_delete(&parser);
-  return n;
+  return io_yaml_parse(text, len, origin, cli, &CAR_LIMITS, errs);
 }
 
 /* ---------------------------------------------------------- schema lookup */
@@ -743,20 +636,25 @@ static int is_section(const char *path) {
   return 0;
 }
 
-static size_t edit_distance(const char *a, const char *b) {
+/* Levenshtein distance of a and b, or cap when it is cap or more (a row
+ * whose smallest entry reaches cap ends the count: only near keys matter) */
+static size_t edit_distance(const char *a, const char *b, size_t cap) {
   size_t la = strlen(a), lb = strlen(b), prev[128], cur[128];
-  if (la > 120 || lb > 120) return 999;
+  if (la > 120 || lb > 120 || (la > lb ? la - lb : lb - la) >= cap) return cap;
   for (size_t j = 0; j <= lb; ++j) prev[j] = j;
   for (size_t i = 1; i <= la; ++i) {
     cur[0] = i;
+    size_t row_min = cur[0];
     for (size_t j = 1; j <= lb; ++j) {
       size_t sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
       size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
       cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+      if (cur[j] < row_min) row_min = cur[j];
     }
+    if (row_min >= cap) return cap;
     memcpy(prev, cur, (lb + 1) * sizeof *prev);
   }
-  return prev[lb];
+  return prev[lb] < cap ? prev[lb] : cap;
 }
 
 /* Nearest known key or section, for "did you mean". */
@@ -764,7 +662,7 @@ static const char *suggest(const char *path) {
   const char *best = NULL;
   size_t bd = 4;
   for (size_t k = 0; k < N_SCHEMA; ++k) {
-    size_t d = edit_distance(path, SCHEMA[k].path);
+    size_t d = edit_distance(path, SCHEMA[k].path, bd);
     if (d < bd) bd = d, best = SCHEMA[k].path;
   }
   return best;
@@ -799,8 +697,19 @@ static void pos(const node *n, char *buf, size_t len) {
   else snprintf(buf, len, "%s:%d:%d", n->origin, n->line, n->col);
 }
 
+/* What a value was, for "(got ...)": its text, a quoted text marked as such
+ * (YAML makes '250' a string, and a number must not be read from a string),
+ * or the kind of a collection. */
+static const char *shown(const node *n, char *buf, size_t len) {
+  if (n->kind == N_SEQ) return "a list";
+  if (n->kind == N_MAP) return "a mapping";
+  if (n->plain) return n->value;
+  snprintf(buf, len, "'%.200s', a quoted string: write a number without quotes", n->value);
+  return buf;
+}
+
 static int parse_number(const node *n, double *out) {
-  if (n->kind != N_SCALAR || !n->value[0]) return -1;
+  if (n->kind != N_SCALAR || !n->value[0] || !n->plain) return -1;
   errno = 0;
   char *end;
   double v = strtod(n->value, &end);
@@ -839,16 +748,17 @@ static void store_leaf(const key_def *d, const node *n, char *base, const char *
       return;
     }
     if (parse_number(n, &v) != 0) {
+      char g[300];
       add_err(errs, "%s: %s must be %s in %s (got %s)", p, label, type_text(d), d->unit,
-              n->kind == N_SCALAR ? n->value : n->kind == N_SEQ ? "a list" : "a mapping");
+              shown(n, g, sizeof g));
       return;
     }
     if (check_range(d, n, v, label, errs) == 0) *(double *)(base + d->off) = v * d->to_si;
     return;
   case T_INT:
     if (parse_number(n, &v) != 0 || v != floor(v)) {
-      add_err(errs, "%s: %s must be an integer (got %s)", p, label,
-              n->kind == N_SCALAR ? n->value : "a list or mapping");
+      char g[300];
+      add_err(errs, "%s: %s must be an integer (got %s)", p, label, shown(n, g, sizeof g));
       return;
     }
     if (check_range(d, n, v, label, errs) == 0) *(int *)(base + d->off) = (int)v;
@@ -905,9 +815,9 @@ static void store_leaf(const key_def *d, const node *n, char *base, const char *
       snprintf(lbl, sizeof lbl, "%s[%zu]", label, k);
       pos(it, ip, sizeof ip);
       if (parse_number(it, &v) != 0 || (d->type == T_INT_LIST && v != floor(v))) {
+        char g[300];
         add_err(errs, "%s: %s must be %s (got %s)", ip, lbl,
-                d->type == T_INT_LIST ? "an integer" : "a number",
-                it->kind == N_SCALAR ? it->value : "a list or mapping");
+                d->type == T_INT_LIST ? "an integer" : "a number", shown(it, g, sizeof g));
         ok = 0;
         continue;
       }
@@ -996,7 +906,7 @@ static void walk(const node *map, const char *prefix, design_car *car, seen_t *s
       if (c->kind != N_MAP) add_err(errs, "%s: %s must be a mapping of keys", p, path);
       else walk(c, path, car, seen, errs);
     } else {
-      const char *s = suggest(path);
+      const char *s = io_errs_full(errs) ? NULL : suggest(path);
       if (c->kline && !c->cli) snprintf(p, sizeof p, "%s:%d:%d", c->origin, c->kline, c->kcol);
       add_err(errs, "%s: unknown key %s%s%s%s", p, path, s ? " (did you mean " : "", s ? s : "",
               s ? "?)" : "");
@@ -1038,10 +948,7 @@ static int apply_override(node *root, const char *assignment, io_car_errors *err
   }
   const char *value = eq + 1;
   node *v = parse_yaml((const unsigned char *)value, strlen(value), assignment, 1, errs);
-  if (!v) {
-    if (!*value) add_err(errs, "--set %s: the value is empty", assignment);
-    return -1;
-  }
+  if (!v) return -1;
   /* Walk or create the sections on the way, then replace the leaf. */
   node *cur = root;
   char buf[512];
@@ -1229,47 +1136,26 @@ static void cross_checks(const node *root, const seen_t *s, design_car *car, io_
 
 /* ------------------------------------------------------------------ load */
 
-static unsigned char *read_file(const char *path, size_t *len, io_car_errors *errs) {
-  FILE *f = fopen(path, "rb");
-  if (!f) {
-    add_err(errs, "%s: cannot open the car file: %s", path, strerror(errno));
-    return NULL;
-  }
-  size_t cap = 1 << 16, n = 0;
-  unsigned char *buf = malloc(cap);
-  while (buf) {
-    size_t got = fread(buf + n, 1, cap - n, f);
-    n += got;
-    if (n < cap) break;
-    unsigned char *g = realloc(buf, cap *= 2);
-    if (!g) free(buf);
-    buf = g;
-  }
-  int bad = ferror(f);
-  fclose(f);
-  if (!buf || bad) {
-    free(buf);
-    add_err(errs, "%s: cannot read the car file", path);
-    return NULL;
-  }
-  *len = n;
-  return buf;
-}
-
-dogbox_status io_car_load(const char *path, const io_override *ov, int n_ov, design_car *car,
-                          io_car_where *where, io_car_errors *errs) {
+dogbox_status io_car_load_text(const char *name, const char *text, size_t len,
+                               const io_override *ov, int n_ov, design_car *car,
+                               io_car_where *where, io_car_errors *errs) {
   memset(errs, 0, sizeof *errs);
   memset(car, 0, sizeof *car);
   io_car_where w_local;
   if (!where) where = &w_local;
   memset(where, 0, sizeof *where);
-  if (!path) path = io_car_default_path();
-  snprintf(where->source, sizeof where->source, "%.1000s", path);
-  size_t len;
-  unsigned char *text = read_file(path, &len, errs);
-  if (!text) return DOGBOX_IO;
-  node *root = parse_yaml(text, len, path, 0, errs);
-  free(text);
+  snprintf(where->source, sizeof where->source, "%.1000s", name);
+  dogbox_error e;
+  if (len > IO_CAR_MAX_BYTES) {
+    add_err(errs, "%s: the car file is larger than the limit of %d bytes", name,
+            IO_CAR_MAX_BYTES);
+    return DOGBOX_BAD_INPUT;
+  }
+  if (io_text_check(name, text, len, "car file", &e)) {
+    add_err(errs, "%s", e.msg);
+    return DOGBOX_BAD_INPUT;
+  }
+  node *root = parse_yaml((const unsigned char *)text, len, name, 0, errs);
   if (!root) return DOGBOX_BAD_INPUT;
   char p[600];
   if (root->kind != N_MAP) {
@@ -1294,6 +1180,28 @@ dogbox_status io_car_load(const char *path, const io_override *ov, int n_ov, des
   if (errs->count) return DOGBOX_BAD_INPUT;
   design_car_derive(car); /* fields derived from others */
   return DOGBOX_OK;
+}
+
+dogbox_status io_car_load(const char *path, const io_override *ov, int n_ov, design_car *car,
+                          io_car_where *where, io_car_errors *errs) {
+  if (!path) path = io_car_default_path();
+  char *text;
+  size_t len;
+  dogbox_error e;
+  dogbox_status st = dogbox_file_read(path, IO_CAR_MAX_BYTES, "car file", &text, &len, &e);
+  if (st) {
+    memset(errs, 0, sizeof *errs);
+    memset(car, 0, sizeof *car);
+    if (where) {
+      memset(where, 0, sizeof *where);
+      snprintf(where->source, sizeof where->source, "%.1000s", path);
+    }
+    add_err(errs, "%s", e.msg);
+    return st;
+  }
+  st = io_car_load_text(path, text, len, ov, n_ov, car, where, errs);
+  free(text);
+  return st;
 }
 
 int io_car_load_or_report(const char *path, const io_override *ov, int n_ov, design_car *car,

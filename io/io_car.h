@@ -42,12 +42,25 @@ typedef struct {
   const char *assignment;
 } io_override;
 
+/* The car file's limits, each refused with a message that names it. */
+#define IO_CAR_MAX_BYTES (1 << 20) /* bytes of the file */
+#define IO_CAR_MAX_DEPTH 32        /* nested lists and mappings */
+#define IO_CAR_MAX_ALIASES 64      /* YAML *alias references */
+#define IO_CAR_MAX_NODES 20000     /* values, aliases expanded */
+#define IO_CAR_MAX_ITEMS 1024      /* entries of one list or mapping */
+
 /* Loads path (NULL: the default car), applies the overrides in order and
  * validates everything (design_car_derive included). Returns DOGBOX_OK, or
  * DOGBOX_BAD_INPUT (DOGBOX_IO for a file that cannot be read) with errs
  * filled and nothing else done. where may be NULL. */
 dogbox_status io_car_load(const char *path, const io_override *overrides, int n_overrides,
                           design_car *car, io_car_where *where, io_car_errors *errs);
+
+/* The same on a car file already in memory (len bytes, text[len] == 0);
+ * name stands for its file in messages. */
+dogbox_status io_car_load_text(const char *name, const char *text, size_t len,
+                               const io_override *overrides, int n_overrides, design_car *car,
+                               io_car_where *where, io_car_errors *errs);
 
 /* io_car_load, and on failure every problem on `out` ("dogbox: ...")
  * followed by one summary line. Returns 0, or 2 (the command line's
