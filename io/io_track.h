@@ -26,8 +26,20 @@ typedef struct {
 dogbox_status io_track_resolve(const char *name_or_path, char *out, size_t len,
                                dogbox_error *err);
 
-/* Reads a .csv or .yaml track file. Refusals name the file and line. */
+/* The limits of a track file, each refused naming it (docs/limits.md); the
+ * track itself has sim_track.h's (points, length, widths, coordinates). */
+#define IO_TRACK_MAX_BYTES (64 << 20)         /* a centreline CSV (10^6 points fit) */
+#define IO_TRACK_MAX_CONE_MAP_BYTES (8 << 20) /* a cone map */
+#define IO_TRACK_MAX_CONES 50000              /* cones of one line */
+#define IO_TRACK_MIN_CONE_LINE 1.0            /* m: shortest cone line */
+
+/* Reads a .csv or .yaml track file (by its name's ending). Refusals name the
+ * file and line. */
 dogbox_status io_track_read(const char *path, io_track_points *tp, dogbox_error *err);
+/* The same on the file's text in memory (len bytes, text[len] == 0; the
+ * text is changed); path names it and chooses CSV or cone map. */
+dogbox_status io_track_read_text(const char *path, char *text, size_t len, io_track_points *tp,
+                                 dogbox_error *err);
 void io_track_points_free(io_track_points *tp);
 
 /* Builds the sim track; a refusal of a point names its file and line (the

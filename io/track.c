@@ -3,17 +3,14 @@
 #include "io_track.h"
 
 #include <errno.h>
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_filter.h>
-#include <gsl/gsl_vector.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <yaml.h>
 
 #include "io_car.h"
+#include "io_internal.h"
 
 static int exists(const char *p) {
   struct stat st;
@@ -71,25 +68,21 @@ static int grow(io_track_points *tp, size_t *cap) {
 
 /* ------------------------------------------------------------------ CSV */
 
-static dogbox_status read_csv(const char *path, io_track_points *tp, dogbox_error *err) {
-  FILE *f = fopen(path, "r");
-  if (!f) return dogbox_fail(err, DOGBOX_IO, "%s: cannot open the track file: %s", path,
-                             strerror(errno));
-  char buf[1024];
-  int ln = 0;
+static dogbox_status read_csv(const char *path, char *text, size_t len, io_track_points *tp,
+                              dogbox_error *err) {
+  io_lines it;
+  io_lines_init(&it, text, len);
   size_t cap = 0;
-  while (fgets(buf, sizeof buf, f)) {
-    ++ln;
-    char *p = buf;
+  for (char *p; (p = io_lines_next(&it));) {
+    int ln = it.line;
     while (*p == ' ' || *p == '\t') ++p;
-    if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
+    if (*p == '#' || !*p) continue;
     if (ln == 1 && strncmp(p, "x_m", 3) == 0) continue; /* a header without '#' */
     double v[4];
     int k = 0;
     char *s = p;
     for (; k < 4; ++k) {
       char *end;
-      errno = 0;
       v[k] = strtod(s, &end);
       if (end == s) break;
       s = end;
@@ -102,22 +95,24 @@ static dogbox_status read_csv(const char *path, io_track_points *tp, dogbox_erro
         ++s;
       }
     }
-    while (*s == ' ' || *s == '\t' || *s == '\r' || *s == '\n') ++s;
-    if (k != 4 || *s) {
-      fclose(f);
+    while (*s == ' ' || *s == '\t') ++s;
+    if (k != 4 || *s)
       return dogbox_fail(err, DOGBOX_BAD_INPUT,
                          "%s:%d: expected four comma-separated numbers "
                          "x_m,y_m,w_tr_right_m,w_tr_left_m",
                          path, ln);
-    }
-    if (grow(tp, &cap)) {
-      fclose(f);
-      return dogbox_fail(err, DOGBOX_NO_MEMORY, "%s: out of memory", path);
-    }
+    for (int q = 0; q < 4; ++q)
+      if (!isfinite(v[q]))
+        return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%d: %s is not a finite number", path, ln,
+                           (const char *[]){"x_m", "y_m", "w_tr_right_m", "w_tr_left_m"}[q]);
+    if (tp->n >= SIM_TRACK_MAX_POINTS)
+      return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                         "%s:%d: a track has at most %d points (the limit)", path, ln,
+                         SIM_TRACK_MAX_POINTS);
+    if (grow(tp, &cap)) return dogbox_fail(err, DOGBOX_NO_MEMORY, "%s: out of memory", path);
     tp->x[tp->n] = v[0], tp->y[tp->n] = v[1], tp->w_right[tp->n] = v[2], tp->w_left[tp->n] = v[3];
     tp->line[tp->n++] = ln;
   }
-  fclose(f);
   return 0;
 }
 
@@ -128,48 +123,63 @@ typedef struct {
   double *x, *y;
 } poly;
 
-static dogbox_status read_cones(yaml_document_t *doc, yaml_node_t *seq, poly *p,
-                                const char *path, const char *key, dogbox_error *err) {
-  if (!seq || seq->type != YAML_SEQUENCE_NODE)
-    return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s: %s must be a list of [x, y] cone positions",
-                       path, key);
-  size_t n = (size_t)(seq->data.sequence.items.top - seq->data.sequence.items.start);
+/* The cone map's YAML limits: two lines of at most IO_TRACK_MAX_CONES cones
+ * of [x, y] each, and little else. */
+static const io_yaml_limits CONE_LIMITS = {8, 64, 6 * IO_TRACK_MAX_CONES + 1000,
+                                           IO_TRACK_MAX_CONES};
+
+static dogbox_status read_cones(const node *seq, poly *p, const char *path, const char *key,
+                                dogbox_error *err) {
+  if (seq->kind != N_SEQ)
+    return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                       "%s:%d:%d: %s must be a list of [x, y] cone positions", path, seq->line,
+                       seq->col, key);
+  size_t n = seq->n;
   p->x = malloc((n + 1) * sizeof *p->x), p->y = malloc((n + 1) * sizeof *p->y);
   if (!p->x || !p->y) return dogbox_fail(err, DOGBOX_NO_MEMORY, "%s: out of memory", path);
   for (size_t k = 0; k < n; ++k) {
-    yaml_node_t *it = yaml_document_get_node(doc, seq->data.sequence.items.start[k]);
-    int ok = it && it->type == YAML_SEQUENCE_NODE &&
-             it->data.sequence.items.top - it->data.sequence.items.start == 2;
+    const node *it = seq->kids[k];
+    int ok = it->kind == N_SEQ && it->n == 2;
     double v[2] = {0, 0};
     for (int j = 0; ok && j < 2; ++j) {
-      yaml_node_t *c = yaml_document_get_node(doc, it->data.sequence.items.start[j]);
+      const node *c = it->kids[j];
       char *end;
-      if (!c || c->type != YAML_SCALAR_NODE) {
+      if (c->kind != N_SCALAR || !c->plain) {
         ok = 0;
         break;
       }
-      v[j] = strtod((const char *)c->data.scalar.value, &end);
-      if (end == (char *)c->data.scalar.value || *end || !isfinite(v[j])) ok = 0;
+      v[j] = strtod(c->value, &end);
+      if (end == c->value || *end || !isfinite(v[j])) ok = 0;
     }
     if (!ok)
       return dogbox_fail(err, DOGBOX_BAD_INPUT,
-                         "%s:%zu:%zu: %s cone %zu must be [x, y] with two finite numbers", path,
-                         it ? it->start_mark.line + 1 : 0, it ? it->start_mark.column + 1 : 0,
-                         key, k + 1);
+                         "%s:%d:%d: %s cone %zu must be [x, y] with two finite numbers", path,
+                         it->line, it->col, key, k + 1);
+    if (fabs(v[0]) > SIM_TRACK_MAX_COORD || fabs(v[1]) > SIM_TRACK_MAX_COORD)
+      return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                         "%s:%d:%d: %s cone %zu (x = %g m, y = %g m) lies more than %g m from the "
+                         "origin along x or y (the limit)",
+                         path, it->line, it->col, key, k + 1, v[0], v[1], SIM_TRACK_MAX_COORD);
     p->x[p->n] = v[0], p->y[p->n] = v[1], p->n++;
   }
   return 0;
 }
 
-/* samples every h along the polyline (closed: back to the first point) */
-static int resample(const poly *in, int closed, double h, poly *out) {
+static double poly_length(const poly *in, int closed) {
   size_t segs = closed ? in->n : in->n - 1;
   double L = 0;
   for (size_t k = 0; k < segs; ++k) {
     size_t j = (k + 1) % in->n;
     L += hypot(in->x[j] - in->x[k], in->y[j] - in->y[k]);
   }
-  size_t m = (size_t)(L / h) + 2;
+  return L;
+}
+
+/* samples every h along the polyline (closed: back to the first point); its
+ * length was checked against SIM_TRACK_MAX_LENGTH before */
+static int resample(const poly *in, int closed, double h, poly *out) {
+  size_t segs = closed ? in->n : in->n - 1;
+  size_t m = (size_t)(poly_length(in, closed) / h) + 2;
   out->x = malloc(m * sizeof *out->x), out->y = malloc(m * sizeof *out->y), out->n = 0;
   if (!out->x || !out->y) return -1;
   double acc = 0, next = 0;
@@ -186,82 +196,32 @@ static int resample(const poly *in, int closed, double h, poly *out) {
   return 0;
 }
 
-/* distance from (px, py) to the polyline */
-static double dist_poly(const poly *p, int closed, double px, double py) {
-  double best = HUGE_VAL;
-  size_t segs = closed ? p->n : p->n - 1;
-  for (size_t k = 0; k < segs; ++k) {
-    size_t j = (k + 1) % p->n;
-    double ax = p->x[k], ay = p->y[k], dx = p->x[j] - ax, dy = p->y[j] - ay;
-    double l2 = dx * dx + dy * dy, t = l2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0;
-    if (t < 0) t = 0;
-    if (t > 1) t = 1;
-    double d = hypot(px - ax - t * dx, py - ay - t * dy);
-    if (d < best) best = d;
-  }
-  return best;
+static const node *map_get(const node *map, const char *key) {
+  for (size_t k = 0; map->kind == N_MAP && k < map->n; ++k)
+    if (!strcmp(map->kids[k]->key, key)) return map->kids[k];
+  return NULL;
 }
 
-/* Gaussian smoothing (GSL), wrapped around for a loop */
-static void smooth(double *v, size_t n, double sigma, int closed) {
-  size_t H = (size_t)ceil(3 * sigma);
-  if (H < 1 || 2 * H >= n) return;
-  size_t K = 2 * H + 1, N = n + 2 * H;
-  gsl_filter_gaussian_workspace *w = gsl_filter_gaussian_alloc(K);
-  gsl_vector *a = gsl_vector_alloc(N), *b = gsl_vector_alloc(N);
-  if (w && a && b) {
-    for (size_t k = 0; k < N; ++k) {
-      long j = (long)k - (long)H;
-      size_t i = closed ? (size_t)((j % (long)n + (long)n) % (long)n)
-                        : (size_t)(j < 0 ? 0 : (j >= (long)n ? (long)n - 1 : j));
-      gsl_vector_set(a, k, v[i]);
-    }
-    if (gsl_filter_gaussian(GSL_FILTER_END_PADVALUE, (double)(K - 1) / (2 * sigma), 0, a, b, w) ==
-        GSL_SUCCESS)
-      for (size_t k = 0; k < n; ++k) v[k] = gsl_vector_get(b, k + H);
+static dogbox_status read_cone_map(const char *path, const char *text, size_t len,
+                                   io_track_points *tp, dogbox_error *err) {
+  io_car_errors ye;
+  memset(&ye, 0, sizeof ye);
+  node *root = io_yaml_parse((const unsigned char *)text, len, path, 0, &CONE_LIMITS, &ye);
+  if (!root || ye.count) {
+    io_yaml_free(root);
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s", ye.count ? ye.lines[0] : "not valid YAML");
   }
-  gsl_filter_gaussian_free(w);
-  gsl_vector_free(a), gsl_vector_free(b);
-}
-
-static dogbox_status read_cone_map(const char *path, io_track_points *tp, dogbox_error *err) {
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    return dogbox_fail(err, DOGBOX_IO, "%s: cannot open the track file: %s", path,
-                       strerror(errno));
-  yaml_parser_t ps;
-  yaml_document_t doc;
-  yaml_parser_initialize(&ps);
-  yaml_parser_set_input_file(&ps, f);
   dogbox_status rc = DOGBOX_BAD_INPUT;
-  poly L = {0}, R = {0}, Ls = {0}, Rs = {0}, C = {0};
-  if (!yaml_parser_load(&ps, &doc)) {
-    dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%zu:%zu: not valid YAML: %s", path,
-                ps.problem_mark.line + 1, ps.problem_mark.column + 1,
-                ps.problem ? ps.problem : "syntax error");
-    yaml_parser_delete(&ps);
-    fclose(f);
-    return DOGBOX_BAD_INPUT;
-  }
-  yaml_node_t *root = yaml_document_get_root_node(&doc);
-  yaml_node_t *nl = NULL, *nr = NULL;
-  if (root && root->type == YAML_MAPPING_NODE)
-    for (yaml_node_pair_t *pr = root->data.mapping.pairs.start; pr < root->data.mapping.pairs.top;
-         ++pr) {
-      yaml_node_t *k = yaml_document_get_node(&doc, pr->key);
-      if (!k || k->type != YAML_SCALAR_NODE) continue;
-      if (!strcmp((const char *)k->data.scalar.value, "cones_left"))
-        nl = yaml_document_get_node(&doc, pr->value);
-      if (!strcmp((const char *)k->data.scalar.value, "cones_right"))
-        nr = yaml_document_get_node(&doc, pr->value);
-    }
+  poly L = {0}, R = {0}, Ls = {0}, Rs = {0}, C = {0}, Cm = {0};
+  sim_segments *iRs = NULL, *iL = NULL, *iR = NULL;
+  const node *nl = map_get(root, "cones_left"), *nr = map_get(root, "cones_right");
   if (!nl || !nr) {
     dogbox_fail(err, DOGBOX_BAD_INPUT, "%s: a cone map needs the lists cones_left and cones_right",
                 path);
     goto done;
   }
-  if ((rc = read_cones(&doc, nl, &L, path, "cones_left", err)) ||
-      (rc = read_cones(&doc, nr, &R, path, "cones_right", err)))
+  if ((rc = read_cones(nl, &L, path, "cones_left", err)) ||
+      (rc = read_cones(nr, &R, path, "cones_right", err)))
     goto done;
   rc = DOGBOX_BAD_INPUT;
   if (L.n < 3 || R.n < 3) {
@@ -274,24 +234,51 @@ static dogbox_status read_cone_map(const char *path, io_track_points *tp, dogbox
   if (closed && hypot(L.x[L.n - 1] - L.x[0], L.y[L.n - 1] - L.y[0]) < 1e-6) L.n--;
   if (closed && hypot(R.x[R.n - 1] - R.x[0], R.y[R.n - 1] - R.y[0]) < 1e-6) R.n--;
   tp->closed_hint = closed;
+  /* each line must run somewhere, and not farther than a track may */
+  for (int s = 0; s < 2; ++s) {
+    double ls = poly_length(s ? &R : &L, closed);
+    const char *key = s ? "cones_right" : "cones_left";
+    if (!(ls >= IO_TRACK_MIN_CONE_LINE)) {
+      dogbox_fail(err, DOGBOX_BAD_INPUT,
+                  "%s: %s is a line %.3g m long: its cones must mark at least %g m (do they all "
+                  "sit at one point?)",
+                  path, key, ls, IO_TRACK_MIN_CONE_LINE);
+      goto done;
+    }
+    if (!(ls <= SIM_TRACK_MAX_LENGTH)) {
+      dogbox_fail(err, DOGBOX_BAD_INPUT, "%s: %s is a line %.4g m long, more than %g m (the limit)",
+                  path, key, ls, SIM_TRACK_MAX_LENGTH);
+      goto done;
+    }
+  }
   if (resample(&L, closed, 0.25, &Ls) || resample(&R, closed, 0.25, &Rs)) goto oom;
-  /* raw centre: midpoint of each left sample and its nearest right sample */
-  C.x = malloc(Ls.n * sizeof *C.x), C.y = malloc(Ls.n * sizeof *C.y);
+  /* raw centre: midpoint of each left sample and its nearest right sample
+   * (found through a spatial index: a scan of every pair took minutes on a
+   * map kilometres long) */
+  if ((rc = sim_segments_create(Rs.x, Rs.y, Rs.n, SIM_SEGMENTS_POINTS, &iRs, err))) goto done;
+  C.x = malloc((Ls.n + 1) * sizeof *C.x), C.y = malloc((Ls.n + 1) * sizeof *C.y);
   if (!C.x || !C.y) goto oom;
   for (size_t k = 0; k < Ls.n; ++k) {
-    double best = HUGE_VAL;
-    size_t bi = 0;
-    for (size_t j = 0; j < Rs.n; ++j) {
-      double d = hypot(Ls.x[k] - Rs.x[j], Ls.y[k] - Rs.y[j]);
-      if (d < best) best = d, bi = j;
-    }
+    size_t bi;
+    sim_segments_nearest(iRs, Ls.x[k], Ls.y[k], &bi);
     C.x[C.n] = 0.5 * (Ls.x[k] + Rs.x[bi]), C.y[C.n] = 0.5 * (Ls.y[k] + Rs.y[bi]), C.n++;
   }
   /* resample every metre, smooth (σ = 2 m) */
-  poly Cm = {0};
   if (resample(&C, closed, 1.0, &Cm)) goto oom;
-  smooth(Cm.x, Cm.n, 2.0, closed);
-  smooth(Cm.y, Cm.n, 2.0, closed);
+  if (Cm.n < 5) {
+    rc = dogbox_fail(err, DOGBOX_BAD_INPUT,
+                     "%s: the centreline between the cone lines is about %zu m long, too short "
+                     "for a track",
+                     path, Cm.n);
+    goto done;
+  }
+  if ((rc = sim_track_smooth(Cm.x, Cm.n, 2.0, closed, err)) ||
+      (rc = sim_track_smooth(Cm.y, Cm.n, 2.0, closed, err)))
+    goto done;
+  sim_segments_kind kind = closed ? SIM_SEGMENTS_CLOSED : SIM_SEGMENTS_OPEN;
+  if ((rc = sim_segments_create(L.x, L.y, L.n, kind, &iL, err)) ||
+      (rc = sim_segments_create(R.x, R.y, R.n, kind, &iR, err)))
+    goto done;
   /* drive with the left cones on the left */
   size_t i0 = 0;
   double bd = HUGE_VAL;
@@ -299,46 +286,60 @@ static dogbox_status read_cone_map(const char *path, io_track_points *tp, dogbox
     if (hypot(Cm.x[k], Cm.y[k]) < bd) bd = hypot(Cm.x[k], Cm.y[k]), i0 = closed ? k : 0;
   size_t i1 = (i0 + 1) % Cm.n;
   double tx = Cm.x[i1] - Cm.x[i0], ty = Cm.y[i1] - Cm.y[i0];
-  double dl = dist_poly(&L, closed, Cm.x[i0] - ty, Cm.y[i0] + tx);
-  double dr = dist_poly(&L, closed, Cm.x[i0] + ty, Cm.y[i0] - tx);
+  double dl = sim_segments_nearest(iL, Cm.x[i0] - ty, Cm.y[i0] + tx, NULL);
+  double dr = sim_segments_nearest(iL, Cm.x[i0] + ty, Cm.y[i0] - tx, NULL);
   int reverse = dl > dr; /* the left line is nearer on the right-hand side */
   size_t cap = 0;
   for (size_t q = 0; q < Cm.n; ++q) {
     size_t k = reverse ? (i0 + Cm.n - q) % Cm.n : (i0 + q) % Cm.n;
     if (tp->n && hypot(Cm.x[k] - tp->x[tp->n - 1], Cm.y[k] - tp->y[tp->n - 1]) < 1e-3) continue;
-    if (grow(tp, &cap)) {
-      free(Cm.x), free(Cm.y);
-      goto oom;
-    }
+    if (grow(tp, &cap)) goto oom;
     tp->x[tp->n] = Cm.x[k], tp->y[tp->n] = Cm.y[k];
-    tp->w_left[tp->n] = dist_poly(&L, closed, Cm.x[k], Cm.y[k]);
-    tp->w_right[tp->n] = dist_poly(&R, closed, Cm.x[k], Cm.y[k]);
+    tp->w_left[tp->n] = sim_segments_nearest(iL, Cm.x[k], Cm.y[k], NULL);
+    tp->w_right[tp->n] = sim_segments_nearest(iR, Cm.x[k], Cm.y[k], NULL);
     tp->line[tp->n++] = 0;
   }
-  free(Cm.x), free(Cm.y);
-  rc = 0;
+  rc = DOGBOX_OK;
   goto done;
 oom:
   rc = dogbox_fail(err, DOGBOX_NO_MEMORY, "%s: out of memory", path);
 done:
   free(L.x), free(L.y), free(R.x), free(R.y), free(Ls.x), free(Ls.y), free(Rs.x), free(Rs.y);
-  free(C.x), free(C.y);
-  yaml_document_delete(&doc);
-  yaml_parser_delete(&ps);
-  fclose(f);
+  free(C.x), free(C.y), free(Cm.x), free(Cm.y);
+  sim_segments_free(&iRs), sim_segments_free(&iL), sim_segments_free(&iR);
+  io_yaml_free(root);
+  return rc;
+}
+
+dogbox_status io_track_read_text(const char *path, char *text, size_t len, io_track_points *tp,
+                                 dogbox_error *err) {
+  memset(tp, 0, sizeof *tp);
+  snprintf(tp->path, sizeof tp->path, "%s", path);
+  dogbox_status rc = io_text_check(path, text, len, "track file", err);
+  if (!rc && (ends(path, ".yaml") || ends(path, ".yml"))) {
+    rc = len > IO_TRACK_MAX_CONE_MAP_BYTES
+             ? dogbox_fail(err, DOGBOX_BAD_INPUT,
+                           "%s: a cone map is larger than the limit of %d bytes", path,
+                           IO_TRACK_MAX_CONE_MAP_BYTES)
+             : read_cone_map(path, text, len, tp, err);
+  } else if (!rc) {
+    rc = read_csv(path, text, len, tp, err);
+    tp->closed_hint = -1;
+  }
+  if (rc) io_track_points_free(tp);
   return rc;
 }
 
 dogbox_status io_track_read(const char *path, io_track_points *tp, dogbox_error *err) {
   memset(tp, 0, sizeof *tp);
-  snprintf(tp->path, sizeof tp->path, "%s", path);
-  dogbox_status rc;
-  if (ends(path, ".yaml") || ends(path, ".yml")) rc = read_cone_map(path, tp, err);
-  else {
-    rc = read_csv(path, tp, err);
-    tp->closed_hint = -1;
-  }
-  if (rc) io_track_points_free(tp);
+  int yaml = ends(path, ".yaml") || ends(path, ".yml");
+  char *text;
+  size_t len;
+  dogbox_status rc = dogbox_file_read(path, yaml ? IO_TRACK_MAX_CONE_MAP_BYTES : IO_TRACK_MAX_BYTES,
+                                      yaml ? "cone map" : "track file", &text, &len, err);
+  if (rc) return rc;
+  rc = io_track_read_text(path, text, len, tp, err);
+  free(text);
   return rc;
 }
 

@@ -89,16 +89,6 @@ static int cmp_double(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* proper intersection of segments p1p2 and p3p4 */
-static int segments_cross(const double *p1, const double *p2, const double *p3, const double *p4) {
-  double d1x = p2[0] - p1[0], d1y = p2[1] - p1[1], d2x = p4[0] - p3[0], d2y = p4[1] - p3[1];
-  double den = d1x * d2y - d1y * d2x;
-  if (fabs(den) < 1e-300) return 0;
-  double ex = p3[0] - p1[0], ey = p3[1] - p1[1];
-  double ta = (ex * d2y - ey * d2x) / den, tb = (ex * d1y - ey * d1x) / den;
-  return ta > 0.0 && ta < 1.0 && tb > 0.0 && tb < 1.0;
-}
-
 static dogbox_status check_input(const double *x, const double *y, const double *wr,
                                  const double *wl, size_t n, const sim_track_settings *st,
                                  dogbox_error *err) {
@@ -106,12 +96,26 @@ static dogbox_status check_input(const double *x, const double *y, const double 
     return dogbox_fail(err, DOGBOX_BAD_INPUT,
                        "a track needs at least 5 centreline points (got %zu)", n);
   }
+  if (n > SIM_TRACK_MAX_POINTS)
+    return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                       "a track has at most %d centreline points (the limit; got %zu)",
+                       SIM_TRACK_MAX_POINTS, n);
   for (size_t k = 0; k < n; ++k) {
     /* the index of the point named, so that a reader can name its line */
     dogbox_status st_k = DOGBOX_OK;
     if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(wr[k]) || !isfinite(wl[k]))
       st_k = dogbox_fail(err, DOGBOX_BAD_INPUT,
                          "point %zu: a coordinate or width is not a finite number", k + 1);
+    else if (fabs(x[k]) > SIM_TRACK_MAX_COORD || fabs(y[k]) > SIM_TRACK_MAX_COORD)
+      st_k = dogbox_fail(err, DOGBOX_BAD_INPUT,
+                         "point %zu (x = %g m, y = %g m) lies more than %g m from the origin "
+                         "along x or y (the limit)",
+                         k + 1, x[k], y[k], SIM_TRACK_MAX_COORD);
+    else if (wr[k] > SIM_TRACK_MAX_WIDTH || wl[k] > SIM_TRACK_MAX_WIDTH)
+      st_k = dogbox_fail(err, DOGBOX_BAD_INPUT,
+                         "point %zu (x = %g m, y = %g m): a width is more than %g m (the limit; "
+                         "got %g m right, %g m left)",
+                         k + 1, x[k], y[k], SIM_TRACK_MAX_WIDTH, wr[k], wl[k]);
     else if (wr[k] < 0 || wl[k] < 0)
       st_k = dogbox_fail(err, DOGBOX_BAD_INPUT,
                          "point %zu (x = %g m, y = %g m): a width is negative", k + 1, x[k], y[k]);
@@ -146,43 +150,40 @@ static dogbox_status check_input(const double *x, const double *y, const double 
     dogbox_error_index(err, (int)n - 1);
     return DOGBOX_BAD_INPUT;
   }
-  size_t segs = st->closed ? n : n - 1;
   /* a grade-separated crossing (a bridge) is a real track; the model runs
    * along the line and never looks across, so only the check is skipped */
-  if (st->allow_crossing) segs = 0;
-  for (size_t i = 0; i < segs; ++i) {
-    double a[2] = {x[i], y[i]}, b[2] = {x[(i + 1) % n], y[(i + 1) % n]};
-    for (size_t j = i + 2; j < segs; ++j) {
-      if (st->closed && i == 0 && j == n - 1) continue; /* neighbours across the seam */
-      double c[2] = {x[j], y[j]}, e[2] = {x[(j + 1) % n], y[(j + 1) % n]};
-      if (segments_cross(a, b, c, e)) {
-        dogbox_fail(err, DOGBOX_BAD_INPUT,
-                    "the centreline crosses itself: the segment after point %zu (x = %g m, "
-                    "y = %g m) crosses the segment after point %zu (x = %g m, y = %g m); if the "
-                    "track passes over itself there on a bridge, allow crossings "
-                    "(track.allow_crossing)",
-                    i + 1, x[i], y[i], j + 1, x[j], y[j]);
-        dogbox_error_index(err, (int)i);
-        return DOGBOX_BAD_INPUT;
-      }
-    }
+  if (st->allow_crossing) return 0;
+  sim_segments *sg = NULL;
+  dogbox_status rc = sim_segments_create(x, y, n, st->closed ? SIM_SEGMENTS_CLOSED : SIM_SEGMENTS_OPEN,
+                                         &sg, err);
+  if (rc) return rc;
+  size_t i, j;
+  int crossed = sim_segments_first_crossing(sg, &i, &j);
+  sim_segments_free(&sg);
+  if (crossed) {
+    dogbox_fail(err, DOGBOX_BAD_INPUT,
+                "the centreline crosses itself: the segment after point %zu (x = %g m, "
+                "y = %g m) crosses the segment after point %zu (x = %g m, y = %g m); if the "
+                "track passes over itself there on a bridge, allow crossings "
+                "(track.allow_crossing)",
+                i + 1, x[i], y[i], j + 1, x[j], y[j]);
+    dogbox_error_index(err, (int)i);
+    return DOGBOX_BAD_INPUT;
   }
   return 0;
 }
 
 /* ------------------------------------------------------------- smoothing */
 
-/* Gaussian smoothing of v[0..n-1] with standard deviation sigma samples; a
- * closed track wraps around, an open one pads with its end values. */
-static int smooth(double *v, size_t n, double sigma, int closed) {
-  if (sigma < 0.5) return 0;
+dogbox_status sim_track_smooth(double *v, size_t n, double sigma, int closed, dogbox_error *err) {
+  if (!(sigma >= 0.5) || n == 0) return DOGBOX_OK;
   size_t H = (size_t)ceil(3.0 * sigma);
   if (H > n / 2) H = n / 2;
   if (H < 1) return 0;
   size_t K = 2 * H + 1, N = n + 2 * H;
   gsl_filter_gaussian_workspace *w = gsl_filter_gaussian_alloc(K);
   gsl_vector *in = gsl_vector_alloc(N), *out = gsl_vector_alloc(N);
-  int rc = -1;
+  dogbox_status rc = DOGBOX_NO_MEMORY;
   if (w && in && out) {
     for (size_t k = 0; k < N; ++k) {
       long j = (long)k - (long)H;
@@ -192,10 +193,15 @@ static int smooth(double *v, size_t n, double sigma, int closed) {
       gsl_vector_set(in, k, val);
     }
     double alpha = (double)(K - 1) / (2.0 * sigma); /* GSL: σ = (K − 1) / (2 α) */
-    if (gsl_filter_gaussian(GSL_FILTER_END_PADVALUE, alpha, 0, in, out, w) == GSL_SUCCESS) {
+    int gs = gsl_filter_gaussian(GSL_FILTER_END_PADVALUE, alpha, 0, in, out, w);
+    if (gs == GSL_SUCCESS) {
       for (size_t k = 0; k < n; ++k) v[k] = gsl_vector_get(out, k + H);
-      rc = 0;
+      rc = DOGBOX_OK;
+    } else {
+      rc = dogbox_fail(err, DOGBOX_NUMERICAL, "the Gaussian smoothing failed: %s", gsl_strerror(gs));
     }
+  } else {
+    dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory smoothing %zu samples", n);
   }
   gsl_filter_gaussian_free(w);
   gsl_vector_free(in), gsl_vector_free(out);
@@ -283,6 +289,19 @@ dogbox_status sim_track_create(const double *x, const double *y, const double *w
     goto fail;
   }
   t->c_length = cc.L;
+  if (!(cc.L <= SIM_TRACK_MAX_LENGTH)) {
+    st_in = dogbox_fail(err, DOGBOX_BAD_INPUT,
+                        "the centreline is %.4g m long, more than %g m (the limit)", cc.L,
+                        SIM_TRACK_MAX_LENGTH);
+    goto fail;
+  }
+  if (!(cc.L / st->step <= SIM_TRACK_MAX_SAMPLES)) {
+    st_in = dogbox_fail(err, DOGBOX_BAD_INPUT,
+                        "the centreline is %.4g m long: sampled every %g m (track.step_m) that "
+                        "is more than %d samples (the limit)",
+                        cc.L, st->step, SIM_TRACK_MAX_SAMPLES);
+    goto fail;
+  }
   /* sample the centreline every step; widths interpolated along the chords */
   size_t m = (size_t)floor(cc.L / st->step) + (st->closed ? 0 : 1);
   if (m < 8) {
@@ -325,20 +344,42 @@ dogbox_status sim_track_create(const double *x, const double *y, const double *w
   }
   /* the centreline of real data is noisy: judge turns on a smoothed κ */
   double sig = st->smoothing_length / du;
-  smooth(ck, m, sig, st->closed);
+  if ((st_in = sim_track_smooth(ck, m, sig, st->closed, err))) goto fail;
   double kmax = 0;
   for (size_t k = 0; k < m; ++k) kmax = fmax(kmax, fabs(ck[k]));
 
   /* method 1, eq. (138): inside in turns, the negated neighbouring turns'
    * deviations interpolated linearly on the straights in between */
   {
+    /* the previous and the next turn point of every sample, found in two
+     * sweeps (O(m); a search from each sample made a track with few turns
+     * quadratic) */
     int *turn = calloc(m, sizeof *turn);
-    if (!turn) goto oom;
-    int any = 0;
+    long *prev = malloc(m * sizeof *prev), *next = malloc(m * sizeof *next);
+    if (!turn || !prev || !next) {
+      free(turn), free(prev), free(next);
+      goto oom;
+    }
+    long first = -1, last = -1;
     for (size_t k = 0; k < m; ++k)
-      if (fabs(ck[k]) > st->kappa_min) turn[k] = ck[k] > 0 ? 1 : -1, any = 1;
+      if (fabs(ck[k]) > st->kappa_min) {
+        turn[k] = ck[k] > 0 ? 1 : -1;
+        if (first < 0) first = (long)k;
+        last = (long)k;
+      }
+    /* a loop wraps around: before the first turn comes the last one */
+    long lt = st->closed ? last - (long)m : -1;
     for (size_t k = 0; k < m; ++k) {
-      if (!any) {
+      prev[k] = lt; /* an index below 0 stands for lt + m, a lap before */
+      if (turn[k]) lt = (long)k;
+    }
+    long nt = st->closed && first >= 0 ? first + (long)m : -1;
+    for (size_t k = m; k-- > 0;) {
+      next[k] = nt; /* an index of m or more stands for nt − m, a lap on */
+      if (turn[k]) nt = (long)k;
+    }
+    for (size_t k = 0; k < m; ++k) {
+      if (first < 0) {
         sn1[k] = 0;
         continue;
       }
@@ -346,37 +387,17 @@ dogbox_status sim_track_create(const double *x, const double *y, const double *w
         sn1[k] = st->corner_cutting * turn[k] * hb[k];
         continue;
       }
-      /* previous and next turn points */
-      long a = -1, b = -1;
-      size_t da = 0, db = 0;
-      for (size_t d = 1; d < m; ++d) {
-        long i = (long)k - (long)d;
-        if (i < 0) {
-          if (!st->closed) break;
-          i += (long)m;
-        }
-        if (turn[i]) {
-          a = i, da = d;
-          break;
-        }
-      }
-      for (size_t d = 1; d < m; ++d) {
-        size_t i = k + d;
-        if (i >= m) {
-          if (!st->closed) break;
-          i -= m;
-        }
-        if (turn[i]) {
-          b = (long)i, db = d;
-          break;
-        }
-      }
+      int have_a = st->closed || prev[k] >= 0, have_b = st->closed || next[k] >= 0;
+      long a = have_a ? (prev[k] + (long)m) % (long)m : -1;
+      long b = have_b ? next[k] % (long)m : -1;
+      size_t da = have_a ? (size_t)((long)k - prev[k]) : 0;
+      size_t db = have_b ? (size_t)(next[k] - (long)k) : 0;
       double sa = a >= 0 ? -turn[a] : (b >= 0 ? -turn[b] : 0);
       double sb = b >= 0 ? -turn[b] : sa;
       double f = (a >= 0 && b >= 0) ? (double)da / (double)(da + db) : 0.0;
       sn1[k] = st->corner_cutting * hb[k] * (sa * (1 - f) + sb * f);
     }
-    free(turn);
+    free(turn), free(prev), free(next);
   }
   /* method 2, eq. (137), (139): P from the curvature change ahead */
   for (size_t k = 0; k < m; ++k) {
@@ -395,7 +416,7 @@ dogbox_status sim_track_create(const double *x, const double *y, const double *w
   }
   /* average, smooth, keep inside */
   for (size_t k = 0; k < m; ++k) sn1[k] = 0.5 * (sn1[k] + sn2[k]);
-  smooth(sn1, m, 2.0 * sig, st->closed);
+  if ((st_in = sim_track_smooth(sn1, m, 2.0 * sig, st->closed, err))) goto fail;
   for (size_t k = 0; k < m; ++k) {
     double lim = st->corner_cutting * hb[k];
     double v = sn1[k];
@@ -408,8 +429,9 @@ dogbox_status sim_track_create(const double *x, const double *y, const double *w
   xs = malloc(m * sizeof *xs), ys = malloc(m * sizeof *ys);
   if (!xs || !ys) goto oom;
   for (size_t k = 0; k < m; ++k) xs[k] = px[k] + sn1[k] * nx[k], ys[k] = py[k] + sn1[k] * ny[k];
-  smooth(xs, m, sig, st->closed);
-  smooth(ys, m, sig, st->closed);
+  if ((st_in = sim_track_smooth(xs, m, sig, st->closed, err)) ||
+      (st_in = sim_track_smooth(ys, m, sig, st->closed, err)))
+    goto fail;
   if (!st->closed) { /* keep the ends where the track ends */
     xs[0] = px[0] + sn1[0] * nx[0], ys[0] = py[0] + sn1[0] * ny[0];
     xs[m - 1] = px[m - 1] + sn1[m - 1] * nx[m - 1], ys[m - 1] = py[m - 1] + sn1[m - 1] * ny[m - 1];
