@@ -1,11 +1,13 @@
 /* material.c — the material and spectrum files; see io_material.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "io_car.h"
+#include "io_internal.h"
 #include "io_material.h"
 
 static void data_path(const char *file, char *buf, size_t len) {
@@ -26,16 +28,33 @@ static int split(char *line, char **f, int maxf) {
   }
   for (int k = 0; k < n; ++k) {
     char *e = f[k] + strlen(f[k]);
-    while (e > f[k] && (e[-1] == '\n' || e[-1] == '\r' || e[-1] == ' ')) *--e = '\0';
-    while (*f[k] == ' ') ++f[k];
+    while (e > f[k] && (e[-1] == ' ' || e[-1] == '\t')) *--e = '\0';
+    while (*f[k] == ' ' || *f[k] == '\t') ++f[k];
   }
   return n;
 }
 
-static int number(const char *s, double *v) {
+/* A number of a column, finite and in [lo, hi]: 0, or a refusal naming the
+ * column and range, and the file and line (path NULL: the caller sets them
+ * as the error's place). */
+static dogbox_status field(const char *path, int ln, const char *col, const char *s, double lo,
+                           double hi, double *v, dogbox_error *err) {
+  char at[1100] = "";
+  if (path) snprintf(at, sizeof at, "%s:%d: ", path, ln);
   char *end;
+  errno = 0;
   *v = strtod(s, &end);
-  return end != s && *end == '\0' && isfinite(*v) ? 0 : -1;
+  if (end == s || *end || errno == ERANGE || !isfinite(*v))
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s%s must be a number (got '%.60s')", at, col, s);
+  if (!(*v >= lo && *v <= hi))
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s%s must be from %g to %g (got %g)", at, col, lo,
+                       hi, *v);
+  return DOGBOX_OK;
+}
+
+static int blank_or_comment(const char *s) {
+  while (*s == ' ' || *s == '\t') ++s;
+  return !*s || *s == '#';
 }
 
 static strength_family family_of(const char *s, int *ok) {
@@ -48,98 +67,150 @@ static strength_family family_of(const char *s, int *ok) {
   return STRENGTH_FAMILY_V;
 }
 
-dogbox_status io_materials_load(design_material_db *db, dogbox_error *err) {
-  memset(db, 0, sizeof *db);
-  char path[1200], line[1024];
-  data_path("iso6336-5.csv", path, sizeof path);
-  FILE *f = fopen(path, "r");
-  if (!f) return dogbox_fail(err, DOGBOX_IO, "cannot open %s", path);
-  int ln = 0, header = 1;
-  while (fgets(line, sizeof line, f)) {
-    ++ln;
-    if (line[0] == '#' || line[0] == '\n') continue;
-    if (header) { header = 0; continue; }
+static dogbox_status parse_iso_lines(design_material_db *db, const char *path, char *text,
+                                     size_t len, dogbox_error *err) {
+  io_lines it;
+  io_lines_init(&it, text, len);
+  int header = 1;
+  dogbox_status st;
+  for (char *line; (line = io_lines_next(&it));) {
+    int ln = it.line;
+    if (blank_or_comment(line)) continue;
+    if (header) {
+      header = 0;
+      continue;
+    }
     char *c[8];
     double A, B, lo, hi;
-    int ok;
-    if (split(line, c, 8) != 8 || number(c[3], &A) || number(c[4], &B) || number(c[5], &lo) ||
-        number(c[6], &hi) || (c[2][0] != 'H' && c[2][0] != 'F') || !(hi >= lo) ||
-        db->n_lines >= DESIGN_MAX_MATERIALS) {
-      fclose(f);
+    if (db->n_lines >= DESIGN_MAX_MATERIALS)
+      return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%d: more than %d lines (the limit)", path, ln,
+                         DESIGN_MAX_MATERIALS);
+    if (split(line, c, 8) != 8 || (strcmp(c[2], "H") && strcmp(c[2], "F")))
       return dogbox_fail(err, DOGBOX_BAD_INPUT,
                          "%s:%d: expected class,quality,H|F,A,B,hv_min,hv_max,family", path, ln);
-    }
+    /* σ_lim = A·HV + B, N/mm² (ISO 6336-5 Figures 5 and 6) */
+    if ((st = field(path, ln, "A", c[3], -10, 10, &A, err)) ||
+        (st = field(path, ln, "B", c[4], -1e4, 1e4, &B, err)) ||
+        (st = field(path, ln, "hv_min", c[5], 0, 2000, &lo, err)) ||
+        (st = field(path, ln, "hv_max", c[6], lo, 2000, &hi, err)))
+      return st;
     strength_iso5_line *l = &db->lines[db->n_lines];
     snprintf(l->cls, sizeof l->cls, "%s", c[0]);
     snprintf(l->quality, sizeof l->quality, "%s", c[1]);
     l->criterion = c[2][0];
     l->A = A * 1e6, l->B = B * 1e6, l->hv_min = lo, l->hv_max = hi;
+    int ok;
     db->line_family[db->n_lines] = family_of(c[7], &ok);
-    if (!ok) {
-      fclose(f);
-      return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%d: family must be V, St, Eh or NT (got %s)",
+    if (!ok)
+      return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%d: family must be V, St, Eh or NT (got %.20s)",
                          path, ln, c[7]);
-    }
     db->n_lines++;
   }
-  fclose(f);
-  data_path("materials.csv", path, sizeof path);
-  if (!(f = fopen(path, "r"))) return dogbox_fail(err, DOGBOX_IO, "cannot open %s", path);
-  ln = 0, header = 1;
-  while (fgets(line, sizeof line, f)) {
-    ++ln;
-    if (line[0] == '#' || line[0] == '\n') continue;
-    if (header) { header = 0; continue; }
+  return DOGBOX_OK;
+}
+
+static dogbox_status parse_materials(design_material_db *db, const char *path, char *text,
+                                     size_t len, dogbox_error *err) {
+  io_lines it;
+  io_lines_init(&it, text, len);
+  int header = 1;
+  dogbox_status st;
+  for (char *line; (line = io_lines_next(&it));) {
+    int ln = it.line;
+    if (blank_or_comment(line)) continue;
+    if (header) {
+      header = 0;
+      continue;
+    }
     char *c[12];
-    double h, E, nu, y, pit;
+    double h, E, nu, y, pit, s;
     design_material_row *m = &db->mats[db->n_mats];
-    if (db->n_mats >= DESIGN_MAX_MATERIALS || split(line, c, 12) < 11 || number(c[3], &h) ||
-        (strcmp(c[4], "HRC") && strcmp(c[4], "HV")) || number(c[5], &E) || number(c[6], &nu) ||
-        number(c[7], &y) || number(c[10], &pit)) {
-      fclose(f);
+    if (db->n_mats >= DESIGN_MAX_MATERIALS)
+      return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%d: more than %d materials (the limit)", path,
+                         ln, DESIGN_MAX_MATERIALS);
+    if (split(line, c, 12) < 11 || (strcmp(c[4], "HRC") && strcmp(c[4], "HV")))
       return dogbox_fail(err, DOGBOX_BAD_INPUT,
                          "%s:%d: expected name,class,quality,hardness,HRC|HV,E_GPa,nu,yield_MPa,"
                          "sigma_Hlim_MPa,sigma_Flim_MPa,pitting_permitted,source",
                          path, ln);
-    }
+    int hrc = !strcmp(c[4], "HRC");
+    if ((st = field(path, ln, "hardness", c[3], 0, hrc ? 70 : 2000, &h, err)) ||
+        (st = field(path, ln, "E_GPa", c[5], 1, 1000, &E, err)) ||
+        (st = field(path, ln, "nu", c[6], 0, 0.5, &nu, err)) ||
+        (st = field(path, ln, "yield_MPa", c[7], 1, 1e4, &y, err)) ||
+        (st = field(path, ln, "pitting_permitted", c[10], 0, 1, &pit, err)))
+      return st;
+    if (!(h > 0) || (pit != 0 && pit != 1))
+      return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                         "%s:%d: hardness must be > 0 and pitting_permitted 0 or 1", path, ln);
     snprintf(m->name, sizeof m->name, "%s", c[0]);
     snprintf(m->cls, sizeof m->cls, "%s", c[1]);
     snprintf(m->quality, sizeof m->quality, "%s", c[2]);
     snprintf(m->source, sizeof m->source, "%s", c[11] ? c[11] : "");
-    m->hardness = h, m->hrc = !strcmp(c[4], "HRC");
+    m->hardness = h, m->hrc = hrc;
     m->E = E * 1e9, m->nu = nu, m->yield = y * 1e6, m->pitting_permitted = pit != 0;
-    double s;
-    m->sigma_Hlim = c[8][0] && number(c[8], &s) == 0 ? s * 1e6 : NAN;
-    m->sigma_Flim = c[9][0] && number(c[9], &s) == 0 ? s * 1e6 : NAN;
+    m->sigma_Hlim = m->sigma_Flim = NAN; /* empty: from the ISO 6336-5 line */
+    if (c[8][0] && (st = field(path, ln, "sigma_Hlim_MPa", c[8], 1, 1e4, &s, err))) return st;
+    if (c[8][0]) m->sigma_Hlim = s * 1e6;
+    if (c[9][0] && (st = field(path, ln, "sigma_Flim_MPa", c[9], 1, 1e4, &s, err))) return st;
+    if (c[9][0]) m->sigma_Flim = s * 1e6;
     db->n_mats++;
   }
-  fclose(f);
   return DOGBOX_OK;
 }
 
-dogbox_status io_spectrum_read(const char *path, strength_bin *bins, size_t max, size_t *n,
-                               dogbox_error *err) {
-  FILE *f = fopen(path, "r");
-  if (!f) return dogbox_fail(err, DOGBOX_IO, "cannot open the spectrum file %s", path);
-  char line[512];
-  int ln = 0, first = 1, hours = 0;
-  const char *col = "revolutions";
-  dogbox_status st = DOGBOX_OK;
+dogbox_status io_materials_parse(design_material_db *db, const char *iso_path, char *iso_text,
+                                 size_t iso_len, const char *mat_path, char *mat_text,
+                                 size_t mat_len, dogbox_error *err) {
+  memset(db, 0, sizeof *db);
+  dogbox_status st;
+  if ((st = io_text_check(iso_path, iso_text, iso_len, "material file", err)) ||
+      (st = io_text_check(mat_path, mat_text, mat_len, "material file", err)) ||
+      (st = parse_iso_lines(db, iso_path, iso_text, iso_len, err)) ||
+      (st = parse_materials(db, mat_path, mat_text, mat_len, err)))
+    return st;
+  return DOGBOX_OK;
+}
+
+dogbox_status io_materials_load(design_material_db *db, dogbox_error *err) {
+  memset(db, 0, sizeof *db);
+  char iso[1200], mat[1200], *ti = NULL, *tm = NULL;
+  size_t li, lm;
+  data_path("iso6336-5.csv", iso, sizeof iso);
+  data_path("materials.csv", mat, sizeof mat);
+  dogbox_status st;
+  if (!(st = dogbox_file_read(iso, IO_MATERIAL_MAX_BYTES, "material file", &ti, &li, err)) &&
+      !(st = dogbox_file_read(mat, IO_MATERIAL_MAX_BYTES, "material file", &tm, &lm, err)))
+    st = io_materials_parse(db, iso, ti, li, mat, tm, lm, err);
+  free(ti), free(tm);
+  return st;
+}
+
+/* ------------------------------------------------------------- spectra */
+
+dogbox_status io_spectrum_parse(const char *path, char *text, size_t len, strength_bin *bins,
+                                size_t max, size_t *n, dogbox_error *err) {
   *n = 0;
-  while (fgets(line, sizeof line, f) && !st) {
-    ++ln;
-    char *s = line;
-    while (*s == ' ' || *s == '\t') ++s;
-    if (s[0] == '#' || s[0] == '\n' || s[0] == '\r' || s[0] == '\0') continue;
-    double T, n_rpm, c;
-    char tail;
-    int got = sscanf(s, "%lf , %lf , %lf %c", &T, &n_rpm, &c, &tail);
-    if (got != 3 && first) {
-      char h[512];
-      size_t k = 0;
-      for (const char *p = s; *p && *p != '\n' && *p != '\r' && k + 1 < sizeof h; ++p)
-        if (*p != ' ' && *p != '\t') h[k++] = *p;
-      h[k] = '\0';
+  dogbox_status st = io_text_check(path, text, len, "spectrum file", err);
+  if (st) return st;
+  io_lines it;
+  io_lines_init(&it, text, len);
+  int first = 1, hours = 0;
+  const char *col = "revolutions";
+  for (char *line; (line = io_lines_next(&it));) {
+    int ln = it.line;
+    if (blank_or_comment(line)) continue;
+    /* the line without blanks, for a header (cut at 300 characters) */
+    char h[304];
+    size_t k = 0;
+    for (const char *q = line; *q && k < 300; ++q)
+      if (*q != ' ' && *q != '\t') h[k++] = *q;
+    h[k] = '\0';
+    char *c[4];
+    int nf = split(line, c, 4);
+    char *e;
+    strtod(c[0], &e);
+    if (first && e == c[0]) { /* not a number: a header */
       first = 0;
       if (!strcmp(h, "torque_Nm,speed_rpm,revolutions")) continue;
       if (!strcmp(h, "torque_Nm,speed_rpm,hours")) {
@@ -150,26 +221,46 @@ dogbox_status io_spectrum_read(const char *path, strength_bin *bins, size_t max,
                        "the header must be torque_Nm,speed_rpm,revolutions or "
                        "torque_Nm,speed_rpm,hours (got %.300s)",
                        h);
-    } else if (got != 3) {
-      st = dogbox_fail(err, DOGBOX_BAD_INPUT, "expected three numbers torque_Nm,speed_rpm,%s", col);
-    } else if (!(T > 0) || !(n_rpm > 0) || !(c >= 0) || !isfinite(T + n_rpm + c)) {
-      st = dogbox_fail(err, DOGBOX_BAD_INPUT,
-                       "torque and speed must be > 0 and %s >= 0 (got %g N·m, %g rpm, %g %s)",
-                       col, T, n_rpm, c, col);
-    } else if (*n >= max) {
-      fclose(f);
-      return dogbox_fail(err, DOGBOX_BAD_INPUT, "the spectrum %s has more than %zu rows", path,
-                         max);
-    } else {
-      first = 0;
-      bins[*n].torque = T, bins[*n].speed = n_rpm * M_PI / 30;
-      bins[*n].revolutions = hours ? c * 3600.0 * n_rpm / 60.0 : c;
-      ++*n;
+      dogbox_error_at(err, ln - 1, "%s:%d", path, ln);
+      return st;
     }
-    if (st) dogbox_error_at(err, ln - 1, "%s:%d", path, ln);
+    first = 0;
+    double T, rpm, count;
+    if (nf != 3) {
+      st = dogbox_fail(err, DOGBOX_BAD_INPUT, "expected three numbers torque_Nm,speed_rpm,%s", col);
+    } else if (*n >= max) {
+      st = dogbox_fail(err, DOGBOX_BAD_INPUT, "a spectrum has at most %zu rows (the limit)", max);
+    } else {
+      /* the ranges a gear pair of a car can see; a row past them is a typo
+       * (and 1e308 N·m made every stress NaN) */
+      if (!(st = field(NULL, ln, "torque_Nm", c[0], 0, IO_SPECTRUM_MAX_TORQUE, &T, err)) &&
+          !(st = field(NULL, ln, "speed_rpm", c[1], 0, IO_SPECTRUM_MAX_SPEED, &rpm, err)))
+        st = field(NULL, ln, col, c[2], 0, hours ? IO_SPECTRUM_MAX_HOURS : IO_SPECTRUM_MAX_REVS,
+                   &count, err);
+      if (!st && (!(T > 0) || !(rpm > 0)))
+        st = dogbox_fail(err, DOGBOX_BAD_INPUT, "torque and speed must be > 0 (got %g N·m, %g rpm)",
+                         T, rpm);
+    }
+    if (st) {
+      dogbox_error_at(err, ln - 1, "%s:%d", path, ln);
+      return st;
+    }
+    bins[*n].torque = T, bins[*n].speed = rpm * M_PI / 30;
+    bins[*n].revolutions = hours ? count * 3600.0 * rpm / 60.0 : count;
+    ++*n;
   }
-  fclose(f);
-  if (st) return st;
   if (*n == 0) return dogbox_fail(err, DOGBOX_BAD_INPUT, "the spectrum %s has no rows", path);
   return DOGBOX_OK;
+}
+
+dogbox_status io_spectrum_read(const char *path, strength_bin *bins, size_t max, size_t *n,
+                               dogbox_error *err) {
+  char *text;
+  size_t len;
+  *n = 0;
+  dogbox_status st = dogbox_file_read(path, IO_SPECTRUM_MAX_BYTES, "spectrum file", &text, &len, err);
+  if (st) return st;
+  st = io_spectrum_parse(path, text, len, bins, max, n, err);
+  free(text);
+  return st;
 }
