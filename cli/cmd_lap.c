@@ -1,5 +1,6 @@
 /* cmd_lap.c — see cmd_lap.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "cli_value.h"
 #include "input_error.h"
 #include "cmd_lap.h"
 
@@ -51,29 +52,7 @@ static int load(const lap_args *a, design_car *car) {
   return io_car_load_or_report(a->car, a->sets, a->n_sets, car, NULL, stderr);
 }
 
-/* "r1,r2,..." → strictly decreasing positive ratios */
-static int parse_ratios(const char *s, double *r, int *n) {
-  *n = 0;
-  const char *p = s;
-  while (*p) {
-    char *end;
-    errno = 0;
-    double v = strtod(p, &end);
-    if (end == p || errno || !isfinite(v) || !(v > 0)) return -1;
-    if (*n >= SIM_MAX_GEARS) return -2;
-    if (*n && !(v < r[*n - 1])) return -3;
-    r[(*n)++] = v;
-    p = end;
-    if (*p == ',') {
-      ++p;
-      if (!*p) return -1;
-    } else if (*p) {
-      return -1;
-    }
-  }
-  return *n ? 0 : -1;
-}
-
+/* the car file's gearbox, or --ratios: positive, strictly decreasing */
 static int get_ratios(const lap_args *a, const double *def, size_t ndef, double *r, int *n) {
   if (!a->ratios) {
     for (size_t k = 0; k < ndef; ++k) r[k] = def[k];
@@ -82,11 +61,11 @@ static int get_ratios(const lap_args *a, const double *def, size_t ndef, double 
       if (!(r[k] < r[k - 1])) return bad("the car file's ratios must decrease strictly");
     return 0;
   }
-  int q = parse_ratios(a->ratios, r, n);
-  if (q == -2) return bad("--ratios: at most %d gears (got more)", SIM_MAX_GEARS);
-  if (q == -3)
-    return bad("--ratios must decrease strictly, first gear first (got %s)", a->ratios);
-  if (q) return bad("--ratios needs positive numbers separated by commas (got %s)", a->ratios);
+  int rc = cli_list("dogbox", "--ratios", a->ratios, CLI_RATIO, 1, SIM_MAX_GEARS, r, n);
+  if (rc) return rc;
+  for (int k = 1; k < *n; ++k)
+    if (!(r[k] < r[k - 1]))
+      return bad("--ratios must decrease strictly, first gear first (got %s)", a->ratios);
   return 0;
 }
 
@@ -205,10 +184,8 @@ int cmd_lap(int argc, char **argv) {
   if (!a.track) return bad("lap needs --track NAME|FILE");
   int laps = 0;
   if (a.laps) {
-    char *end;
-    long v = strtol(a.laps, &end, 10);
-    if (end == a.laps || *end || v < 1 || v > SIM_LAP_MAX_LAPS)
-      return bad("--laps must be an integer from 1 to %d (got %s)", SIM_LAP_MAX_LAPS, a.laps);
+    long long v;
+    if ((rc = cli_integer("dogbox", "--laps", a.laps, 1, SIM_LAP_MAX_LAPS, &v))) return rc;
     laps = (int)v;
   }
   session s = {0};

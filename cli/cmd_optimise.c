@@ -1,6 +1,7 @@
 /* cmd_optimise.c — `dogbox ratios optimise` and `dogbox ratios procedure`:
  * the stochastic search of thesis §4 on lap simulations (design_ratios.h).
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "cli_value.h"
 #include "input_error.h"
 #include "cmd_optimise.h"
 
@@ -53,13 +54,10 @@ static int parse(int argc, char **argv, int procedure, opt_args *a) {
 }
 
 static int parse_int(const char *opt, const char *s, long lo, long hi, int *out) {
-  char *end;
-  errno = 0;
-  long v = strtol(s, &end, 10);
-  if (end == s || *end || errno || v < lo || v > hi)
-    return bad("%s must be an integer from %ld to %ld (got %s)", opt, lo, hi, s);
-  *out = (int)v;
-  return 0;
+  long long v;
+  int rc = cli_integer("dogbox", opt, s, lo, hi, &v);
+  if (!rc) *out = (int)v;
+  return rc;
 }
 
 /* "a,b,c" → names (pointers into buf) */

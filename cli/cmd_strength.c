@@ -12,22 +12,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_value.h"
 #include "input_error.h"
 
 #define MAX_BINS 4096
 
 #define bad(...) cli_input_error("dogbox strength", __VA_ARGS__)
-
-static int num(const char *opt, const char *text, double *out) {
-  char *end;
-  double v = text ? strtod(text, &end) : 0;
-  if (!text || end == text || *end || !isfinite(v)) {
-    fprintf(stderr, "dogbox strength: %s needs a number (got %s)\n", opt, text ? text : "nothing");
-    return -1;
-  }
-  *out = v;
-  return 0;
-}
 
 /* The spectrum CSV (README "dogbox strength", io_material.h): a refused row
  * is named by file and line, the other refusals as bad input. */
@@ -45,34 +35,33 @@ static int read_spectrum(const char *path, strength_bin *bins, size_t *n) {
 int cmd_strength(int argc, char **argv) {
   const char *car_path = NULL, *material = NULL, *spectrum = NULL;
   io_override sets[MAX_SETS];
-  int n_sets = 0, json = 0, best_x1 = 0, have_x2 = 0;
-  double pair_k = 0, m = NAN, z1 = NAN, z2 = NAN, x1 = 0, x2 = 0, ad = 0, alpha = NAN;
+  int n_sets = 0, json = 0, best_x1 = 0, have_x2 = 0, have_a = 0;
+  long long pair_k = 0, z1 = 0, z2 = 0;
+  double m = NAN, x1 = 0, x2 = 0, ad = 0, alpha = NAN;
   double width = NAN, torque = NAN, speed = NAN, life_h = NAN;
   double rack[3] = {NAN, NAN, NAN};
+  const char *W = "dogbox strength";
   for (int k = 0; k < argc; ++k) {
     const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
     int used = 1, r = 0, q;
-    if ((q = cli_shared_arg("dogbox strength", argc, argv, &k, &car_path, sets, &n_sets,
-                            MAX_SETS))) {
+    if ((q = cli_shared_arg(W, argc, argv, &k, &car_path, sets, &n_sets, MAX_SETS))) {
       if (q == 2) return q;
       continue;
     }
-    if (!strcmp(s, "--pair")) r = num(s, v, &pair_k);
-    else if (!strcmp(s, "--m")) r = num(s, v, &m);
-    else if (!strcmp(s, "--z1")) r = num(s, v, &z1);
-    else if (!strcmp(s, "--z2")) r = num(s, v, &z2);
-    else if (!strcmp(s, "--x1")) r = num(s, v, &x1);
-    else if (!strcmp(s, "--x2")) r = num(s, v, &x2), have_x2 = 1;
-    else if (!strcmp(s, "--a")) r = num(s, v, &ad);
-    else if (!strcmp(s, "--alpha")) r = num(s, v, &alpha);
-    else if (!strcmp(s, "--width-mm")) r = num(s, v, &width);
-    else if (!strcmp(s, "--torque-Nm")) r = num(s, v, &torque);
-    else if (!strcmp(s, "--speed-rpm")) r = num(s, v, &speed);
-    else if (!strcmp(s, "--life-h")) r = num(s, v, &life_h);
-    else if (!strcmp(s, "--rack")) {
-      if (!v || sscanf(v, "%lf,%lf,%lf", &rack[0], &rack[1], &rack[2]) != 3)
-        return bad("--rack needs HA,HF,RHO, e.g. 1.0,1.25,0.38 (got %s)", v ? v : "nothing");
-    } else if (!strcmp(s, "--material")) { if (!(material = v)) return bad("%s needs a name", s); }
+    if (!strcmp(s, "--pair")) r = cli_integer(W, s, v, 1, DESIGN_MAX_PAIRS, &pair_k);
+    else if (!strcmp(s, "--m")) r = cli_number(W, s, v, CLI_MODULE_MM, &m);
+    else if (!strcmp(s, "--z1")) r = cli_integer(W, s, v, CLI_TEETH_MIN, CLI_TEETH_MAX, &z1);
+    else if (!strcmp(s, "--z2")) r = cli_integer(W, s, v, CLI_TEETH_MIN, CLI_TEETH_MAX, &z2);
+    else if (!strcmp(s, "--x1")) r = cli_number(W, s, v, CLI_SHIFT, &x1);
+    else if (!strcmp(s, "--x2")) r = cli_number(W, s, v, CLI_SHIFT, &x2), have_x2 = 1;
+    else if (!strcmp(s, "--a")) r = cli_number(W, s, v, CLI_CENTRE_MM, &ad), have_a = 1;
+    else if (!strcmp(s, "--alpha")) r = cli_number(W, s, v, CLI_ALPHA_DEG, &alpha);
+    else if (!strcmp(s, "--width-mm")) r = cli_number(W, s, v, CLI_WIDTH_MM, &width);
+    else if (!strcmp(s, "--torque-Nm")) r = cli_number(W, s, v, CLI_TORQUE_NM, &torque);
+    else if (!strcmp(s, "--speed-rpm")) r = cli_number(W, s, v, CLI_SPEED_RPM, &speed);
+    else if (!strcmp(s, "--life-h")) r = cli_number(W, s, v, CLI_LIFE_H, &life_h);
+    else if (!strcmp(s, "--rack")) r = cli_rack(W, v, rack);
+    else if (!strcmp(s, "--material")) { if (!(material = v)) return bad("%s needs a name", s); }
     else if (!strcmp(s, "--spectrum")) { if (!(spectrum = v)) return bad("%s needs a CSV file", s); }
     else {
       used = 0;
@@ -80,13 +69,9 @@ int cmd_strength(int argc, char **argv) {
       else if (!strcmp(s, "--best-x1")) best_x1 = 1;
       else return bad("unknown option %s", s); /* cli_shared_arg took the rest */
     }
-    if (r) return EXIT_INPUT;
+    if (r) return r;
     k += used;
   }
-  if (!isnan(width) && !(width > 0)) return bad("--width-mm must be > 0 (got %s)", "a zero or negative width");
-  if (!isnan(torque) && !(torque > 0)) return bad("%s must be > 0", "--torque-Nm");
-  if (!isnan(speed) && !(speed > 0)) return bad("%s must be > 0", "--speed-rpm");
-  if (!isnan(life_h) && !(life_h > 0)) return bad("%s must be > 0 hours", "--life-h");
   if (!isnan(life_h) && spectrum) return bad("give %s, not both", "either --life-h or --spectrum");
 
   design_car car;
@@ -97,28 +82,26 @@ int cmd_strength(int argc, char **argv) {
   /* the pair */
   design_pair sp;
   char err[DOGBOX_PLACE_MAX + DOGBOX_MSG_MAX];
-  int explicit_pair = !isnan(m) || !isnan(z1) || !isnan(z2);
+  int explicit_pair = !isnan(m) || z1 || z2;
   if (pair_k != 0 && explicit_pair) return bad("give either --pair K or --m/--z1/--z2, %s", "not both");
   if (explicit_pair) {
-    if (isnan(m) || isnan(z1) || isnan(z2)) return bad("an explicit pair needs --m, --z1 and --z2%s", "");
-    if (z1 != floor(z1) || z2 != floor(z2) || z1 < 5 || z2 < 5 || z1 > 1000 || z2 > 1000)
-      return bad("--z1 and --z2 must be whole tooth counts from 5 to 1000%s", "");
-    if (!(m > 0)) return bad("--m must be > 0 mm%s", "");
-    if (ad < 0) return bad("--a must be > 0 mm%s", "");
+    if (isnan(m) || !z1 || !z2) return bad("an explicit pair needs --m, --z1 and --z2%s", "");
     geartooth_pair_params p;
     memset(&p, 0, sizeof p);
-    p.m = m * 1e-3, p.z[0] = (int)z1, p.z[1] = (int)z2, p.x[0] = x1, p.x[1] = x2, p.a = ad * 1e-3;
+    p.m = m * 1e-3, p.z[0] = (int)z1, p.z[1] = (int)z2, p.x[0] = x1, p.x[1] = x2;
+    p.a = have_a ? ad * 1e-3 : 0;
     p.rack = design_car_rack(&car);
     if (!isnan(alpha)) p.rack.alpha = alpha * M_PI / 180;
     if (!isnan(rack[0])) p.rack.ha = rack[0], p.rack.hf = rack[1], p.rack.rho_f = rack[2];
-    if (ad > 0 && have_x2 &&
-        fabs(geartooth_x_sum_from_a(p.m, p.z[0], p.z[1], p.rack.alpha, p.a) - x1 - x2) > 1e-6)
+    if (have_a && have_x2 &&
+        !(fabs(geartooth_x_sum_from_a(p.m, p.z[0], p.z[1], p.rack.alpha, p.a) - x1 - x2) <= 1e-6))
       return bad("--a and --x1 + --x2 disagree; give two of them%s", "");
     if (design_pair_from_params(&ctx.error, &car, &p, isnan(width) ? 12e-3 : width * 1e-3, &sp) != 0)
       return bad("%s", dogbox_error_text(&ctx.error, err, sizeof err));
   } else {
-    if (pair_k != floor(pair_k) || pair_k < 1)
-      return bad("give --pair K (a row of gears.pairs) or an explicit pair (--m --z1 --z2)%s", "");
+    if (pair_k < 1 || (size_t)pair_k > car.gears.n_pairs)
+      return bad("give --pair K (a row of gears.pairs, 1 to %zu) or an explicit pair (--m --z1 --z2)",
+                 car.gears.n_pairs);
     if (design_pair_from_car(&ctx.error, &car, (int)pair_k - 1, &sp) != 0)
       return bad("%s", dogbox_error_text(&ctx.error, err, sizeof err));
   }

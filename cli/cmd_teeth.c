@@ -1,5 +1,6 @@
 /* cmd_teeth.c — see cmd_teeth.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "cli_value.h"
 #include "input_error.h"
 #include "cmd_teeth.h"
 
@@ -13,28 +14,6 @@
 
 
 #define bad(...) cli_input_error("dogbox ratios teeth", __VA_ARGS__)
-
-/* "r1,r2,..." → positive numbers; the order is checked by the search, which
- * names the offending gear */
-static int parse_list(const char *s, double *r, int cap, int *n) {
-  *n = 0;
-  const char *p = s;
-  while (*p) {
-    char *end;
-    errno = 0;
-    double v = strtod(p, &end);
-    if (end == p || errno || !isfinite(v)) return -1;
-    if (*n >= cap) return -2;
-    r[(*n)++] = v;
-    p = end;
-    if (*p == ',') {
-      if (!*++p) return -1;
-    } else if (*p) {
-      return -1;
-    }
-  }
-  return *n ? 0 : -1;
-}
 
 static void print(const design_teeth_result *s, FILE *out) {
   const geartooth_teeth_params *p = &s->params;
@@ -99,10 +78,10 @@ int cmd_ratios_teeth(int argc, char **argv) {
   double r[GEARTOOTH_TEETH_MAX_GEARS + 1];
   int n = 0;
   if (ratios_text) {
-    int q = parse_list(ratios_text, r, GEARTOOTH_TEETH_MAX_GEARS, &n);
-    if (q == -2) return bad("--ratios: at most %d gears", GEARTOOTH_TEETH_MAX_GEARS);
-    if (q) return bad("--ratios needs numbers separated by commas, first gear first (got %s)",
-                      ratios_text);
+    /* the order is checked by the search, which names the offending gear */
+    if ((rc = cli_list("dogbox ratios teeth", "--ratios", ratios_text, CLI_RATIO, 1,
+                       GEARTOOTH_TEETH_MAX_GEARS, r, &n)))
+      return rc;
   } else {
     /* the car file's gearbox, as `dogbox lap` uses it */
     for (size_t k = 0; k < car.lap_ratios_len && k < GEARTOOTH_TEETH_MAX_GEARS; ++k)

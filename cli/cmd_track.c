@@ -1,5 +1,6 @@
 /* cmd_track.c — see cmd_track.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "cli_value.h"
 #include "input_error.h"
 #include "cmd_track.h"
 
@@ -13,15 +14,6 @@
 
 
 #define bad(...) cli_input_error("dogbox track generate", __VA_ARGS__)
-
-static int number(const char *opt, const char *text, double *v) {
-  char *end;
-  errno = 0;
-  *v = text ? strtod(text, &end) : NAN;
-  if (!text || end == text || *end || errno || !isfinite(*v))
-    return bad("%s needs a number (got %s)", opt, text ? text : "nothing");
-  return 0;
-}
 
 /* The final check of a layout: the car drives two laps of it with the car
  * file's gearbox (lap.ratios). The rules do not bound what the simulator's
@@ -60,21 +52,19 @@ static int generate(int argc, char **argv) {
   const char *out = NULL, *car_path = NULL;
   int json = 0, check = 1;
   io_override sets[MAX_SETS] = {{NULL}};
-  int n_sets = 0, q;
+  int n_sets = 0, q, rc;
   for (int k = 0; k < argc; ++k) {
     const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
+    const char *W = "dogbox track generate";
     if (!strcmp(s, "--seed")) {
-      char *end;
-      errno = 0;
-      unsigned long long q = v ? strtoull(v, &end, 10) : 0;
-      if (!v || end == v || *end || errno || v[0] == '-' || q > 0xffffffffULL)
-        return bad("--seed needs a whole number from 0 to 4294967295 (got %s)", v ? v : "nothing");
+      long long q;
+      if ((rc = cli_integer(W, s, v, 0, 4294967295LL, &q))) return rc;
       p.seed = (unsigned long)q, ++k;
     } else if (!strcmp(s, "--length-m")) {
-      if (number(s, v, &p.length)) return EXIT_INPUT;
+      if ((rc = cli_number(W, s, v, (cli_range){100, 1e5, 0, "m"}, &p.length))) return rc;
       ++k;
     } else if (!strcmp(s, "--width-m")) {
-      if (number(s, v, &p.width)) return EXIT_INPUT;
+      if ((rc = cli_number(W, s, v, (cli_range){p.width_min, 50, 0, "m"}, &p.width))) return rc;
       ++k;
     } else if (!strcmp(s, "-o")) {
       if (!v) return bad("-o needs a file name");
@@ -91,11 +81,7 @@ static int generate(int argc, char **argv) {
     }
   }
   if (!out) return bad("-o FILE.csv is required");
-  if (!(p.length >= 100 && p.length <= 1e5))
-    return bad("--length-m must be 100 to 100000 (got %g)", p.length);
-  if (!(p.width >= p.width_min))
-    return bad("--width-m must be at least %g, the rules' minimum track width (got %g)",
-               p.width_min, p.width);
+
   design_car car;
   drive_check dc = {&car, NULL, 0, ""};
   sim_engine *engine = NULL;

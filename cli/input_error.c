@@ -32,6 +32,10 @@ int cli_shared_arg(const char *who, int argc, char **argv, int *k, const char **
   return 1;
 }
 
+int cli_exit_status(dogbox_status st) {
+  return st == DOGBOX_OK ? 0 : st == DOGBOX_BAD_INPUT ? EXIT_INPUT : 1;
+}
+
 const char *cli_error_text(const dogbox_error *e, const io_car_where *where, char *buf,
                            size_t len) {
   return where ? io_car_error_text(where, e, buf, len) : dogbox_error_text(e, buf, len);

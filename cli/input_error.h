@@ -23,6 +23,11 @@ int cli_input_error(const char *who, const char *fmt, ...) __attribute__((format
 int cli_shared_arg(const char *who, int argc, char **argv, int *k, const char **car,
                    io_override *sets, int *n_sets, int max_sets);
 
+/* The exit status of a failed call: 2 for bad input (DOGBOX_BAD_INPUT), 1
+ * for every other failure (a computation, memory, a file that could not be
+ * written), 0 for DOGBOX_OK. */
+int cli_exit_status(dogbox_status st);
+
 /* "place: message" of an error (with the file position of a car key). */
 const char *cli_error_text(const dogbox_error *e, const io_car_where *where, char *buf,
                            size_t len);

@@ -15,6 +15,7 @@
 #include "cmd_strength.h"
 #include "cmd_teeth.h"
 #include "cmd_track.h"
+#include "cli_value.h"
 #include "input_error.h"
 
 
@@ -155,17 +156,19 @@ static int cmd_design(int argc, char **argv) {
     return 1;
   }
   dogbox_status st = io_outdir_begin(&od, out, &ctx.error);
-  if (st) {
-    fprintf(stderr, "dogbox design: %s\n", cli_error_text(&ctx.error, NULL, text, sizeof text));
+  if (st) { /* the output path is input too */
+    fprintf(stderr, "dogbox design: %s; nothing was written\n",
+            cli_error_text(&ctx.error, NULL, text, sizeof text));
     free(db), free(r);
-    return 1;
+    return st == DOGBOX_NO_MEMORY ? 1 : EXIT_INPUT;
   }
   if ((st = io_tracks_load(&car, 0, NULL, 1, &tracks, &ctx.error)) ||
       (st = io_materials_load(db, &ctx.error))) {
-    fprintf(stderr, "dogbox design: %s\n", cli_error_text(&ctx.error, NULL, text, sizeof text));
+    fprintf(stderr, "dogbox design: %s; nothing was written\n",
+            cli_error_text(&ctx.error, &where, text, sizeof text));
     io_outdir_abort(&od);
     free(db), free(r);
-    return 1;
+    return cli_exit_status(st);
   }
   design_run_in in = {lo, hi, &tracks.tracks, &tracks.report, db};
   st = design_run(&ctx, &car, &in, r);
@@ -187,9 +190,9 @@ static int cmd_design(int argc, char **argv) {
   free(r), free(db);
   io_tracks_free(&tracks);
   if (st) {
-    fprintf(stderr, "dogbox design: %s%s\n", cli_error_text(&ctx.error, &where, text, sizeof text),
-            drum ? "; nothing was written" : "");
-    return drum ? EXIT_INPUT : 1;
+    fprintf(stderr, "dogbox design: %s; nothing was written\n",
+            cli_error_text(&ctx.error, &where, text, sizeof text));
+    return drum ? EXIT_INPUT : cli_exit_status(st);
   }
   fprintf(stderr, "dogbox design: wrote %s/results.json and %s/report.md\n", out, out);
   return 0;
@@ -276,18 +279,6 @@ static int cmd_config(int argc, char **argv) {
   return 0;
 }
 
-/* strict number: the whole text, finite */
-static int num(const char *opt, const char *text, double *out) {
-  char *end;
-  double v = text ? strtod(text, &end) : 0;
-  if (!text || end == text || *end || !isfinite(v)) {
-    fprintf(stderr, "dogbox gear: %s needs a number (got %s)\n", opt, text ? text : "nothing");
-    return -1;
-  }
-  *out = v;
-  return 0;
-}
-
 /* "gear.dxf" → "gear-1.dxf" */
 static void numbered(const char *f, int i, char *buf, size_t len) {
   const char *dot = strrchr(f, '.'), *slash = strrchr(f, '/');
@@ -299,9 +290,11 @@ static int cmd_gear(int argc, char **argv) {
   args a;
   memset(&a, 0, sizeof a);
   const char *dxf = NULL, *stl = NULL, *svg = NULL;
-  double pair_k = 0, m = NAN, z1 = NAN, z2 = NAN, x1 = 0, x2 = 0, ad = 0, alpha = NAN, width = NAN;
+  long long pair_k = 0, z1 = 0, z2 = 0;
+  double m = NAN, x1 = 0, x2 = 0, ad = 0, alpha = NAN, width = NAN;
   double rack[3] = {NAN, NAN, NAN};
-  int have_x2 = 0;
+  int have_x2 = 0, have_a = 0, rc = 0;
+  const char *W = "dogbox gear";
   for (int k = 0; k < argc; ++k) {
     const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
     int used = 1;
@@ -309,21 +302,17 @@ static int cmd_gear(int argc, char **argv) {
       if (!v) return usage_error("%s needs KEY=VALUE", "--set");
       if (a.n_sets >= MAX_SETS) return usage_error("too many %s options", "--set");
       a.sets[a.n_sets++].assignment = v;
-    } else if (!strcmp(s, "--pair")) { if (num(s, v, &pair_k)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--m")) { if (num(s, v, &m)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--z1")) { if (num(s, v, &z1)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--z2")) { if (num(s, v, &z2)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--x1")) { if (num(s, v, &x1)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--x2")) { if (num(s, v, &x2)) return EXIT_INPUT; have_x2 = 1; }
-    else if (!strcmp(s, "--a")) { if (num(s, v, &ad)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--alpha")) { if (num(s, v, &alpha)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--width-mm")) { if (num(s, v, &width)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--rack")) {
-      if (!v || sscanf(v, "%lf,%lf,%lf", &rack[0], &rack[1], &rack[2]) != 3) {
-        fprintf(stderr, "dogbox gear: --rack needs HA,HF,RHO, e.g. 1.0,1.25,0.38 (got %s)\n", v ? v : "nothing");
-        return EXIT_INPUT;
-      }
-    } else if (!strcmp(s, "--dxf")) { if (!(dxf = v)) return usage_error("%s needs a file", s); }
+    } else if (!strcmp(s, "--pair")) rc = cli_integer(W, s, v, 1, DESIGN_MAX_PAIRS, &pair_k);
+    else if (!strcmp(s, "--m")) rc = cli_number(W, s, v, CLI_MODULE_MM, &m);
+    else if (!strcmp(s, "--z1")) rc = cli_integer(W, s, v, CLI_TEETH_MIN, CLI_TEETH_MAX, &z1);
+    else if (!strcmp(s, "--z2")) rc = cli_integer(W, s, v, CLI_TEETH_MIN, CLI_TEETH_MAX, &z2);
+    else if (!strcmp(s, "--x1")) rc = cli_number(W, s, v, CLI_SHIFT, &x1);
+    else if (!strcmp(s, "--x2")) rc = cli_number(W, s, v, CLI_SHIFT, &x2), have_x2 = 1;
+    else if (!strcmp(s, "--a")) rc = cli_number(W, s, v, CLI_CENTRE_MM, &ad), have_a = 1;
+    else if (!strcmp(s, "--alpha")) rc = cli_number(W, s, v, CLI_ALPHA_DEG, &alpha);
+    else if (!strcmp(s, "--width-mm")) rc = cli_number(W, s, v, CLI_WIDTH_MM, &width);
+    else if (!strcmp(s, "--rack")) rc = cli_rack(W, v, rack);
+    else if (!strcmp(s, "--dxf")) { if (!(dxf = v)) return usage_error("%s needs a file", s); }
     else if (!strcmp(s, "--stl")) { if (!(stl = v)) return usage_error("%s needs a file", s); }
     else if (!strcmp(s, "--svg")) { if (!(svg = v)) return usage_error("%s needs a file", s); }
     else {
@@ -333,49 +322,34 @@ static int cmd_gear(int argc, char **argv) {
       else if (!a.car) a.car = s;
       else return usage_error("unexpected argument %s (one car file only)", s);
     }
+    if (rc) return rc;
     k += used;
   }
   design_car car;
-  int rc;
   if ((rc = load_car(&a, &car, NULL))) return rc;
   design_pair sp;
   dogbox_error e;
   char err[DOGBOX_PLACE_MAX + DOGBOX_MSG_MAX];
-  int explicit_pair = !isnan(m) || !isnan(z1) || !isnan(z2);
+  int explicit_pair = !isnan(m) || z1 || z2;
   if (pair_k != 0 && explicit_pair) {
     fprintf(stderr, "dogbox gear: give either --pair K or --m/--z1/--z2, not both\n");
     return EXIT_INPUT;
   }
   if (explicit_pair) {
-    if (isnan(m) || isnan(z1) || isnan(z2)) {
+    if (isnan(m) || !z1 || !z2) {
       fprintf(stderr, "dogbox gear: an explicit pair needs --m, --z1 and --z2\n");
-      return EXIT_INPUT;
-    }
-    if (z1 != floor(z1) || z2 != floor(z2) || z1 < 5 || z2 < 5 || z1 > 1000 || z2 > 1000) {
-      fprintf(stderr, "dogbox gear: --z1 and --z2 must be whole tooth counts from 5 to 1000 (got %g, %g)\n", z1, z2);
-      return EXIT_INPUT;
-    }
-    if (!(m > 0)) {
-      fprintf(stderr, "dogbox gear: --m must be > 0 mm (got %g)\n", m);
-      return EXIT_INPUT;
-    }
-    if (!isnan(width) && !(width > 0)) {
-      fprintf(stderr, "dogbox gear: --width-mm must be > 0 (got %g)\n", width);
-      return EXIT_INPUT;
-    }
-    if (ad < 0) {
-      fprintf(stderr, "dogbox gear: --a must be > 0 mm (got %g)\n", ad);
       return EXIT_INPUT;
     }
     geartooth_pair_params p;
     memset(&p, 0, sizeof p);
-    p.m = m * 1e-3, p.z[0] = (int)z1, p.z[1] = (int)z2, p.x[0] = x1, p.x[1] = x2, p.a = ad * 1e-3;
+    p.m = m * 1e-3, p.z[0] = (int)z1, p.z[1] = (int)z2, p.x[0] = x1, p.x[1] = x2;
+    p.a = have_a ? ad * 1e-3 : 0;
     p.rack = design_car_rack(&car);
     if (!isnan(alpha)) p.rack.alpha = alpha * SIM_PI / 180;
     if (!isnan(rack[0])) p.rack.ha = rack[0], p.rack.hf = rack[1], p.rack.rho_f = rack[2];
-    if (ad > 0 && have_x2) {
+    if (have_a && have_x2) {
       double xs = geartooth_x_sum_from_a(p.m, p.z[0], p.z[1], p.rack.alpha, p.a);
-      if (fabs(xs - x1 - x2) > 1e-6) {
+      if (!(fabs(xs - x1 - x2) <= 1e-6)) {
         fprintf(stderr, "dogbox gear: --a %.6g mm needs x1 + x2 = %.6f; --x1 %.6f and --x2 %.6f "
                         "give %.6f (give two of --a, --x1 + --x2)\n", ad, xs, x1, x2, x1 + x2);
         return EXIT_INPUT;
@@ -383,17 +357,17 @@ static int cmd_gear(int argc, char **argv) {
     }
     if (design_pair_from_params(&e, &car, &p, isnan(width) ? 12e-3 : width * 1e-3, &sp) != 0) {
       fprintf(stderr, "dogbox gear: %s\n", dogbox_error_text(&e, err, sizeof err));
-      return EXIT_INPUT;
+      return e.status == DOGBOX_BAD_INPUT || e.status == DOGBOX_NO_SOLUTION ? EXIT_INPUT : 1;
     }
   } else {
-    if (pair_k != floor(pair_k) || pair_k < 1) {
+    if (pair_k < 1 || (size_t)pair_k > car.gears.n_pairs) {
       fprintf(stderr, "dogbox gear: give --pair K (1 to %zu) or an explicit pair (--m --z1 --z2)\n",
               car.gears.n_pairs);
       return EXIT_INPUT;
     }
     if (design_pair_from_car(&e, &car, (int)pair_k - 1, &sp) != 0) {
       fprintf(stderr, "dogbox gear: %s\n", dogbox_error_text(&e, err, sizeof err));
-      return EXIT_INPUT;
+      return e.status == DOGBOX_BAD_INPUT || e.status == DOGBOX_NO_SOLUTION ? EXIT_INPUT : 1;
     }
     if (!isnan(width)) sp.face_width = width * 1e-3;
   }
@@ -435,7 +409,7 @@ static int cmd_fea(int argc, char **argv) {
   args a;
   memset(&a, 0, sizeof a);
   const char *vtu = NULL, *inp = NULL;
-  double K = NAN;
+  long long K = 0;
   for (int k = 0; k < argc; ++k) {
     const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
     if (!strcmp(s, "--set")) {
@@ -443,12 +417,8 @@ static int cmd_fea(int argc, char **argv) {
       if (a.n_sets >= MAX_SETS) return usage_error("too many %s options", "--set");
       a.sets[a.n_sets++].assignment = v, ++k;
     } else if (!strcmp(s, "--gear")) {
-      char *end;
-      K = v ? strtod(v, &end) : NAN;
-      if (!v || *end || K != floor(K) || K < 1) {
-        fprintf(stderr, "dogbox fea: --gear needs a gear number 1, 2, ... (got %s)\n", v ? v : "nothing");
-        return EXIT_INPUT;
-      }
+      int rc = cli_integer("dogbox fea", s, v, 1, 2 * DESIGN_MAX_PAIRS, &K);
+      if (rc) return rc;
       ++k;
     } else if (!strcmp(s, "--vtu")) {
       if (!(vtu = v)) return usage_error("%s needs a file", s);
@@ -469,7 +439,7 @@ static int cmd_fea(int argc, char **argv) {
   design_car car;
   int rc;
   if ((rc = load_car(&a, &car, NULL))) return rc;
-  if (isnan(K) || K > 2.0 * (double)car.gears.n_pairs) {
+  if (K < 1 || (size_t)K > 2 * car.gears.n_pairs) {
     fprintf(stderr, "dogbox fea: --gear must be 1 to %zu (two gears per pair of gears.pairs)\n",
             2 * car.gears.n_pairs);
     return EXIT_INPUT;

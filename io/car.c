@@ -1109,6 +1109,10 @@ static void cross_checks(const node *root, const seen_t *s, design_car *car, io_
     for (size_t i = 0; i < sl->n && i < DESIGN_MAX_PAIRS; ++i)
       pos(sl->kids[i], w->at_slider[i], sizeof w->at_slider[i]);
   }
+  const node *tr = seen_node(s, "optimiser.tracks");
+  for (size_t i = 0; i < DESIGN_MAX_TRACKS; ++i) w->at_track[i][0] = 0;
+  for (size_t i = 0; tr && tr->kind == N_SEQ && i < tr->n && i < DESIGN_MAX_TRACKS; ++i)
+    pos(tr->kids[i], w->at_track[i], sizeof w->at_track[i]);
   if (ord)
     for (size_t i = 0; i < no && i < ord->n; ++i) {
       int g = car->shiftdrum.order[i];
@@ -1339,6 +1343,11 @@ const char *io_car_error_text(const io_car_where *w, const dogbox_error *e, char
                               size_t len) {
   const char *at = "";
   int slider = -1;
+  if (w && !strncmp(e->place, "optimiser.tracks[", 17) && e->index >= 0 &&
+      e->index < DESIGN_MAX_TRACKS && w->at_track[e->index][0]) {
+    snprintf(buf, len, "%s: %s: %s", w->at_track[e->index], e->place, e->msg);
+    return buf;
+  }
   if (w && !strcmp(e->place, "shiftdrum.sliders")) at = w->at_sliders;
   else if (w && !strncmp(e->place, "shiftdrum.sliders[", 18) && e->index >= 0 &&
            e->index < DESIGN_MAX_PAIRS)

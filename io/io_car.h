@@ -29,6 +29,7 @@ DOGBOX_BEGIN_DECLS
 typedef struct {
   char source[1024]; /* the car file */
   char at_order[600], at_sliders[600], at_slider[DESIGN_MAX_PAIRS][600];
+  char at_track[DESIGN_MAX_TRACKS][600]; /* optimiser.tracks[i] */
 } io_car_where;
 
 /* Problems found while loading; each entry is one line for the user. */

@@ -389,6 +389,13 @@ dogbox_status io_tracks_load(const design_car *car, int n, const char *const *na
     const char *name = names ? names[j] : car->optimiser.tracks[j].name;
     snprintf(s->names[j], DESIGN_NAME_MAX, "%s", name);
     st = io_track_load(car, name, 1, &s->owned[j], NULL, 0, err);
+    /* a track of the car file is named by its key (and so its line) */
+    if (st && !names && err) {
+      char inner[DOGBOX_PLACE_MAX];
+      snprintf(inner, sizeof inner, "%s", err->place);
+      if (inner[0]) dogbox_error_at(err, j, "optimiser.tracks[%d].name: %s", j, inner);
+      else dogbox_error_at(err, j, "optimiser.tracks[%d].name", j);
+    }
     s->tracks.track[j].name = s->names[j];
     s->tracks.track[j].track = s->owned[j];
   }
