@@ -185,6 +185,17 @@ extern "C" double cad_drum_volume(const cad_drum *d) {
   }
 }
 
+/* the STEP file ends with END-ISO-10303-21; (and a line break) */
+static bool step_whole(const char *p) {
+  FILE *f = std::fopen(p, "rb");
+  if (!f) return false;
+  char tail[64] = {0};
+  bool ok = std::fseek(f, -(long)(sizeof tail - 1), SEEK_END) == 0 &&
+            std::fread(tail, 1, sizeof tail - 1, f) == sizeof tail - 1;
+  std::fclose(f);
+  return ok && std::strstr(tail, "END-ISO-10303-21;") != nullptr;
+}
+
 extern "C" dogbox_status cad_drum_write_step(const cad_drum *d, const char *path,
                                              dogbox_error *err) {
   std::string tmp = std::string(path) + ".tmp";
@@ -199,6 +210,12 @@ extern "C" dogbox_status cad_drum_write_step(const cad_drum *d, const char *path
     if (w.Write(tmp.c_str()) != IFSelect_RetDone) {
       unlink(tmp.c_str());
       return fail(err, DOGBOX_IO, std::string("cannot write ") + path);
+    }
+    /* OpenCASCADE does not see a short write: a whole file ends with the
+     * exchange structure's last line (ISO 10303-21 clause 5) */
+    if (!step_whole(tmp.c_str()) || dogbox_file_sync(tmp.c_str(), NULL) != DOGBOX_OK) {
+      unlink(tmp.c_str());
+      return fail(err, DOGBOX_IO, std::string("cannot write ") + path + " (the file was cut short)");
     }
     if (std::rename(tmp.c_str(), path) != 0) {
       unlink(tmp.c_str());

@@ -68,6 +68,58 @@ static void free_scene(struct aiScene *sc) {
   free(sc);
 }
 
+/* The blobs of an export: the first is the file itself, any others are its
+ * companions (OBJ's material library, named by its extension), written
+ * beside it; the file names them "$blobfile.EXT", which becomes the stem. */
+static dogbox_status write_blobs(const char *path, const struct aiExportDataBlob *blob,
+                                 dogbox_error *err) {
+  char stem[1100];
+  const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+  if (dot && (!slash || dot > slash)) snprintf(stem, sizeof stem, "%.*s", (int)(dot - path), path);
+  else snprintf(stem, sizeof stem, "%s", path);
+  const char *base = strrchr(stem, '/') ? strrchr(stem, '/') + 1 : stem;
+  const char *magic = "$blobfile";
+  size_t ml = strlen(magic), bl = strlen(base);
+  for (const struct aiExportDataBlob *b = blob->next; b; b = b->next) {
+    char aux[2200];
+    snprintf(aux, sizeof aux, "%s.%s", stem, b->name.data);
+    dogbox_status rc = dogbox_file_write(aux, b->data, b->size, err);
+    if (rc) return rc;
+  }
+  if (!blob->next) return dogbox_file_write(path, blob->data, blob->size, err);
+  /* the file refers to its companions by the blob's magic name */
+  const char *d = blob->data;
+  size_t n = blob->size, cap = n + 16 * bl + 1, len = 0;
+  char *out = malloc(cap);
+  if (!out) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory writing %s", path);
+  for (size_t k = 0; k < n;) {
+    if (k + ml <= n && !memcmp(d + k, magic, ml)) {
+      if (len + bl >= cap) {
+        char *g = realloc(out, cap = 2 * cap + bl);
+        if (!g) {
+          free(out);
+          return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory writing %s", path);
+        }
+        out = g;
+      }
+      memcpy(out + len, base, bl), len += bl, k += ml;
+    } else {
+      if (len + 1 >= cap) {
+        char *g = realloc(out, cap *= 2);
+        if (!g) {
+          free(out);
+          return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory writing %s", path);
+        }
+        out = g;
+      }
+      out[len++] = d[k++];
+    }
+  }
+  dogbox_status rc = dogbox_file_write(path, out, len, err);
+  free(out);
+  return rc;
+}
+
 dogbox_status cad_trimesh_write(const char *path, const char *format, const cad_trimesh *m,
                                 cad_mesh_stats *st, dogbox_error *err) {
   memset(st, 0, sizeof *st);
@@ -108,15 +160,17 @@ dogbox_status cad_trimesh_write(const char *path, const char *format, const cad_
     me->mFaces[t].mNumIndices = 3;
     memcpy(me->mFaces[t].mIndices, m->tri + 3 * t, 3 * sizeof(unsigned));
   }
-  char tmp[1200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  int ok = aiExportScene(sc, format, tmp, 0) == aiReturn_SUCCESS;
+  /* into memory, then written by dogbox_file_write: assimp's own file
+   * writer ignores a short write (a full disk, a file-size limit) and still
+   * reports success */
+  const struct aiExportDataBlob *blob = aiExportSceneToBlob(sc, format, 0);
   free_scene(sc);
-  if (!ok || rename(tmp, path) != 0) {
-    unlink(tmp);
+  if (!blob)
     return dogbox_fail(err, DOGBOX_IO, "assimp could not export %s as '%s': %s", path, format,
-               aiGetErrorString());
-  }
+                       aiGetErrorString());
+  dogbox_status rc = write_blobs(path, blob, err);
+  aiReleaseExportBlob(blob);
+  if (rc) return rc;
   st->vertices = m->n_vertices, st->triangles = m->n_triangles, st->volume = cad_trimesh_volume(m);
   return 0;
 oom:

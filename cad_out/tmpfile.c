@@ -15,11 +15,15 @@ FILE *cad_open_tmp(const char *path, char *tmp, size_t len, dogbox_error *err) {
 }
 
 dogbox_status cad_commit_tmp(FILE *f, const char *tmp, const char *path, dogbox_error *err) {
-  int bad = ferror(f);
-  bad |= fclose(f) != 0;
-  if (bad || rename(tmp, path) != 0) {
+  /* a short write (full disk, a file-size limit) sets the stream's error;
+   * fflush and fsync report the writes still buffered */
+  int bad = fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0;
+  int e = errno;
+  if (fclose(f) != 0 && !bad) bad = 1, e = errno;
+  if (!bad && rename(tmp, path) != 0) bad = 1, e = errno;
+  if (bad) {
     unlink(tmp);
-    return dogbox_fail(err, DOGBOX_IO, "cannot write %s", path);
+    return dogbox_fail(err, DOGBOX_IO, "cannot write %s: %s", path, strerror(e ? e : EIO));
   }
   return 0;
 }

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "input_error.h"
+#include "results.h"
 
 #define DEG (180.0 / SIM_PI)
 #define usage(...) cli_input_error("dogbox drum", __VA_ARGS__)
@@ -105,9 +106,8 @@ int cmd_drum(int argc, char **argv) {
     rc = 1;
     goto done;
   }
-  if (json) {
-    io_json_print(io_json_drum(d), stdout, 0);
-  } else {
+  if ((rc = cli_json("dogbox drum", io_json_drum(d), 0, json))) goto done;
+  if (!json) {
     print(d, stdout);
     if (step || stl)
       printf("solid: %.1f mm3 (STEP, OpenCASCADE)%s; estimate %.1f mm3\n", w.step_volume * 1e9,

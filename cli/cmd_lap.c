@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli_value.h"
 #include "input_error.h"
+#include "results.h"
 #include "cmd_lap.h"
 
 #include <errno.h>
@@ -214,9 +215,11 @@ int cmd_lap(int argc, char **argv) {
     }
     free(tel.buf);
   }
-  if (a.json) {
-    io_json_print(io_json_lap(&r), stdout, 0);
-  } else {
+  if ((rc = cli_json("dogbox lap", io_json_lap(&r), 0, a.json))) {
+    session_free(&s);
+    return rc;
+  }
+  if (!a.json) {
     printf("track %s: racing line %.1f m, %d laps, %d gears\n", s.track_path,
            sim_track_length(s.track), r.laps, r.gears);
     for (int k = 0; k < r.laps; ++k) printf("  lap %d  %8.3f s\n", k + 1, r.lap_time[k]);
@@ -251,9 +254,11 @@ int cmd_accel(int argc, char **argv) {
     session_free(&s);
     return 1;
   }
-  if (a.json) {
-    io_json_print(io_json_accel(&r), stdout, 0);
-  } else {
+  if ((rc = cli_json("dogbox accel", io_json_accel(&r), 0, a.json))) {
+    session_free(&s);
+    return rc;
+  }
+  if (!a.json) {
     printf("acceleration, %.0f m from standstill, %d gears:\n", s.car.accel_distance, s.gears);
     printf("  time %.3f s, %.1f km/h at the finish in gear %d, %d shifts\n", r.lap_time[0],
            r.top_speed * 3.6, r.final_gear, r.shifts);

@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli_value.h"
 #include "input_error.h"
+#include "results.h"
 #include "cmd_optimise.h"
 
 #include <errno.h>
@@ -202,9 +203,13 @@ static int run(int argc, char **argv, int procedure) {
     free(proc);
     return 1;
   }
-  if (a.json) {
-    io_json_print(io_json_optimise(&car, res, proc, history), stdout, 0);
-  } else {
+  if ((rc = cli_json("dogbox ratios", io_json_optimise(&car, res, proc, history), 0, a.json))) {
+    if (proc) design_procedure_free(proc);
+    else design_optimise_free(res);
+    free(proc);
+    return rc;
+  }
+  if (!a.json) {
     printf("%s, %d gears: objective %.4f s (start %.4f s), %d evaluations (%d rough, %d "
            "failed), seed %d\n",
            accel ? "acceleration event" : nt == 1 ? names[0] : "tracks by eq. (196)", gears,

@@ -14,6 +14,7 @@
 
 #include "cli_value.h"
 #include "input_error.h"
+#include "results.h"
 
 #define MAX_BINS 4096
 
@@ -99,9 +100,8 @@ int cmd_strength(int argc, char **argv) {
     if (design_pair_from_params(&ctx.error, &car, &p, isnan(width) ? 12e-3 : width * 1e-3, &sp) != 0)
       return bad("%s", dogbox_error_text(&ctx.error, err, sizeof err));
   } else {
-    if (pair_k < 1 || (size_t)pair_k > car.gears.n_pairs)
-      return bad("give --pair K (a row of gears.pairs, 1 to %zu) or an explicit pair (--m --z1 --z2)",
-                 car.gears.n_pairs);
+    if (pair_k < 1)
+      return bad("give --pair K (a row of gears.pairs) or an explicit pair (--m --z1 --z2)%s", "");
     if (design_pair_from_car(&ctx.error, &car, (int)pair_k - 1, &sp) != 0)
       return bad("%s", dogbox_error_text(&ctx.error, err, sizeof err));
   }
@@ -162,14 +162,13 @@ int cmd_strength(int argc, char **argv) {
       goto out;
     }
   }
-  if (json) {
-    json_t *o = io_json_strength_pair(&res, &sp, nb, mat.notes);
-    if (best_x1) {
-      json_object_set_new(o, "x1_best", json_real(xb));
-      json_object_set_new(o, "x1_best_smallest_safety_ratio", json_real(xs));
-    }
-    io_json_print(o, stdout, 0);
-  } else {
+  json_t *o = io_json_strength_pair(&res, &sp, nb, mat.notes);
+  if (best_x1) {
+    json_object_set_new(o, "x1_best", io_json_number(xb));
+    json_object_set_new(o, "x1_best_smallest_safety_ratio", io_json_number(xs));
+  }
+  if ((rc = cli_json("dogbox strength", o, 0, json))) goto out;
+  if (!json) {
     printf("pair z %d:%d  m %.4f mm  x %.4f/%.4f  b %.2f mm  material %s\n", sp.pair.g[0].z,
            sp.pair.g[1].z, sp.pair.p.m * 1e3, sp.pair.g[0].x, sp.pair.g[1].x, b * 1e3, mat.mat.name);
     printf("%s\n", mat.notes);

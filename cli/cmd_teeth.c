@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli_value.h"
 #include "input_error.h"
+#include "results.h"
 #include "cmd_teeth.h"
 
 #include <errno.h>
@@ -102,7 +103,7 @@ int cmd_ratios_teeth(int argc, char **argv) {
     }
     return bad("%s", err);
   }
-  if (json) io_json_print(io_json_teeth(&st), stdout, 0);
-  else print(&st, stdout);
+  if ((rc = cli_json("dogbox ratios teeth", io_json_teeth(&st), 0, json))) return rc;
+  if (!json) print(&st, stdout);
   return 0;
 }

@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli_value.h"
 #include "input_error.h"
+#include "results.h"
 #include "cmd_track.h"
 
 #include <errno.h>
@@ -147,18 +148,21 @@ static int generate(int argc, char **argv) {
     json_t *o = json_object(), *c = json_object();
     json_object_set_new(o, "file", json_string(out));
     json_object_set_new(o, "seed", json_integer((json_int_t)p.seed));
-    json_object_set_new(o, "length_m", json_real(r.length));
-    json_object_set_new(o, "width_m", json_real(p.width));
+    json_object_set_new(o, "length_m", io_json_number(r.length));
+    json_object_set_new(o, "width_m", io_json_number(p.width));
     json_object_set_new(o, "points", json_integer((json_int_t)r.n));
     for (int k = 0; k < 5; ++k)
       json_object_set_new(c, sim_trackgen_kind_name((sim_trackgen_kind)k), json_integer(count[k]));
     json_object_set_new(o, "elements", c);
-    json_object_set_new(o, "longest_straight_m", json_real(straight_max));
-    json_object_set_new(o, "radius_min_m", json_real(r_min));
-    json_object_set_new(o, "radius_max_m", json_real(r_max));
+    json_object_set_new(o, "longest_straight_m", io_json_number(straight_max));
+    json_object_set_new(o, "radius_min_m", io_json_number(r_min));
+    json_object_set_new(o, "radius_max_m", io_json_number(r_max));
     json_object_set_new(o, "attempts", json_integer(r.attempts));
     json_object_set_new(o, "refused_by_drive_check", json_integer(r.refused_by_accept));
-    io_json_print(o, stdout, 0);
+    if ((rc = cli_json("dogbox track generate", o, 0, 1))) {
+      sim_trackgen_result_free(&r);
+      return rc;
+    }
   } else {
     printf("wrote %s: %.1f m, %g m wide, %zu points (seed %lu, layout %d drawn)\n", out, r.length,
            p.width, r.n, p.seed, r.attempts);

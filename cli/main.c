@@ -17,6 +17,8 @@
 #include "cmd_track.h"
 #include "cli_value.h"
 #include "input_error.h"
+#include "results.h"
+#include "signals.h"
 
 
 static const char *USAGE =
@@ -162,11 +164,13 @@ static int cmd_design(int argc, char **argv) {
     free(db), free(r);
     return st == DOGBOX_NO_MEMORY ? 1 : EXIT_INPUT;
   }
+  cli_signals_guard(&od); /* SIGINT, SIGTERM: the staging folder goes, exit 130, 143 */
   if ((st = io_tracks_load(&car, 0, NULL, 1, &tracks, &ctx.error)) ||
       (st = io_materials_load(db, &ctx.error))) {
     fprintf(stderr, "dogbox design: %s; nothing was written\n",
             cli_error_text(&ctx.error, &where, text, sizeof text));
     io_outdir_abort(&od);
+    cli_signals_release();
     free(db), free(r);
     return cli_exit_status(st);
   }
@@ -186,9 +190,15 @@ static int cmd_design(int argc, char **argv) {
   /* a drum the car file's arrangement cannot make is bad input */
   int drum = st && r->failed && !strcmp(r->failed, "drum") &&
              (st == DOGBOX_BAD_INPUT || st == DOGBOX_NO_SOLUTION);
+  int sig = cli_signals_release(); /* one that came during the commit's renames */
   design_result_free(r);
   free(r), free(db);
   io_tracks_free(&tracks);
+  if (sig) {
+    fprintf(stderr, "dogbox design: stopped by signal %d after %s was written whole\n", sig,
+            st ? "nothing" : out);
+    return 128 + sig;
+  }
   if (st) {
     fprintf(stderr, "dogbox design: %s; nothing was written\n",
             cli_error_text(&ctx.error, &where, text, sizeof text));
@@ -259,8 +269,11 @@ static int cmd_ratios(int argc, char **argv) {
     fprintf(stderr, "dogbox ratios analytic: %s\n", dogbox_error_text(&ctx.error, t, sizeof t));
     return 1;
   }
-  if (a.json) io_json_print(io_json_analytic(&s), stdout, 0);
-  else analytic_print(&s, stdout);
+  if ((rc = cli_json("dogbox ratios analytic", io_json_analytic(&s), 0, a.json))) {
+    design_analytic_free(&s);
+    return rc;
+  }
+  if (!a.json) analytic_print(&s, stdout);
   design_analytic_free(&s);
   return 0;
 }
@@ -275,7 +288,7 @@ static int cmd_config(int argc, char **argv) {
     return 0;
   }
   if ((rc = load_car(&a, &car, NULL))) return rc;
-  io_json_print(io_car_json(&car), stdout, 0);
+  if ((rc = cli_json("dogbox config", io_car_json(&car), 0, 1))) return rc;
   return 0;
 }
 
@@ -360,7 +373,7 @@ static int cmd_gear(int argc, char **argv) {
       return e.status == DOGBOX_BAD_INPUT || e.status == DOGBOX_NO_SOLUTION ? EXIT_INPUT : 1;
     }
   } else {
-    if (pair_k < 1 || (size_t)pair_k > car.gears.n_pairs) {
+    if (pair_k < 1) {
       fprintf(stderr, "dogbox gear: give --pair K (1 to %zu) or an explicit pair (--m --z1 --z2)\n",
               car.gears.n_pairs);
       return EXIT_INPUT;
@@ -380,9 +393,11 @@ static int cmd_gear(int argc, char **argv) {
     design_pair_free(&sp);
     return 1;
   }
-  if (a.json) {
-    io_json_print(io_json_pair(&sp), stdout, 12);
-  } else {
+  if ((rc = cli_json("dogbox gear", io_json_pair(&sp), 12, a.json))) {
+    design_pair_free(&sp);
+    return rc;
+  }
+  if (!a.json) {
     const geartooth_pair *p = &sp.pair;
     printf("pair z %d:%d  m %.5f mm  a %.4f mm  alpha_wt %.4f deg  eps_alpha %.4f  k %.4f\n",
            p->g[0].z, p->g[1].z, p->p.m * 1e3, p->a * 1e3, p->alpha_wt * 180 / SIM_PI,
@@ -479,7 +494,7 @@ static int cmd_fea(int argc, char **argv) {
       fprintf(stderr, "dogbox fea: %s\n", ce.msg);
       rc = 1;
     } else {
-      io_json_print(io_json_body(&bs), stdout, 0);
+      rc = cli_json("dogbox fea", io_json_body(&bs), 0, 1);
       design_body_summary_free(&bs);
     }
   } else {

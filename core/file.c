@@ -40,7 +40,9 @@ dogbox_status dogbox_file_write(const char *path, const void *data, size_t len,
   if (!bad && rename(tmp, path) != 0) bad = 1, e = errno;
   if (bad) {
     unlink(tmp);
-    return dogbox_fail(err, DOGBOX_IO, "cannot write %s: %s", path, strerror(e));
+    dogbox_fail(err, DOGBOX_IO, "cannot write %s: %s", path, strerror(e));
+    errno = e;
+    return DOGBOX_IO;
   }
   return DOGBOX_OK;
 }

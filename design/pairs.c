@@ -23,6 +23,32 @@ static dogbox_status outlines(dogbox_error *err, const design_car *car, design_p
   return DOGBOX_OK;
 }
 
+/* Every number of the pair's geometry is finite, else a numerical failure
+ * naming it (a module of 1e200 mm made inf and NaN that the JSON dropped). */
+static dogbox_status check_geometry(const geartooth_pair *p, dogbox_error *err) {
+  char q[64];
+  struct {
+    const char *name;
+    double v;
+  } one[] = {{"the centre distance a", p->a}, {"alpha_wt", p->alpha_wt},
+             {"eps_alpha", p->eps_alpha}, {"the addendum change k", p->k}};
+  for (size_t j = 0; j < sizeof one / sizeof one[0]; ++j)
+    if (dogbox_check_finite(err, one[j].name, one[j].v)) return DOGBOX_NUMERICAL;
+  for (int i = 0; i < 2; ++i) {
+    const geartooth_gear *g = &p->g[i];
+    struct {
+      const char *name;
+      double v;
+    } per[] = {{"d", g->d}, {"db", g->db}, {"da", g->da}, {"df", g->df}, {"dw", g->dw},
+               {"dFf", g->dFf}, {"dNf", g->dNf}, {"s_a", g->s_a}, {"x", g->x}};
+    for (size_t j = 0; j < sizeof per / sizeof per[0]; ++j) {
+      snprintf(q, sizeof q, "%s of gear %d", per[j].name, i + 1);
+      if (dogbox_check_finite(err, q, per[j].v)) return DOGBOX_NUMERICAL;
+    }
+  }
+  return DOGBOX_OK;
+}
+
 dogbox_status design_pair_from_car(dogbox_error *err, const design_car *car, int k,
                                    design_pair *s) {
   memset(s, 0, sizeof *s);
@@ -39,6 +65,7 @@ dogbox_status design_pair_from_car(dogbox_error *err, const design_car *car, int
   dogbox_status st = geartooth_free_module_design(car->gearbox.centre_distance, cp->teeth[0],
                                                   cp->teeth[1], cp->x1, &rk, &lim, &room,
                                                   &s->pair, s->changes, sizeof s->changes, err);
+  if (!st) st = check_geometry(&s->pair, err);
   if (!st) {
     s->face_width = cp->face_width;
     st = outlines(err, car, s, cp->body);
@@ -53,6 +80,7 @@ dogbox_status design_pair_from_params(dogbox_error *err, const design_car *car,
   memset(s, 0, sizeof *s);
   geartooth_limits lim = design_car_limits(car, p->m);
   dogbox_status st = geartooth_pair_make(p, &lim, &s->pair, err);
+  if (!st) st = check_geometry(&s->pair, err);
   if (st) return st;
   s->face_width = width;
   const int none[2] = {GEARTOOTH_BODY_NONE, GEARTOOTH_BODY_NONE};

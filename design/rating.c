@@ -42,6 +42,44 @@ double design_required_revs(const design_car *car, int k, const geartooth_pair *
   return wheel_revs * i_final * pair->g[1].z / pair->g[0].z;
 }
 
+/* Every number a rating reports is finite (a life may be infinite: no
+ * damage), else a numerical failure naming it: a NaN stress must never be
+ * printed as a safety of 1000 or dropped from results.json. */
+static dogbox_status check_rating(const strength_result *r, const strength_life *L,
+                                  dogbox_error *err) {
+  const char *G[2] = {"pinion", "wheel"};
+  char q[96];
+  struct {
+    const char *name;
+    double v;
+  } one[] = {{"F_t", r->F_t},       {"K_v", r->K_v},         {"K_Hbeta", r->K_Hbeta},
+             {"K_Fbeta", r->K_Fbeta}, {"K_Halpha", r->K_Halpha}, {"K_Falpha", r->K_Falpha},
+             {"Z_H", r->Z_H},       {"Z_E", r->Z_E},         {"Z_eps", r->Z_eps},
+             {"sigma_H0", r->sigma_H0}};
+  for (size_t k = 0; k < sizeof one / sizeof one[0]; ++k)
+    if (dogbox_check_finite(err, one[k].name, one[k].v)) return DOGBOX_NUMERICAL;
+  for (int i = 0; i < 2; ++i) {
+    struct {
+      const char *name;
+      double v;
+    } per[] = {{"sigma_H", r->sigma_H[i]},   {"sigma_HP", r->sigma_HP[i]}, {"Y_F", r->Y_F[i]},
+               {"Y_S", r->Y_S[i]},           {"sigma_F0", r->sigma_F0[i]}, {"sigma_F", r->sigma_F[i]},
+               {"sigma_FP", r->sigma_FP[i]}, {"S_H", L ? L->S_H[i] : r->S_H[i]},
+               {"S_F", L ? L->S_F[i] : r->S_F[i]}};
+    for (size_t k = 0; k < sizeof per / sizeof per[0]; ++k) {
+      snprintf(q, sizeof q, "%s of the %s", per[k].name, G[i]);
+      if (dogbox_check_finite(err, q, per[k].v)) return DOGBOX_NUMERICAL;
+    }
+    for (int c = 0; L && c < 2; ++c) {
+      snprintf(q, sizeof q, "the %s damage of the %s", c ? "bending" : "pitting", G[i]);
+      if (dogbox_check_finite(err, q, L->damage[c][i])) return DOGBOX_NUMERICAL;
+    }
+  }
+  if (L && isnan(L->life_h))
+    return dogbox_fail(err, DOGBOX_NUMERICAL, "the life is not a number (got %g)", L->life_h);
+  return DOGBOX_OK;
+}
+
 dogbox_status design_rating(dogbox_ctx *ctx, const design_car *car, const design_rating_in *in,
                             design_rating_result *out) {
   memset(out, 0, sizeof *out);
@@ -93,7 +131,9 @@ dogbox_status design_rating(dogbox_ctx *ctx, const design_car *car, const design
     if ((st = strength_miner(&ins, bins, nbins, 1.0, &o->life, err)))
       return dogbox_error_within(err, "pair %zu", k + 1);
     double NL[2] = {revs, revs * p->g[0].z / p->g[1].z};
-    strength_rate(&ins, NL, &o->r, &e);
+    if ((st = strength_rate(&ins, NL, &o->r, err)) || (st = check_rating(&o->r, &o->life, err)) ||
+        (st = check_rating(&o->r, &o->life_car, err)))
+      return dogbox_error_within(err, "pair %zu", k + 1);
     o->in = ins;
     o->car_width = si.b;
     o->sized = sized;
@@ -125,6 +165,7 @@ dogbox_status design_strength(dogbox_ctx *ctx, const design_car *car,
   double NL[2] = {total, total * p->g[0].z / p->g[1].z};
   dogbox_status st = strength_rate(&out->in, NL, &out->r, err);
   if (!st) st = strength_miner(&out->in, bins, nb, 1.0, &out->life, err);
+  if (!st) st = check_rating(&out->r, &out->life, err);
   if (st) return st;
   dogbox_error e;
   if (strength_size_width(&out->in, bins, nb, 1.0, car->strength.width_min,

@@ -426,7 +426,12 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
     out->von_mises[k] = vm;
     double M[9] = {s[0], s[3], s[5], s[3], s[1], s[4], s[5], s[4], s[2]};
     for (int i = 0; i < 9; ++i) S->data[(i / 3) * S->tda + i % 3] = M[i];
-    gsl_eigen_symm(S, ev, ws);
+    if (!S || !ev || !ws || gsl_eigen_symm(S, ev, ws) != GSL_SUCCESS) {
+      gsl_eigen_symm_free(ws), gsl_vector_free(ev), gsl_matrix_free(S);
+      free(cnt);
+      rc = dogbox_fail(err, DOGBOX_NUMERICAL, "fea: the principal stresses at node %zu failed", k);
+      goto done;
+    }
     double pmax = fmax(gsl_vector_get(ev, 0), fmax(gsl_vector_get(ev, 1), gsl_vector_get(ev, 2)));
     out->principal[k] = pmax;
     if (vm > out->max_von_mises) out->max_von_mises = vm, out->worst_node = k;

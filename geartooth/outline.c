@@ -297,7 +297,10 @@ static double seg_area(const geartooth_seg *s, gsl_integration_workspace *ws) {
     area_ctx c = {s};
     gsl_function fn = {trochoid_cross, &c};
     double v = 0, e;
-    gsl_integration_qag(&fn, s->t0, s->t1, 0, 1e-12, 200, GSL_INTEG_GAUSS21, ws, &v, &e);
+    /* a failed quadrature (no convergence, a NaN integrand) is no area */
+    if (gsl_integration_qag(&fn, s->t0, s->t1, 0, 1e-12, 200, GSL_INTEG_GAUSS21, ws, &v, &e) !=
+        GSL_SUCCESS)
+      return NAN;
     return -s->side * 0.5 * v;
   }
   }
@@ -306,6 +309,7 @@ static double seg_area(const geartooth_seg *s, gsl_integration_workspace *ws) {
 
 static double contour_area(const geartooth_contour *c) {
   gsl_integration_workspace *ws = gsl_integration_workspace_alloc(200);
+  if (!ws) return NAN;
   double A = 0;
   for (size_t k = 0; k < c->n; ++k) A += seg_area(&c->seg[k], ws);
   gsl_integration_workspace_free(ws);
@@ -479,6 +483,12 @@ dogbox_status geartooth_outline_make(const geartooth_pair *pair, int gear,
   o->area = 0;
   for (size_t k = 0; k < o->n; ++k)
     if (strcmp(o->contour[k].layer, "DOGS") != 0) o->area += contour_area(&o->contour[k]);
+  if (!isfinite(o->area)) {
+    geartooth_outline_free(o);
+    return dogbox_fail(err, DOGBOX_NUMERICAL,
+                       "the area of the gear outline is not a finite number (its quadrature "
+                       "failed)");
+  }
   return 0;
 }
 

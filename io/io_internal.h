@@ -51,6 +51,13 @@ int io_errs_add(io_car_errors *e, const char *fmt, ...) __attribute__((format(pr
 /* 1 when errs can take no more lines. */
 int io_errs_full(const io_car_errors *e);
 
+/* ------------------------------------------------------------ plots */
+
+/* The end of a plot that PLplot wrote to tmp: checked to be a whole PNG
+ * (signature, IEND at the end), fsync'd and renamed to path. 0 or -1 (tmp
+ * removed). */
+int io_plot_finish(const char *tmp, const char *path);
+
 /* ------------------------------------------------------------ text lines */
 
 /* A text file read whole, cut into lines in place (the '\n' and a '\r' before

@@ -72,6 +72,17 @@ json_t *io_json_body_design(const design_body_summary *b);
  * newline; decrefs j. */
 void io_json_print(json_t *j, FILE *f, int precision);
 
+/* A number of the results: json_real(v), or, when v is not finite, a marked
+ * value that io_json_check refuses by its key (jansson refuses a NaN, and
+ * json_object_set_new then drops the key without a word). Every number of
+ * these JSON builders goes through it. */
+json_t *io_json_number(double v);
+
+/* Whether j holds no marked value (and is not NULL): DOGBOX_OK, or
+ * DOGBOX_NUMERICAL naming the first one by its path ("strength[0].sigma_H_MPa
+ * is not a finite number"). Called before any result is printed or written. */
+dogbox_status io_json_check(const json_t *j, dogbox_error *err);
+
 DOGBOX_END_DECLS
 
 #endif

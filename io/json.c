@@ -6,6 +6,41 @@
 
 #include "io_json.h"
 
+/* the marked value of a number that is not finite (io_json_number) */
+static const char NONFINITE[] = "\x01not a finite number";
+
+json_t *io_json_number(double v) { return isfinite(v) ? json_real(v) : json_string(NONFINITE); }
+
+static dogbox_status check_at(const json_t *j, char *path, size_t len, size_t at,
+                              dogbox_error *err) {
+  if (json_is_string(j) && !strcmp(json_string_value(j), NONFINITE))
+    return dogbox_fail(err, DOGBOX_NUMERICAL, "%s is not a finite number", at ? path : "the result");
+  if (json_is_object(j)) {
+    const char *k;
+    json_t *v;
+    json_object_foreach((json_t *)j, k, v) {
+      snprintf(path + at, len - at, "%s%s", at ? "." : "", k);
+      if (check_at(v, path, len, strlen(path), err)) return DOGBOX_NUMERICAL;
+    }
+  } else if (json_is_array(j)) {
+    for (size_t i = 0; i < json_array_size(j); ++i) {
+      snprintf(path + at, len - at, "[%zu]", i);
+      if (check_at(json_array_get(j, i), path, len, strlen(path), err)) return DOGBOX_NUMERICAL;
+    }
+  }
+  path[at] = '\0';
+  return DOGBOX_OK;
+}
+
+dogbox_status io_json_check(const json_t *j, dogbox_error *err) {
+  if (!j) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory building the results");
+  char path[512] = "";
+  return check_at(j, path, sizeof path, 0, err);
+}
+
+/* every number below goes through io_json_number */
+#define json_real io_json_number
+
 #define RPM SIM_RPM_TO_RAD_S
 #define DEG (180.0 / SIM_PI)
 

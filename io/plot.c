@@ -1,11 +1,13 @@
 /* plot.c — see io_plot.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "io_internal.h"
 #include "io_plot.h"
 
 #include <math.h>
 #include <plplot.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 /* cmap0: 0 white background, 1 black axes, then the series colours. */
 static const PLINT RED[] = {255, 0, 31, 214, 44, 255, 148, 140, 23, 188, 127};
@@ -27,15 +29,33 @@ static void range(const io_plot_spec *s, int right, double *lo, double *hi, int 
   *lo -= pad, *hi += pad;
 }
 
+int io_plot_finish(const char *tmp, const char *path) {
+  /* a PNG ends with its IEND chunk: a file cut short (a full disk, a size
+   * limit; cairo does not tell PLplot) is refused */
+  static const unsigned char SIG[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char IEND[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  unsigned char head[8], tail[12];
+  FILE *f = fopen(tmp, "rb");
+  int ok = f && fread(head, 1, 8, f) == 8 && !memcmp(head, SIG, 8) &&
+           fseek(f, -12, SEEK_END) == 0 && fread(tail, 1, 12, f) == 12 && !memcmp(tail, IEND, 12);
+  if (f) fclose(f);
+  ok = ok && dogbox_file_sync(tmp, NULL) == DOGBOX_OK && rename(tmp, path) == 0;
+  if (!ok) unlink(tmp);
+  return ok ? 0 : -1;
+}
+
 int io_plot_png(const io_plot_spec *s, const char *path) {
-  FILE *probe = fopen(path, "wb"); /* PLplot would exit() on a bad path */
+  /* PLplot writes the picture to path.tmp, renamed when checked whole */
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *probe = fopen(tmp, "wb"); /* PLplot would exit() on a bad path */
   if (!probe) return -1;
   fclose(probe);
 
   PLINT strm;
   plmkstrm(&strm);
   plsdev("pngcairo");
-  plsfnam(path);
+  plsfnam(tmp);
   plscmap0(RED, GRN, BLU, N_COLOURS);
   plsetopt("geometry", "1000x650");
   plinit();
@@ -94,5 +114,5 @@ int io_plot_png(const io_plot_spec *s, const char *path) {
              lsty, lwid, scol, sscale, snum, syms);
   }
   plend1();
-  return 0;
+  return io_plot_finish(tmp, path);
 }

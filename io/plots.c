@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "io_internal.h"
 #include "io_plot.h"
 
 #define RPM SIM_RPM_TO_RAD_S
@@ -154,7 +155,10 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   const double *vm = g->von_mises_2d;
   double vmax = 0;
   for (size_t k = 0; k < n2; ++k) vmax = fmax(vmax, vm[k]);
-  FILE *probe = fopen(path, "wb"); /* PLplot would exit() on a bad path */
+  /* PLplot writes the picture to path.tmp, renamed when checked whole */
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *probe = fopen(tmp, "wb"); /* PLplot would exit() on a bad path */
   if (!probe) return -1;
   fclose(probe);
   double R = 0;
@@ -163,7 +167,7 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   PLINT strm;
   plmkstrm(&strm);
   plsdev("pngcairo");
-  plsfnam(path);
+  plsfnam(tmp);
   plscolbg(255, 255, 255);
   plsetopt("geometry", "1000x800");
   plinit();
@@ -204,14 +208,17 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   plcolorbar(&cw, &ch, opt, PL_POSITION_RIGHT, 0.04, 0, 0.04, 0.8, 0, 1, 0, 0, 0, 0, 0, 1, &lab,
              labels, 1, axis, tick, sub, nv, vals);
   plend1();
-  return 0;
+  return io_plot_finish(tmp, path);
 }
 
 /* the racing line of one lap, each piece coloured by the speed there; the
  * centreline underneath in grey (io_plot_png draws plain series only) */
 static int plot_track(const sim_track *t, const design_laps_result *a, int i0, int i1,
                       const char *path) {
-  FILE *probe = fopen(path, "wb"); /* PLplot would exit() on a bad path */
+  /* PLplot writes the picture to path.tmp, renamed when checked whole */
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *probe = fopen(tmp, "wb"); /* PLplot would exit() on a bad path */
   if (!probe) return -1;
   fclose(probe);
   const double *cx, *cy;
@@ -224,7 +231,7 @@ static int plot_track(const sim_track *t, const design_laps_result *a, int i0, i
   PLINT strm;
   plmkstrm(&strm);
   plsdev("pngcairo");
-  plsfnam(path);
+  plsfnam(tmp);
   static const PLINT R[] = {255, 0, 160}, G[] = {255, 0, 160}, B[] = {255, 0, 160};
   plscmap0(R, G, B, 3);
   plsetopt("geometry", "1000x800");
@@ -251,7 +258,7 @@ static int plot_track(const sim_track *t, const design_laps_result *a, int i0, i
   }
   plwidth(1.0);
   plend1();
-  return 0;
+  return io_plot_finish(tmp, path);
 }
 
 int io_plot_laps(const design_laps_result *a, const sim_track *t, const char *p_speed,

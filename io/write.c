@@ -142,10 +142,10 @@ json_t *io_results_json(const design_result *d, const io_design_info *info,
                                             "drum_control_points.csv", "drum_travel.png"};
   for (int i = 0; i < 5; ++i) json_array_append_new(files, json_string(DRUM_FILES[i]));
   json_object_set_new(dj, "files", files);
-  json_object_set_new(dj, "length_mm", json_real(d->drum.d.length * 1e3));
-  json_object_set_new(dj, "step_volume_mm3", json_real(w->step_volume * 1e9));
-  json_object_set_new(dj, "stl_volume_mm3", json_real(w->mesh_volume * 1e9));
-  json_object_set_new(dj, "estimated_volume_mm3", json_real(w->estimate_volume * 1e9));
+  json_object_set_new(dj, "length_mm", io_json_number(d->drum.d.length * 1e3));
+  json_object_set_new(dj, "step_volume_mm3", io_json_number(w->step_volume * 1e9));
+  json_object_set_new(dj, "stl_volume_mm3", io_json_number(w->mesh_volume * 1e9));
+  json_object_set_new(dj, "estimated_volume_mm3", io_json_number(w->estimate_volume * 1e9));
   json_object_set_new(root, "drum", dj);
   return root;
 }
@@ -209,7 +209,11 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
                    file(od, p[1], "lap_gear.png"), file(od, p[2], "lap_track.png")))
     return dogbox_fail(err, DOGBOX_IO, "cannot write the lap plots");
   json_t *root = io_results_json(d, info, &w);
-  char *js = root ? json_dumps(root, IO_JSON_FLAGS) : NULL;
+  if ((st = io_json_check(root, err))) { /* no NaN is written as a result */
+    json_decref(root);
+    return dogbox_error_within(err, "results.json");
+  }
+  char *js = json_dumps(root, IO_JSON_FLAGS);
   json_decref(root);
   int bad = !js || io_write_file_atomic(file(od, p[0], "results.json"), js, strlen(js));
   free(js);

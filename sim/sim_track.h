@@ -28,7 +28,7 @@ typedef struct {
 /* The limits of a track, each refused naming it (docs/limits.md). */
 #define SIM_TRACK_MAX_POINTS 1000000 /* centreline points */
 #define SIM_TRACK_MAX_LENGTH 1e5     /* m of centreline (the Nordschleife is 2.1e4) */
-#define SIM_TRACK_MAX_SAMPLES 1000000 /* racing-line samples, length / step */
+#define SIM_TRACK_MAX_SAMPLES 200000 /* racing-line samples, length / step (100 km at 0.5 m) */
 #define SIM_TRACK_MAX_WIDTH 100.0    /* m from the centreline to either edge */
 #define SIM_TRACK_MAX_COORD 1e7      /* m, |x| and |y| (UTM northings fit) */
 

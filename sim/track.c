@@ -453,14 +453,15 @@ dogbox_status sim_track_create(const double *x, const double *y, const double *w
      * nearest to it (searched forward from the last match) */
     double best = HUGE_VAL;
     size_t bi = j;
+    /* squared distances: the same nearest sample, without a hypot per pair */
     for (size_t d = 0; d < 40 && d < m; ++d) {
       size_t i = (j + d) % m;
-      double dd = hypot(t->x[k] - px[i], t->y[k] - py[i]);
+      double ex = t->x[k] - px[i], ey = t->y[k] - py[i], dd = ex * ex + ey * ey;
       if (dd < best) best = dd, bi = i;
     }
     if (k == 0) {
       for (size_t i = 0; i < m; ++i) {
-        double dd = hypot(t->x[k] - px[i], t->y[k] - py[i]);
+        double ex = t->x[k] - px[i], ey = t->y[k] - py[i], dd = ex * ex + ey * ey;
         if (dd < best) best = dd, bi = i;
       }
     }

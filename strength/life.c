@@ -118,15 +118,16 @@ double strength_cycles_to_failure(const strength_input *in, const strength_resul
   sn_ctx s = {in, r, i, c, log(sigma)};
   gsl_function F = {sn_f, &s};
   gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  gsl_root_fsolver_set(sv, &F, log(lo), log(hi));
+  if (!sv) return NAN;
+  int gs = gsl_root_fsolver_set(sv, &F, log(lo), log(hi));
   double x = log(lo);
-  for (int it = 0; it < 200; ++it) {
-    gsl_root_fsolver_iterate(sv);
+  for (int it = 0; it < 200 && gs == GSL_SUCCESS; ++it) {
+    if ((gs = gsl_root_fsolver_iterate(sv)) != GSL_SUCCESS) break;
     x = gsl_root_fsolver_root(sv);
     if (gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv), 0, 1e-12) == GSL_SUCCESS) break;
   }
   gsl_root_fsolver_free(sv);
-  return exp(x);
+  return gs == GSL_SUCCESS ? exp(x) : NAN; /* the life check refuses a NaN */
 }
 
 /* ------------------------------------------------------------ spectrum */
@@ -364,9 +365,11 @@ dogbox_status strength_best_x1(const geartooth_pair *base, const geartooth_limit
       safety_at_x(b, &c) < best) {
     gsl_function F = {neg_safety, &c};
     gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+    if (!m) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
     if (gsl_min_fminimizer_set(m, &F, bx, a, b) == GSL_SUCCESS) {
       for (int it = 0; it < 60; ++it) {
-        gsl_min_fminimizer_iterate(m);
+        /* a failed step keeps the grid's best, which is already a result */
+        if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS) break;
         if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m), gsl_min_fminimizer_x_upper(m), 1e-5, 0) == GSL_SUCCESS) break;
       }
       double xm = gsl_min_fminimizer_x_minimum(m), sm = safety_at_x(xm, &c);

@@ -107,14 +107,18 @@ dogbox_status strength_root_on_trochoid(const geartooth_pair *pair, int gear, do
   }
   gsl_function F = {tangent_angle, &c};
   gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  gsl_root_fsolver_set(s, &F, lo, hi);
+  if (!s) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+  int gs = gsl_root_fsolver_set(s, &F, lo, hi);
   double t = lo;
-  for (int it = 0; it < 200; ++it) {
-    gsl_root_fsolver_iterate(s);
+  for (int it = 0; it < 200 && gs == GSL_SUCCESS; ++it) {
+    if ((gs = gsl_root_fsolver_iterate(s)) != GSL_SUCCESS) break;
     t = gsl_root_fsolver_root(s);
     if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 1e-15, 0) == GSL_SUCCESS) break;
   }
   gsl_root_fsolver_free(s);
+  if (gs != GSL_SUCCESS)
+    return dogbox_fail(err, DOGBOX_NUMERICAL, "gear %d: the search for the 30° tangent failed: %s",
+                       gear + 1, gsl_strerror(gs));
   double x, y;
   xy(&p, t, &x, &y);
   *s_Fn = 2.0 * x;

@@ -45,6 +45,9 @@ dogbox_test(test_core)
 dogbox_test(test_design)
 dogbox_test(test_design_laps)
 
+# The fuzz targets' replay of their seed and regression corpora (tests/fuzz/).
+add_subdirectory(fuzz)
+
 # The installed package: `cmake --install` into a temporary prefix, a program
 # outside the tree built against it (CMake and pkg-config) runs a design step.
 if(DOGBOX_SANITIZE)

@@ -319,7 +319,7 @@ static void output_path_is_a_file(void **state) {
   (void)state;
   char args[256];
   snprintf(args, sizeof args, "design -o %s/out", tmp); /* tmp/out holds stdout: a file */
-  assert_int_equal(dogbox(args), 1);
+  assert_int_equal(dogbox(args), 2); /* an output path is input */
   char *err = out_text("err");
   assert_non_null(strstr(err, "is not a folder"));
   free(err);

@@ -198,12 +198,13 @@ static void bad_input_exits_2(void **state) {
   expect_bad("lap", "needs --track");
   expect_bad("lap --track NoSuchTrack", "unknown track NoSuchTrack");
   expect_bad("lap --track FSG --ratios 7,9", "decrease strictly");
-  expect_bad("lap --track FSG --ratios 9,x", "positive numbers");
+  expect_bad("lap --track FSG --ratios 9,x", "--ratios needs finite numbers");
   expect_bad("lap --track FSG --laps 0", "--laps must be");
   expect_bad("lap --track FSG --bogus", "unknown option --bogus");
   expect_bad("lap --track FSG --set lap.step_ms=9", "lap.step_ms");
   expect_bad("lap --track FSG --set lap.steering_damping=1.2", "lap.steering_damping");
-  expect_bad("accel --ratios 0,-1", "positive numbers");
+  expect_bad("accel --ratios 0,-1", "--ratios: each number must be > 0 and <= 1000 (got 0");
+  expect_bad("accel --ratios 1e308", "--ratios: each number must be > 0 and <= 1000 (got 1e+308");
   /* an open strip cannot be lapped */
   expect_bad("lap --track acceleration_75m", "does not close");
   /* track files: NaN, too few points, narrower than the car, self-crossing */

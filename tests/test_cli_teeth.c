@@ -119,9 +119,9 @@ static void expect_refusal(const char *args, const char *text) {
 static void bad_input_exits_2(void **state) {
   (void)state;
   expect_refusal("--ratios 12,13,8 --json", "must decrease strictly");
-  expect_refusal("--ratios 12,-9 --json", "ratio 2 must be a positive number");
-  expect_refusal("--ratios 12,x --json", "--ratios needs numbers");
-  expect_refusal("--ratios 12,9, --json", "--ratios needs numbers");
+  expect_refusal("--ratios 12,-9 --json", "--ratios: each number must be > 0 and <= 1000 (got -9");
+  expect_refusal("--ratios 12,x --json", "--ratios needs finite numbers");
+  expect_refusal("--ratios 12,9, --json", "--ratios needs finite numbers");
   expect_refusal("--ratios 12,9 --json --set gearbox.final_front_teeth_min=15",
                  "gearbox.final_front_teeth_max (14) must not be below");
   expect_refusal("--ratios 12,9 --json --set gearbox.module_min_mm=3.2",

@@ -1,0 +1,3 @@
+vehicle: &v
+  mass_kg: 250
+  again: *v

@@ -1,0 +1,2 @@
+&k vehicle: {mass_kg: 1}
+*k : 2

@@ -1,0 +1,3 @@
+vehicle:
+  mass_kg: 1
+  mass_kg: 2

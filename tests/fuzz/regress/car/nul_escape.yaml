@@ -1,0 +1,2 @@
+optimiser:
+  tracks: [{name: "FSG\0junk", reference_lap_s: 60}]

@@ -1,0 +1,2 @@
+vehicle:
+  mass_kg: '250'

@@ -1,0 +1,5 @@
+vehicle:
+  mass_kg: 250
+---
+vehicle:
+  mass_kg: 1

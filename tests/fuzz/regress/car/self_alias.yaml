@@ -1,0 +1,1 @@
+vehicle: &a [*a, *a]

@@ -1,0 +1,2 @@
+cones_left: 5
+cones_right: {a: 1}
