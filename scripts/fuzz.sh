@@ -7,6 +7,7 @@
 # AddressSanitizer or UndefinedBehaviorSanitizer report.
 #
 #   scripts/fuzz.sh [MINUTES] [TARGET...]     (TARGET: car, set, track_csv, ...)
+#   FUZZ_SECONDS=20 scripts/fuzz.sh            (a smoke run: 20 s per target)
 #
 # Needs clang and libclang-rt-14-dev (Debian 12); CI does not run it. The
 # corpora grow in build-fuzz/corpus/TARGET (seeded from the shipped files and
@@ -18,7 +19,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 minutes=${1:-10}
-shift || true
+[ $# -gt 0 ] && shift
+seconds=${FUZZ_SECONDS:-$((minutes * 60))}
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(car set track_csv cone_map spectrum material cli_numbers)
 for tool in clang; do
@@ -59,10 +61,10 @@ for t in "${targets[@]}"; do
   corpus=build-fuzz/corpus/$t crashes=build-fuzz/crashes/$t
   mkdir -p "$corpus" "$crashes"
   log=build-fuzz/$t.log
-  echo "== fuzz_$t: $minutes min ($(cat /proc/loadavg))"
+  echo "== fuzz_$t: $seconds s ($(cat /proc/loadavg))"
   set +e
   build-fuzz/fuzz_$t "$corpus" $(seeds $t) tests/fuzz/regress/$t \
-    -max_total_time=$((minutes * 60)) -timeout=1 -rss_limit_mb=256 -malloc_limit_mb=256 \
+    -max_total_time="$seconds" -timeout=1 -rss_limit_mb=256 -malloc_limit_mb=256 \
     -max_len="$(max_len $t)" -print_final_stats=1 -artifact_prefix="$crashes/" \
     -close_fd_mask=1 >"$log" 2>&1
   rc=$?
@@ -75,4 +77,16 @@ for t in "${targets[@]}"; do
   line="fuzz_$t: exit $rc, ${execs:-?} executions, $cov, $ft, corpus $(ls "$corpus" | wc -l) inputs, $found crash/timeout/oom inputs"
   echo "$line" | tee -a build-fuzz/summary.txt
   grep -m3 -E 'ERROR|SUMMARY|Timeout|out-of-memory' "$log" || true
+  # each new crash, timeout or out-of-memory input minimised (crash-X.min),
+  # ready for tests/fuzz/regress/$t once the bug is fixed
+  for a in "$crashes"/*; do
+    [ -f "$a" ] || continue
+    case $a in *.min) continue ;; esac
+    [ -f "$a.min" ] && continue
+    build-fuzz/fuzz_$t "$a" -minimize_crash=1 -max_total_time=60 -timeout=1 \
+      -rss_limit_mb=256 -malloc_limit_mb=256 -exact_artifact_path="$a.min" \
+      >"$a.minimise.log" 2>&1 || true
+    [ -f "$a.min" ] || cp "$a" "$a.min"
+    echo "  minimised: $a.min ($(stat -c %s "$a.min") bytes)" | tee -a build-fuzz/summary.txt
+  done
 done

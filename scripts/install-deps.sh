@@ -22,6 +22,8 @@ packages=(
   libtbb-dev                        # named by OpenCASCADE's CMake targets (libtbb.so)
   libcmocka-dev                     # unit tests
   python3 pngcheck python3-ezdxf    # independent readers used by the tests
+  clang libclang-rt-14-dev          # libFuzzer and its sanitizers (scripts/fuzz.sh)
+  lcov                              # line and branch coverage of the suite (scripts/coverage.sh)
 )
 
 missing=()

@@ -213,7 +213,7 @@ static void bad_input_exits_2(void **state) {
              "10,12,2,2\n0,8,2,2\n",
              p, sizeof p);
   snprintf(args, sizeof args, "lap --track %s", p);
-  expect_bad(args, "nan.csv:5: point 4");
+  expect_bad(args, "nan.csv:5: x_m is not a finite number");
   write_text("few.csv", "0,0,2,2\n10,0,2,2\n10,10,2,2\n", p, sizeof p);
   snprintf(args, sizeof args, "lap --track %s", p);
   expect_bad(args, "at least 5");

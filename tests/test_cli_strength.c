@@ -146,9 +146,9 @@ static void bad_inputs_exit_2(void **state) {
   fprintf(fp, "torque_Nm,speed_rpm,revolutions\n80,4000,1e6\n60,3000,-2\n");
   fclose(fp);
   snprintf(args, sizeof args, "--pair 2 --spectrum %s", f);
-  expect_refused(args, "neg.csv:3: torque and speed must be > 0 and revolutions >= 0");
+  expect_refused(args, "neg.csv:3: revolutions must be from 0 to 1e+15 (got -2)");
   const struct { const char *name, *text, *needle; } bad[] = {
-      {"nan.csv", "torque_Nm,speed_rpm,hours\n80,4000,nan\n", "nan.csv:2: torque and speed must be > 0 and hours >= 0"},
+      {"nan.csv", "torque_Nm,speed_rpm,hours\n80,4000,nan\n", "nan.csv:2: hours must be a number (got 'nan')"},
       {"empty.csv", "# nothing\ntorque_Nm,speed_rpm,revolutions\n", "has no rows"},
       {"header.csv", "torque,rpm,time\n80,4000,3\n", "header.csv:1: the header must be"},
       {"short.csv", "torque_Nm,speed_rpm,revolutions\n80,4000\n", "short.csv:2: expected three numbers"},
