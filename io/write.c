@@ -23,21 +23,46 @@ static double now_s(void) {
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* The one-part commands (gear, drum) write several files: when one fails,
+ * the ones this call already wrote are removed, so that the command leaves
+ * its files whole or absent (each is written through a temporary file and a
+ * rename, so a removed one had already replaced any older file of its name). */
+typedef struct {
+  const char *path[8];
+  int n;
+} written_files;
+
+static void wrote(written_files *w, const char *path) {
+  if (w->n < (int)(sizeof w->path / sizeof *w->path)) w->path[w->n++] = path;
+}
+
+static dogbox_status unwrite(written_files *w, dogbox_status st) {
+  if (st)
+    for (int k = 0; k < w->n; ++k) remove(w->path[k]);
+  return st;
+}
+
 dogbox_status io_pair_files(const design_car *car, const design_pair *s, const char *dxf[2],
                             const char *svg, const char *stl[2], dogbox_error *err) {
   dogbox_status st;
+  written_files w = {0};
   for (int i = 0; i < 2; ++i) {
     cad_fit_stats fs;
-    if (dxf && dxf[i] &&
-        (st = cad_dxf_write(dxf[i], &s->outline[i], car->gears.dxf_tolerance, &fs, err)))
-      return st;
+    if (dxf && dxf[i]) {
+      if ((st = cad_dxf_write(dxf[i], &s->outline[i], car->gears.dxf_tolerance, &fs, err)))
+        return unwrite(&w, st);
+      wrote(&w, dxf[i]);
+    }
     cad_mesh_stats ms;
-    if (stl && stl[i] &&
-        (st = cad_mesh_write(stl[i], "stlb", &s->outline[i], s->face_width,
-                             car->gears.dxf_tolerance, &ms, err)))
-      return st;
+    if (stl && stl[i]) {
+      if ((st = cad_mesh_write(stl[i], "stlb", &s->outline[i], s->face_width,
+                               car->gears.dxf_tolerance, &ms, err)))
+        return unwrite(&w, st);
+      wrote(&w, stl[i]);
+    }
   }
-  if (svg && (st = cad_svg_pair(svg, &s->pair, &s->outline[0], &s->outline[1], err))) return st;
+  if (svg && (st = cad_svg_pair(svg, &s->pair, &s->outline[0], &s->outline[1], err)))
+    return unwrite(&w, st);
   return DOGBOX_OK;
 }
 
@@ -46,18 +71,29 @@ dogbox_status io_drum_write(const design_car *car, const shiftdrum_design *d,
   memset(w, 0, sizeof *w);
   w->estimate_volume = shiftdrum_volume_estimate(d);
   dogbox_status st;
-  if (f->dxf && (st = cad_drum_dxf_write(f->dxf, d, 1e-6, err))) return st;
-  if (f->csv && (st = cad_drum_csv_write(f->csv, d, err))) return st;
-  if (f->png && io_plot_drum_travel(d, f->png) != 0)
-    return dogbox_fail(err, DOGBOX_IO, "cannot write the fork-travel plot %s", f->png);
+  written_files wf = {0};
+  if (f->dxf) {
+    if ((st = cad_drum_dxf_write(f->dxf, d, 1e-6, err))) return st;
+    wrote(&wf, f->dxf);
+  }
+  if (f->csv) {
+    if ((st = cad_drum_csv_write(f->csv, d, err))) return unwrite(&wf, st);
+    wrote(&wf, f->csv);
+  }
+  if (f->png) {
+    if (io_plot_drum_travel(d, f->png) != 0)
+      return unwrite(&wf, dogbox_fail(err, DOGBOX_IO, "cannot write the fork-travel plot %s", f->png));
+    wrote(&wf, f->png);
+  }
   if (f->step || f->stl) {
     double t0 = now_s();
     cad_drum *drum = NULL;
-    if ((st = cad_drum_build(d, &drum, err))) return st;
+    if ((st = cad_drum_build(d, &drum, err))) return unwrite(&wf, st);
     w->build_s = now_s() - t0;
     w->step_volume = cad_drum_volume(drum);
     w->step_valid = 1;
     st = f->step ? cad_drum_write_step(drum, f->step, err) : DOGBOX_OK;
+    if (!st && f->step) wrote(&wf, f->step);
     if (!st && f->stl) {
       cad_trimesh m;
       cad_mesh_stats ms;
@@ -69,7 +105,7 @@ dogbox_status io_drum_write(const design_car *car, const shiftdrum_design *d,
       }
     }
     cad_drum_free(&drum);
-    if (st) return st;
+    if (st) return unwrite(&wf, st);
   }
   return DOGBOX_OK;
 }

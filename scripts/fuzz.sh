@@ -2,9 +2,9 @@
 # Runs every fuzz target of tests/fuzz with libFuzzer for MINUTES minutes each
 # (default 10), one after another, and prints per target the executions, the
 # coverage (libFuzzer's edges "cov" and features "ft"), the corpus size and
-# whether anything was found. Limits: any input over 1 s (-timeout=1) or
-# 256 MB (-rss_limit_mb, -malloc_limit_mb) counts as a crash, and so does any
-# AddressSanitizer or UndefinedBehaviorSanitizer report.
+# whether anything was found. Limits: any input over 1 s of CPU (see the
+# timeout below) or 256 MB (-rss_limit_mb, -malloc_limit_mb) counts as a
+# crash, and so does any AddressSanitizer or UndefinedBehaviorSanitizer report.
 #
 #   scripts/fuzz.sh [MINUTES] [TARGET...]     (TARGET: car, set, track_csv, ...)
 #   FUZZ_SECONDS=20 scripts/fuzz.sh            (a smoke run: 20 s per target)
@@ -57,33 +57,66 @@ export DOGBOX_DATA_DIR=$root/data
 export ASAN_OPTIONS=quarantine_size_mb=16:detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 : > build-fuzz/summary.txt
+# CPU seconds (user + sys) one input takes in a target, measured alone
+cpu_s() { /usr/bin/time -f '%U %S' -o "$2.cpu" build-fuzz/fuzz_$1 "$2" >/dev/null 2>&1 || true
+          awk '{ printf "%.2f", $1 + $2 }' "$2.cpu"; rm -f "$2.cpu"; }
 for t in "${targets[@]}"; do
-  corpus=build-fuzz/corpus/$t crashes=build-fuzz/crashes/$t
-  mkdir -p "$corpus" "$crashes"
-  log=build-fuzz/$t.log
+  corpus=build-fuzz/corpus/$t crashes=build-fuzz/crashes/$t loaded=build-fuzz/load-timeouts/$t
+  mkdir -p "$corpus" "$crashes" "$loaded"
   echo "== fuzz_$t: $seconds s ($(cat /proc/loadavg))"
-  set +e
-  build-fuzz/fuzz_$t "$corpus" $(seeds $t) tests/fuzz/regress/$t \
-    -max_total_time="$seconds" -timeout=1 -rss_limit_mb=256 -malloc_limit_mb=256 \
-    -max_len="$(max_len $t)" -print_final_stats=1 -artifact_prefix="$crashes/" \
-    -close_fd_mask=1 >"$log" 2>&1
-  rc=$?
-  set -e
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
-  last=$(grep -E '^#[0-9]+' "$log" | tail -1)
+  # libFuzzer's -timeout is wall-clock time: on a loaded machine (this one is
+  # shared, and the run is niced) an input that needs 0.1 s of CPU can take
+  # more than 1 s. So the run uses a wall-clock hang guard of FUZZ_TIMEOUT
+  # (default 10 s); each timeout is measured again alone in CPU time, and
+  # only one over 1 s counts (the others go to load-timeouts/, and the run
+  # goes on for the time left). A crash or a sanitizer report ends the target.
+  end=$(($(date +%s) + seconds)) execs=0 runs=0 rc=0 real=0
+  : > "build-fuzz/$t.log"
+  while [ "$(date +%s)" -lt "$end" ]; do
+    log=build-fuzz/$t.run$runs.log
+    set +e
+    build-fuzz/fuzz_$t "$corpus" $(seeds $t) tests/fuzz/regress/$t \
+      -max_total_time=$((end - $(date +%s))) -timeout="${FUZZ_TIMEOUT:-10}" \
+      -rss_limit_mb=256 -malloc_limit_mb=256 -max_len="$(max_len $t)" \
+      -print_final_stats=1 -artifact_prefix="$crashes/" -close_fd_mask=1 >"$log" 2>&1
+    rc=$?
+    set -e
+    cat "$log" >> "build-fuzz/$t.log"
+    runs=$((runs + 1))
+    n=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
+    execs=$((execs + ${n:-0}))
+    [ $rc -eq 0 ] && break
+    # what it found: a timeout that is not one in CPU time goes aside
+    a=$(ls -t "$crashes" | grep -v -E '\.(min|log)$' | head -1 || true)
+    if [ -n "$a" ] && [ "${a#timeout-}" != "$a" ]; then
+      c=$(cpu_s "$t" "$crashes/$a")
+      if awk -v c="$c" 'BEGIN { exit !(c < 1) }'; then
+        echo "  $a: a wall-clock timeout under load, $c s of CPU alone (set aside)"
+        mv "$crashes/$a" "$loaded/"
+        continue
+      fi
+      echo "  $a: $c s of CPU alone: a real timeout"
+    fi
+    real=1
+    break
+  done
+  log=build-fuzz/$t.log
+  last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(echo "$last" | grep -o 'cov: [0-9]*' || true)
   ft=$(echo "$last" | grep -o 'ft: [0-9]*' || true)
-  found=$(ls "$crashes" | wc -l)
-  line="fuzz_$t: exit $rc, ${execs:-?} executions, $cov, $ft, corpus $(ls "$corpus" | wc -l) inputs, $found crash/timeout/oom inputs"
+  slow=$(grep -o 'stat::slowest_unit_time_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | sort -n | tail -1 || true)
+  rss=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "$log" | grep -o '[0-9]*$' | sort -n | tail -1 || true)
+  found=$(ls "$crashes" | grep -v -E '\.(min|log)$' | wc -l || true)
+  line="fuzz_$t: exit $rc, $execs executions in $runs runs, $cov, $ft, corpus $(ls "$corpus" | wc -l) inputs, slowest ${slow:-?} s wall, peak RSS ${rss:-?} MB, $found crash/timeout/oom inputs, $(ls "$loaded" | wc -l) load timeouts set aside"
   echo "$line" | tee -a build-fuzz/summary.txt
-  grep -m3 -E 'ERROR|SUMMARY|Timeout|out-of-memory' "$log" || true
-  # each new crash, timeout or out-of-memory input minimised (crash-X.min),
+  [ $real -eq 0 ] || grep -m3 -E 'ERROR|SUMMARY|out-of-memory' "$log" || true
+  # each crash, timeout or out-of-memory input minimised (crash-X.min),
   # ready for tests/fuzz/regress/$t once the bug is fixed
   for a in "$crashes"/*; do
     [ -f "$a" ] || continue
-    case $a in *.min) continue ;; esac
+    case $a in *.min|*.log) continue ;; esac
     [ -f "$a.min" ] && continue
-    build-fuzz/fuzz_$t "$a" -minimize_crash=1 -max_total_time=60 -timeout=1 \
+    build-fuzz/fuzz_$t "$a" -minimize_crash=1 -max_total_time=60 -timeout="${FUZZ_TIMEOUT:-10}" \
       -rss_limit_mb=256 -malloc_limit_mb=256 -exact_artifact_path="$a.min" \
       >"$a.minimise.log" 2>&1 || true
     [ -f "$a.min" ] || cp "$a" "$a.min"

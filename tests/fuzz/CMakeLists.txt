@@ -84,3 +84,10 @@ foreach(t ${DOGBOX_FUZZ_TARGETS})
   add_test(NAME ${t}_replay COMMAND ${t}_replay ${dirs})
   set_tests_properties(${t}_replay PROPERTIES ENVIRONMENT "DOGBOX_DATA_DIR=${DOGBOX_ROOT}/data")
 endforeach()
+
+# every reproducer of issue 18 through the command line (exit status,
+# message, nothing written); reproducers.sh prints the table of README.md
+add_test(NAME test_reproducers
+         COMMAND bash ${DOGBOX_FUZZ_DIR}/reproducers.sh $<TARGET_FILE:dogbox>)
+set_tests_properties(test_reproducers PROPERTIES
+                     ENVIRONMENT "DOGBOX_DATA_DIR=${DOGBOX_ROOT}/data" TIMEOUT 1500)
