@@ -80,9 +80,10 @@ static dogbox_status take_lock(io_outdir *o, dogbox_error *err) {
       close(fd);
       if (e == EWOULDBLOCK)
         return dogbox_fail(err, DOGBOX_BAD_INPUT,
-                           "another dogbox run%s%s is writing %s (it holds %s): wait for it to "
-                           "end or give another folder",
-                           pid[0] ? " (pid " : "", pid[0] ? pid : "", o->final, o->lock);
+                           "another dogbox run%s%s%s is writing %s (it holds %s): wait for it "
+                           "to end or give another folder",
+                           pid[0] ? " (pid " : "", pid[0] ? pid : "", pid[0] ? ")" : "", o->final,
+                           o->lock);
       return dogbox_fail(err, DOGBOX_BAD_INPUT, "cannot lock %s: %s", o->lock, strerror(e));
     }
     /* the file locked must still be the one at the path: a run that ended

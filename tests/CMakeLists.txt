@@ -22,6 +22,8 @@ dogbox_test(test_optimise)
 dogbox_test(test_config)
 target_compile_definitions(test_config PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 dogbox_cli_test(test_cli)
+# the output folder under injected faults: renames, a file-size limit, signals, concurrent runs
+dogbox_cli_test(test_outdir)
 dogbox_test(test_geartooth)
 dogbox_test(test_cad_out)
 target_compile_definitions(test_cad_out PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
