@@ -74,3 +74,12 @@ if(DOGBOX_SANITIZE)
 endif()
 set_tests_properties(test_python PROPERTIES ENVIRONMENT "${DOGBOX_PYTHON_ENV}")
 add_dependencies(dogbox dogbox_shared) # the tests run both
+
+# Fault injection into the writers: every write(2), fsync(2) and rename(2) of
+# gear, lap --telemetry, drum and track generate failing in turn (an
+# LD_PRELOAD shim); each run exits 1 and leaves none of its files.
+add_library(fault_shim SHARED fault/fault_shim.c)
+target_link_libraries(fault_shim PRIVATE dl)
+add_test(NAME test_faults
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault/faults.sh $<TARGET_FILE:dogbox>
+                 $<TARGET_FILE:fault_shim>)
