@@ -37,6 +37,7 @@ def circle(name, n, r, far=None):
 circle("circle_1e5.csv", 100000, 1000)
 circle("circle_1e6.csv", 1000000, 1000)
 circle("far_point.csv", 200, 50, far=(100, 3.7e6))
+circle("far_3e4.csv", 200, 50, far=(100, 3e4))
 def cones(name, n, r, w=1.5, edit=None):
     left = [[(r + w) * math.cos(2 * math.pi * i / n), (r + w) * math.sin(2 * math.pi * i / n)] for i in range(n)]
     right = [[(r - w) * math.cos(2 * math.pi * i / n), (r - w) * math.sin(2 * math.pi * i / n)] for i in range(n)]
@@ -134,6 +135,10 @@ case_ "/dev/zero as the car file" 2 "/dev/zero: the car file is larger than the 
 case_ "CSV circle, 10^5 points (read and lapped)" 0 "" - -- $D lap --track circle_1e5.csv --laps 1
 case_ "CSV circle, 10^6 points (read and lapped)" 0 "" - -- $D lap --track circle_1e6.csv --laps 1
 case_ "200-point circle, one point 3.7e6 m away" 2 "far_point.csv" - -- $D lap --track far_point.csv
+case_ "the same, crossing allowed" 2 "more than 100000 m (the limit)" - -- \
+  $D lap --track far_point.csv --set track.allow_crossing=1
+case_ "the same, 3e4 m away (under the length limit), crossing allowed (lapped)" 0 "" - -- \
+  $D lap --track far_3e4.csv --laps 1 --set track.allow_crossing=1
 case_ "cone map 4000 cones a line, 4.4 km (lapped)" 0 "" - -- $D lap --track cones_km.yaml --laps 1
 # success with wrong output
 case_ "strength --pair 1 --torque-Nm 1e308" 2 "--torque-Nm" - -- $D strength --pair 1 --torque-Nm 1e308
