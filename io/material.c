@@ -67,19 +67,28 @@ static strength_family family_of(const char *s, int *ok) {
   return STRENGTH_FAMILY_V;
 }
 
+/* the next row of a table: blank and comment lines skipped, and the first
+ * other line (the header) while *header is set */
+static char *next_row(io_lines *it, int *header) {
+  for (char *line; (line = io_lines_next(it));) {
+    if (blank_or_comment(line)) continue;
+    if (*header) {
+      *header = 0;
+      continue;
+    }
+    return line;
+  }
+  return NULL;
+}
+
 static dogbox_status parse_iso_lines(design_material_db *db, const char *path, char *text,
                                      size_t len, dogbox_error *err) {
   io_lines it;
   io_lines_init(&it, text, len);
   int header = 1;
   dogbox_status st;
-  for (char *line; (line = io_lines_next(&it));) {
+  for (char *line; (line = next_row(&it, &header));) {
     int ln = it.line;
-    if (blank_or_comment(line)) continue;
-    if (header) {
-      header = 0;
-      continue;
-    }
     char *c[8];
     double A, B, lo, hi;
     if (db->n_lines >= DESIGN_MAX_MATERIALS)
@@ -115,13 +124,8 @@ static dogbox_status parse_materials(design_material_db *db, const char *path, c
   io_lines_init(&it, text, len);
   int header = 1;
   dogbox_status st;
-  for (char *line; (line = io_lines_next(&it));) {
+  for (char *line; (line = next_row(&it, &header));) {
     int ln = it.line;
-    if (blank_or_comment(line)) continue;
-    if (header) {
-      header = 0;
-      continue;
-    }
     char *c[12];
     double h, E, nu, y, pit, s;
     design_material_row *m = &db->mats[db->n_mats];
