@@ -29,12 +29,14 @@ pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 find_package(CGAL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(Threads REQUIRED)
 find_library(MATH_LIB m REQUIRED)
 
 # The default car is embedded in the executable's search path at build time
 # and also installed next to it.
 set(DOGBOX_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+add_subdirectory(parallel)
 add_subdirectory(sim)
 add_subdirectory(geartooth)
 add_subdirectory(strength)

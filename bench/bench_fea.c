@@ -101,7 +101,7 @@ int main(int argc, char **argv) {
     double total = g.model.mesh_s + r->assemble_s + r->solve_s + r->stress_s, tc = NAN, cu = NAN, cv = NAN;
     double td = NAN, dd = NAN;
     if (direct) { /* the same model through CHOLMOD's supernodal Cholesky */
-      fea_solve_options o = {FEA_SOLVER_DIRECT, 0, 0};
+      fea_solve_options o = {FEA_SOLVER_DIRECT, 0, 0, 0};
       fea_result rd;
       fea_error fe;
       double c1 = cpu_s();

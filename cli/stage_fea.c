@@ -44,7 +44,8 @@ int stage_fea_run(const cli_car *car, const stage_gear_pair *sp, int pair, int g
   fea_gear_params fp = {sp->face_width, car->fea.mesh_size, car->fea.root_size, car->fea.layers,
                         car->fea.quadratic ? FEA_TET10 : FEA_TET4, g->torque, g->drive,
                         {mat.E, mat.nu}, car->gear_body.dog_height};
-  fea_solve_options so = {car->fea.solver_pcg ? FEA_SOLVER_PCG : FEA_SOLVER_DIRECT, 1e-10, 500};
+  fea_solve_options so = {car->fea.solver_pcg ? FEA_SOLVER_PCG : FEA_SOLVER_DIRECT, 1e-10, 500,
+                          0 /* threads: OpenMP's default */};
   fea_error fe;
   if (fea_gear_model_build(p, gear, &sp->outline[gear], &fp, &g->model, &fe) != 0 ||
       fea_solve_with(&g->model.mesh, &fp.material, &g->model.loads, &so, &g->result, &fe) != 0) {

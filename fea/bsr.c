@@ -5,7 +5,8 @@
  * upper half of a symmetric product races between threads); SuiteSparse
  * has no block format, GSL's spmatrix no block format or threads. Blocks
  * cut the index traffic to one 32-bit column per 9 values, and a row per
- * node makes the product embarrassingly parallel over rows (OpenMP).
+ * node makes the product embarrassingly parallel over rows (in the chunks
+ * of fea_team_rows).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <stdlib.h>
 #include <string.h>
@@ -102,47 +103,61 @@ void fea_bsr_add_element(fea_bsr *A, const size_t *c, size_t n, const double *Ke
     }
 }
 
-void fea_bsr_mv(const fea_bsr *A, const double *x, double *y) {
-  long n = (long)A->n;
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    double s0 = 0, s1 = 0, s2 = 0;
-    for (size_t q = A->rowp[i]; q < A->rowp[i + 1]; ++q) {
-      const double *b = A->val + 9 * q, *v = x + 3 * (size_t)A->col[q];
-      s0 += b[0] * v[0] + b[1] * v[1] + b[2] * v[2];
-      s1 += b[3] * v[0] + b[4] * v[1] + b[5] * v[2];
-      s2 += b[6] * v[0] + b[7] * v[1] + b[8] * v[2];
-    }
-    y[3 * i] = s0, y[3 * i + 1] = s1, y[3 * i + 2] = s2;
-  }
-}
+typedef struct {
+  const fea_bsr *A;
+  const double *x;
+  double *y;
+} mv_ctx;
 
-int fea_bsr_make_single(fea_bsr *A) {
-  if (A->val_single) return 0;
-  A->val_single = malloc(9 * (A->nb ? A->nb : 1) * sizeof *A->val_single);
-  if (!A->val_single) return -1;
-  for (size_t k = 0; k < 9 * A->nb; ++k) A->val_single[k] = (float)A->val[k];
+static double mv_rows(void *ctx, size_t i0, size_t i1) {
+  mv_ctx *c = ctx;
+  for (size_t i = i0; i < i1; ++i) fea_bsr_row(c->A, i, c->x, c->y + 3 * i);
   return 0;
 }
 
-void fea_bsr_mv_single(const fea_bsr *A, const double *x, double *y) {
-  long n = (long)A->n;
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    double s0 = 0, s1 = 0, s2 = 0;
-    for (size_t q = A->rowp[i]; q < A->rowp[i + 1]; ++q) {
-      const float *b = A->val_single + 9 * q;
-      const double *v = x + 3 * (size_t)A->col[q];
-      s0 += b[0] * v[0] + b[1] * v[1] + b[2] * v[2];
-      s1 += b[3] * v[0] + b[4] * v[1] + b[5] * v[2];
-      s2 += b[6] * v[0] + b[7] * v[1] + b[8] * v[2];
-    }
-    y[3 * i] = s0, y[3 * i + 1] = s1, y[3 * i + 2] = s2;
-  }
+void fea_bsr_mv(const fea_bsr *A, const double *x, double *y, fea_team *t) {
+  mv_ctx c = {A, x, y};
+  fea_team_rows(t, A->n, 0, mv_rows, &c);
 }
 
-void fea_bsr_constrain(fea_bsr *A, const unsigned char *fixed) {
-  long n = (long)A->n;
+static double single_rows(void *ctx, size_t i0, size_t i1) {
+  fea_bsr *A = ctx;
+  for (size_t k = 9 * A->rowp[i0]; k < 9 * A->rowp[i1]; ++k) A->val_single[k] = (float)A->val[k];
+  return 0;
+}
+
+int fea_bsr_make_single(fea_bsr *A, fea_team *t) {
+  if (A->val_single) return 0;
+  A->val_single = malloc(9 * (A->nb ? A->nb : 1) * sizeof *A->val_single);
+  if (!A->val_single) return -1;
+  fea_team_rows(t, A->n, 0, single_rows, A);
+  return 0;
+}
+
+typedef struct {
+  fea_bsr *A;
+  const unsigned char *fixed;
+  double mean;
+} constrain_ctx;
+
+static double constrain_rows(void *ctx, size_t i0, size_t i1) {
+  constrain_ctx *c = ctx;
+  const fea_bsr *A = c->A;
+  for (size_t i = i0; i < i1; ++i)
+    for (size_t q = A->rowp[i]; q < A->rowp[i + 1]; ++q) {
+      size_t j = A->col[q];
+      double *b = A->val + 9 * q;
+      for (int r = 0; r < 3; ++r)
+        for (int s = 0; s < 3; ++s)
+          if (c->fixed[3 * i + (size_t)r] || c->fixed[3 * j + (size_t)s]) {
+            if (i != j || r != s) b[3 * r + s] = 0.0;
+            else if (!(b[3 * r + s] > 0)) b[3 * r + s] = c->mean;
+          }
+    }
+  return 0;
+}
+
+void fea_bsr_constrain(fea_bsr *A, const unsigned char *fixed, fea_team *t) {
   double sum = 0, mean = 1;
   size_t cnt = 0;
   for (size_t i = 0; i < A->n; ++i) {
@@ -151,18 +166,8 @@ void fea_bsr_constrain(fea_bsr *A, const unsigned char *fixed) {
       if (b[4 * r] > 0) sum += b[4 * r], ++cnt;
   }
   if (cnt) mean = sum / (double)cnt;
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i)
-    for (size_t q = A->rowp[i]; q < A->rowp[i + 1]; ++q) {
-      size_t j = A->col[q];
-      double *b = A->val + 9 * q;
-      for (int r = 0; r < 3; ++r)
-        for (int s = 0; s < 3; ++s)
-          if (fixed[3 * (size_t)i + (size_t)r] || fixed[3 * j + (size_t)s]) {
-            if ((size_t)i != j || r != s) b[3 * r + s] = 0.0;
-            else if (!(b[3 * r + s] > 0)) b[3 * r + s] = mean;
-          }
-    }
+  constrain_ctx c = {A, fixed, mean};
+  fea_team_rows(t, A->n, 0, constrain_rows, &c);
 }
 
 cholmod_sparse *fea_bsr_to_cholmod(const fea_bsr *A, cholmod_common *cc) {

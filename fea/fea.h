@@ -131,6 +131,7 @@ typedef struct {
   fea_solver solver;
   double rtol;  /* PCG: stop at ‖b − K u‖ <= rtol ‖b‖; <= 0: 1e-10 */
   int max_iter; /* PCG: <= 0: 500 */
+  int threads;  /* OpenMP threads; <= 0: OpenMP's default (omp_get_max_threads) */
 } fea_solve_options;
 
 typedef struct {

@@ -18,6 +18,7 @@
 
 #include "fea.h"
 #include "internal.h"
+#include "parallel.h"
 
 static double now_s(void) {
   struct timespec t;
@@ -180,6 +181,47 @@ static void singular_msg(fea_error *err, size_t node) {
   set_err(err, msg);
 }
 
+/* The element matrices of one block of elements, computed on the team's
+ * threads (the caller adds them into the matrix, in element order, while
+ * the helpers compute the next block: the assembly is the same to the bit
+ * as a serial loop). */
+typedef struct {
+  const fea_mesh3d *m;
+  double (*D)[6];
+  const unsigned char *fixed; /* per fine dof */
+  int coarse;                 /* also the Galerkin coarse matrices (PCG) */
+  size_t e0;                  /* the block's first element */
+  double *Ke, *Kce;           /* per element of the block: 3n × 3n, 12 × 12 */
+  unsigned char *bad;         /* per element of the block: non-positive volume */
+} stiffness_block;
+
+static double stiffness_elements(void *ctx, size_t i0, size_t i1) {
+  const stiffness_block *a = ctx;
+  const fea_mesh3d *m = a->m;
+  int n = (int)m->type, N = 3 * n;
+  for (size_t i = i0; i < i1; ++i) {
+    const size_t *c = m->conn + (size_t)n * (a->e0 + i);
+    double *Ke = a->Ke + i * (size_t)N * (size_t)N;
+    a->bad[i] = element_stiffness(m->type, m->xyz, c, a->D, Ke) != 0;
+    if (a->bad[i] || !a->coarse) continue;
+    /* Galerkin on the constrained system: the fixed dofs' rows and columns
+     * are zero there (K itself gets the element matrix as it is) */
+    double Kf[900];
+    const double *Kg = Ke;
+    int any = 0;
+    for (int q = 0; q < N; ++q) any |= a->fixed[3 * c[q / 3] + (size_t)(q % 3)];
+    if (any) {
+      memcpy(Kf, Ke, (size_t)N * (size_t)N * sizeof *Kf);
+      for (int q = 0; q < N; ++q)
+        if (a->fixed[3 * c[q / 3] + (size_t)(q % 3)])
+          for (int r = 0; r < N; ++r) Kf[q * N + r] = Kf[r * N + q] = 0;
+      Kg = Kf;
+    }
+    coarse_element(Kg, a->Kce + 144 * i);
+  }
+  return 0;
+}
+
 int fea_solve(const fea_mesh3d *m, const fea_material *mat, const fea_loads *ld, fea_result *out,
               fea_error *err) {
   return fea_solve_with(m, mat, ld, NULL, out, err);
@@ -193,7 +235,7 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
     set_err(err, "fea: the material needs E > 0 and -1 < nu < 0.5");
     return -1;
   }
-  fea_solve_options o = {FEA_SOLVER_AUTO, 1e-10, 500};
+  fea_solve_options o = {FEA_SOLVER_AUTO, 1e-10, 500, 0};
   if (opt) o = *opt;
   if (o.rtol <= 0) o.rtol = 1e-10;
   if (o.max_iter <= 0) o.max_iter = 500;
@@ -229,6 +271,11 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
   }
   double t0 = now_s();
   int n = (int)m->type, N = 3 * n, pcg = solver == FEA_SOLVER_PCG;
+  /* the helper threads of every pass of this solve (rows.c); none for a
+   * small model, whose passes would be a chunk or two */
+  int nt = par_threads(o.threads, 0);
+  fea_team *team = fea_team_start(nn >= FEA_PAR_MIN_ROWS ? nt : 1);
+  par_blas_scope blas = {0};
   double D[6][6];
   elasticity(mat, D);
   cholmod_common cc;
@@ -238,12 +285,12 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
   long *coarse = NULL, *node_of = NULL;
   size_t *mid = NULL, n_mid = 0, nc = 0, *connc = NULL;
   unsigned char *cfixed = NULL;
-  double *Ke = malloc((size_t)N * N * sizeof *Ke), *b = calloc(nd, sizeof *b), *x = NULL;
+  double *b = calloc(nd, sizeof *b), *x = NULL;
   int rc = -1;
   cholmod_sparse *A = NULL;
   cholmod_factor *L = NULL;
   cholmod_dense *B = NULL, *X = NULL;
-  if (!Ke || !b || fea_bsr_pattern(m->conn, (size_t)n, (size_t)n, m->n_elements, nn, &K) != 0) {
+  if (!b || !team || fea_bsr_pattern(m->conn, (size_t)n, (size_t)n, m->n_elements, nn, &K) != 0) {
     set_err(err, "fea: out of memory for the stiffness matrix");
     goto done;
   }
@@ -288,27 +335,46 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
       }
     free(seen);
   }
-  for (size_t e = 0; e < m->n_elements; ++e) {
-    const size_t *c = m->conn + (size_t)n * e;
-    if (element_stiffness(m->type, m->xyz, c, D, Ke) != 0) {
-      snprintf(msg, sizeof msg, "fea: element %zu has zero or negative volume (nodes %zu %zu %zu %zu)",
-               e, c[0], c[1], c[2], c[3]);
-      set_err(err, msg);
+  /* the element matrices, block by block: the helpers compute block b + 1
+   * while the caller adds block b into K (and Kc), element by element */
+  {
+    size_t B = FEA_ASSEMBLY_BLOCK, NN = (size_t)N * (size_t)N, ne = m->n_elements, bad = SIZE_MAX;
+    stiffness_block blk[2];
+    double *buf = malloc(2 * B * (NN + 144) * sizeof *buf);
+    unsigned char *flags = malloc(2 * B);
+    if (!buf || !flags) {
+      free(buf), free(flags);
+      set_err(err, "fea: out of memory for the stiffness matrix");
       goto done;
     }
-    fea_bsr_add_element(&K, c, (size_t)n, Ke);
-    if (pcg) {
-      /* Galerkin on the constrained system: the fixed dofs' rows and
-       * columns are zero there */
-      int any = 0;
-      for (int q = 0; q < N; ++q) any |= fixed[3 * c[q / 3] + (size_t)(q % 3)];
-      if (any)
-        for (int q = 0; q < N; ++q)
-          if (fixed[3 * c[q / 3] + (size_t)(q % 3)])
-            for (int r = 0; r < N; ++r) Ke[q * N + r] = Ke[r * N + q] = 0;
-      double Kce[144];
-      coarse_element(Ke, Kce);
-      fea_bsr_add_element(&Kc, connc + 4 * e, 4, Kce);
+    for (int h = 0; h < 2; ++h)
+      blk[h] = (stiffness_block){m, D, fixed, pcg, 0, buf + (size_t)h * B * (NN + 144),
+                                 buf + (size_t)h * B * (NN + 144) + B * NN, flags + (size_t)h * B};
+    if (ne > 0) fea_team_rows(team, ne < B ? ne : B, FEA_ELEMENT_CHUNK, stiffness_elements, &blk[0]);
+    for (size_t e0 = 0, h = 0; e0 < ne && bad == SIZE_MAX; e0 += B, h ^= 1) {
+      size_t nb = ne - e0 < B ? ne - e0 : B, e1 = e0 + B;
+      if (e1 < ne) {
+        blk[h ^ 1].e0 = e1;
+        fea_team_begin(team, ne - e1 < B ? ne - e1 : B, FEA_ELEMENT_CHUNK, stiffness_elements,
+                       &blk[h ^ 1]);
+      }
+      for (size_t i = 0; i < nb; ++i) {
+        if (blk[h].bad[i]) {
+          bad = e0 + i;
+          break;
+        }
+        fea_bsr_add_element(&K, m->conn + (size_t)n * (e0 + i), (size_t)n, blk[h].Ke + i * NN);
+        if (pcg) fea_bsr_add_element(&Kc, connc + 4 * (e0 + i), 4, blk[h].Kce + 144 * i);
+      }
+      if (e1 < ne) fea_team_end(team);
+    }
+    free(buf), free(flags);
+    if (bad != SIZE_MAX) {
+      const size_t *c = m->conn + (size_t)n * bad;
+      snprintf(msg, sizeof msg, "fea: element %zu has zero or negative volume (nodes %zu %zu %zu %zu)",
+               bad, c[0], c[1], c[2], c[3]);
+      set_err(err, msg);
+      goto done;
     }
   }
   /* right side f − K u_c, then the fixed rows and columns become identity
@@ -318,12 +384,12 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
     set_err(err, "fea: out of memory");
     goto done;
   }
-  fea_bsr_mv(&K, uc, x);
+  fea_bsr_mv(&K, uc, x, team);
   for (size_t i = 0; i < nd; ++i) b[i] = (ld->force ? ld->force[i] : 0.0) - x[i];
-  fea_bsr_constrain(&K, fixed);
+  fea_bsr_constrain(&K, fixed, team);
   for (size_t i = 0; i < nd; ++i)
     if (fixed[i]) b[i] = fea_bsr_block(&K, i / 3, i / 3)[4 * (i % 3)] * uc[i];
-  if (pcg) fea_bsr_constrain(&Kc, cfixed);
+  if (pcg) fea_bsr_constrain(&Kc, cfixed, team);
   out->assemble_s = now_s() - t0;
   double t1 = now_s();
   A = fea_bsr_to_cholmod(pcg ? &Kc : &K, &cc);
@@ -331,6 +397,15 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
     set_err(err, "fea: out of memory for the stiffness matrix");
     goto done;
   }
+  /* CHOLMOD's BLAS: for the direct solve as many threads as the solve was
+   * given, no more (a one-thread solve is one thread; nt is 1 inside a
+   * caller's parallel region); for PCG's coarse matrix (a seventh of the
+   * dofs, some 30 ms on one thread for 31 k dofs) one: OpenBLAS's threads
+   * wait for each other by spinning, which a busy machine punishes (the
+   * solve was 15 % slower on two threads than on one with a background
+   * load, bench/bench_threads), and a one-thread factor is the same to the
+   * bit for any thread count, as the rest of the solve is */
+  par_blas_limit(&blas, pcg ? 1 : nt);
   L = cholmod_l_analyze(A, &cc);
   if (!L || !cholmod_l_factorize(A, L, &cc) || cc.status == CHOLMOD_NOT_POSDEF) {
     if (L && cc.status == CHOLMOD_NOT_POSDEF) singular_msg(err, pivot_node(L, pcg ? node_of : NULL));
@@ -363,8 +438,10 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
     memcpy(x, X->x, nd * sizeof *x);
   } else {
     for (size_t i = 0; i < nd; ++i) x[i] = uc[i];
-    fea_pcg_setup ps = {&K, fixed, coarse, mid, n_mid, nc, L, &cc, o.rtol, o.max_iter};
+    fea_pcg_setup ps = {&K, fixed, coarse, mid, n_mid, nc, L, &cc, o.rtol, o.max_iter, team};
     double relres;
+    /* the coarse solves of the iterations (one right side each, between
+     * the passes of the helpers) keep the one BLAS thread */
     int it = fea_pcg_solve(&ps, b, x, &relres);
     out->iterations = it;
     out->relres = relres;
@@ -377,6 +454,7 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
       goto done;
     }
   }
+  par_blas_restore(&blas);
   out->solve_s = now_s() - t1;
   out->dofs = nf;
   out->solver = solver;
@@ -448,8 +526,10 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
   out->stress_s = now_s() - t2;
   rc = 0;
 done:
+  par_blas_restore(&blas);
+  fea_team_stop(team);
   if (rc != 0) fea_result_free(out);
-  free(Ke), free(b), free(x);
+  free(b), free(x);
   free(fixed), free(uc), free(coarse), free(node_of), free(mid), free(connc), free(cfixed);
   fea_bsr_free(&K), fea_bsr_free(&Kc);
   if (A) cholmod_l_free_sparse(&A, &cc);

@@ -5,7 +5,7 @@ target_link_libraries(sim PUBLIC PkgConfig::GSL PkgConfig::IPOPT ${MATH_LIB})
 target_sources(sim PRIVATE tyre.c track.c lapsim.c lapsim_car.c lapsim_gearbox.c lapsim_plan.c
             lapsim_braking.c optimise.c trackgen.c)
 # OpenMP: the optimiser evaluates its candidates in parallel (optimise.c)
-target_link_libraries(sim PUBLIC OpenMP::OpenMP_C)
+target_link_libraries(sim PUBLIC OpenMP::OpenMP_C PRIVATE parallel)
 # The simulator never reads errno: without it GCC inlines sqrt (a single
 # instruction) instead of calling libm to set errno on a negative argument.
 # The values are the same bit for bit.

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "parallel.h"
 #include "sim.h"
 
 void sim_opt_params_default(sim_opt_params *p) {
@@ -99,10 +100,16 @@ typedef struct {
   sim_error e;
 } candidate;
 
+/* One round on the threads: an evaluation (0.05–0.5 s of laps) pays for
+ * the round's barrier many times over, and candidates are handed out one at
+ * a time as threads come free, so a thread slowed by another process takes
+ * fewer. The team is never larger than the round (the start point alone
+ * runs on the calling thread), and par_threads() keeps it to one inside a
+ * caller's parallel region. No BLAS is called here. */
 static void evaluate_round(candidate *c, int n, int gears, sim_opt_eval_fn f, void *ctx,
                            int threads) {
-  int nt = threads > 0 ? threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+  int nt = par_threads(threads, n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
   for (int j = 0; j < n; ++j) {
     c[j].e.msg[0] = 0;
     double o = INFINITY;
@@ -295,8 +302,8 @@ int sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
   const int m = p->gears, tasks = 2 * m;
   const double limit = objective * (1 + loss);
   int total = 0;
-  int nt = p->threads > 0 ? p->threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) reduction(+ : total)
+  int nt = par_threads(p->threads, tasks);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1) reduction(+ : total)
   for (int t = 0; t < tasks; ++t) {
     int k = t / 2, dir = t % 2 ? 1 : -1, e = 0;
     double x = ratios[k];

@@ -60,7 +60,7 @@ static void linear_field(int tet10, fea_solver solver, const double A[3][3], con
   fea_result r;
   fea_error err;
   /* PCG to a residual near round-off: "exactly" is to 1e-15 m here */
-  fea_solve_options o = {solver, 1e-15, 200};
+  fea_solve_options o = {solver, 1e-15, 200, 0};
   if (fea_solve_with(&m, &STEEL, &ld, &o, &r, &err) != 0) fail_msg("%s", err.msg);
   assert_true(r.dofs > 0); /* there is an interior to solve for */
   assert_int_equal(r.solver, tet10 ? solver : FEA_SOLVER_DIRECT);
@@ -585,7 +585,7 @@ static void pcg_against_direct(void **state) {
     fea_gear_params gp;
     fea_gear_model gm;
     dog_gear(dogs, FEA_TET10, 6e-3, 2e-3, 3, &p, &o, &gp, &gm);
-    fea_solve_options od = {FEA_SOLVER_DIRECT, 0, 0}, op = {FEA_SOLVER_PCG, 1e-10, 500};
+    fea_solve_options od = {FEA_SOLVER_DIRECT, 0, 0, 0}, op = {FEA_SOLVER_PCG, 1e-10, 500, 0};
     fea_result rd, rp;
     fea_error err;
     if (fea_solve_with(&gm.mesh, &gp.material, &gm.loads, &od, &rd, &err) != 0) fail_msg("%s", err.msg);
@@ -601,7 +601,7 @@ static void pcg_against_direct(void **state) {
     assert_true(du < 1e-6 && dv < 1e-6 && dg < 1e-6);
     fea_result_free(&rd), fea_result_free(&rp);
     /* a residual target it cannot reach in 2 iterations is an error, not a result */
-    fea_solve_options o2 = {FEA_SOLVER_PCG, 1e-14, 2};
+    fea_solve_options o2 = {FEA_SOLVER_PCG, 1e-14, 2, 0};
     assert_int_equal(fea_solve_with(&gm.mesh, &gp.material, &gm.loads, &o2, &rp, &err), -1);
     assert_non_null(strstr(err.msg, "did not reach"));
     assert_null(rp.u);

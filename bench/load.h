@@ -1,0 +1,23 @@
+/* load.h — the background load of the benchmarks: one CPU-bound process at
+ * a given niceness (a busy loop, as a nice'd compiler or fuzzer would be on
+ * a user's machine), started and stopped by the benchmark itself, and the
+ * machine's load average to print next to every figure.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef DOGBOX_BENCH_LOAD_H
+#define DOGBOX_BENCH_LOAD_H
+
+#include <stddef.h>
+#include <sys/types.h>
+
+/* Forks the busy loop at niceness `nice_level`; it dies with the benchmark
+ * (PR_SET_PDEATHSIG) if the benchmark dies first. Returns its pid, or -1. */
+pid_t bench_load_start(int nice_level);
+/* Kills and reaps the process bench_load_start returned (pid <= 0: nothing). */
+void bench_load_stop(pid_t pid);
+/* "/proc/loadavg" without its last field: the 1, 5 and 15 min averages and
+ * running/total tasks, e.g. "1.52 1.20 0.98 3/170". */
+const char *bench_loadavg(char *buf, size_t len);
+/* Wall clock, s. */
+double bench_now_s(void);
+
+#endif

@@ -1,0 +1,5 @@
+# parallel — the passive OpenMP wait policy, team sizes from thread-count
+# parameters, and limits on the BLAS's own threads (parallel.h)
+add_library(parallel STATIC parallel.c)
+target_include_directories(parallel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(parallel PUBLIC OpenMP::OpenMP_C PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
