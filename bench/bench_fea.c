@@ -2,9 +2,15 @@
  * growing mesh density: DOF count against mesh, assembly, solve and stress
  * time for the PCG solver (two-level p-multigrid) and, on the same model,
  * CHOLMOD's direct solve, and the same deck in CalculiX (wall time of `ccx`,
- * OMP_NUM_THREADS as dogbox's OpenMP threads) with the answers side by side.
+ * OMP_NUM_THREADS as dogbox's threads) with the answers side by side. Each
+ * size runs twice: on the machine as it is ("idle": nothing of the
+ * benchmark's own) and with one CPU-bound busy loop at nice 10 that the
+ * benchmark starts (bench/load.h), dogbox and ccx alike; the load average
+ * is printed on every row.
  * Arguments: `noccx` skips CalculiX, `nodirect` the direct solve, `from=N`
- * starts at level N (1-based), `max=N` stops after level N.
+ * starts at level N (1-based), `max=N` stops after level N, `noload` skips
+ * the loaded runs, `threads=T` sets dogbox's and ccx's threads (default:
+ * OpenMP's, OMP_NUM_THREADS or one per core).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -19,6 +25,7 @@
 
 #include "cad_out.h"
 #include "config.h"
+#include "load.h"
 #include "stage_fea.h"
 #include "stage_gears.h"
 
@@ -65,15 +72,20 @@ static int read_dat(const char *path, double *umax, double *vmax) {
 
 int main(int argc, char **argv) {
   gsl_set_error_handler_off();
-  int ccx = 1, direct = 1;
+  int ccx = 1, direct = 1, loaded = 1, threads = omp_get_max_threads();
   size_t max_levels = 99, first = 1;
   for (int a = 1; a < argc; ++a) {
     if (!strcmp(argv[a], "noccx")) ccx = 0;
     else if (!strcmp(argv[a], "nodirect")) direct = 0;
+    else if (!strcmp(argv[a], "noload")) loaded = 0;
     else if (!strncmp(argv[a], "max=", 4)) max_levels = (size_t)atoi(argv[a] + 4);
     else if (!strncmp(argv[a], "from=", 5)) first = (size_t)atoi(argv[a] + 5);
+    else if (!strncmp(argv[a], "threads=", 8)) threads = atoi(argv[a] + 8);
+    else return fprintf(stderr, "bench_fea: unknown argument %s\n", argv[a]), 2;
   }
-  int threads = omp_get_max_threads();
+  if (threads < 1) threads = 1;
+  /* stage_fea_run solves with OpenMP's default thread count (threads 0) */
+  omp_set_num_threads(threads);
   cli_car car;
   config_errors errs;
   if (config_load(NULL, NULL, 0, &car, &errs) != 0) return fprintf(stderr, "%s\n", errs.lines[0]), 1;
@@ -82,62 +94,77 @@ int main(int argc, char **argv) {
     int layers;
   } levels[] = {{8, 3, 3}, {5, 1.5, 4}, {4, 1.0, 6}, {3, 0.8, 8}, {2.5, 0.6, 10}};
   stage_gear_pair sp;
-  char err[1024];
+  char err[1024], la[64];
   if (stage_gears_from_car(&car, 0, &sp, err, sizeof err) != 0) return fprintf(stderr, "%s\n", err), 1;
-  printf("dogbox: %d OpenMP thread(s); CalculiX: OMP_NUM_THREADS=%d. Times in s; total = mesh + "
-         "assembly + solve + stresses.\n", threads, threads);
-  printf("%8s %6s %6s %6s %6s %4s %7s | %7s %11s | %7s %10s %10s | %9s %10s %10s | %6s %6s\n",
-         "dofs", "mesh", "assem", "solve", "stress", "it", "total", "direct", "d_rel_diff", "ccx",
-         "u_max_mm", "vm_MPa", "ccx_u_mm", "ccx_vm_MPa", "ccx_diff", "x_ccx", "x_dir");
-  printf("%8s %6s %6s %6s %6s %4s %7s | %7s %11s | %7s   (CPU seconds, all threads: dogbox PCG, direct, ccx)\n", "", "", "", "", "", "", "cpu", "cpu", "", "cpu");
+  printf("dogbox: %d thread(s); CalculiX: OMP_NUM_THREADS=%d. Times in s; total = mesh + "
+         "assembly + solve + stresses. load: '-' nothing of the benchmark's own, 'nice10' one busy "
+         "loop at nice 10.\n", threads, threads);
+  printf("%6s %8s %6s %6s %6s %6s %4s %7s | %7s %11s | %7s %10s %10s | %9s %10s %10s | %6s %6s | %s\n",
+         "load", "dofs", "mesh", "assem", "solve", "stress", "it", "total", "direct", "d_rel_diff", "ccx",
+         "u_max_mm", "vm_MPa", "ccx_u_mm", "ccx_vm_MPa", "ccx_diff", "x_ccx", "x_dir", "loadavg");
+  printf("%6s %8s %6s %6s %6s %6s %4s %7s | %7s %11s | %7s   (CPU seconds, all threads: dogbox PCG, direct, ccx)\n", "", "", "", "", "", "", "", "cpu", "cpu", "", "cpu");
   for (size_t k = first > 0 ? first - 1 : 0; k < sizeof levels / sizeof *levels && k < max_levels; ++k) {
     car.fea.mesh_size = levels[k].mesh * 1e-3, car.fea.root_size = levels[k].root * 1e-3;
     car.fea.layers = levels[k].layers;
-    stage_fea_gear g;
-    double c0 = cpu_s();
-    if (stage_fea_run(&car, &sp, 0, 1, &g, err, sizeof err) != 0) return fprintf(stderr, "%s\n", err), 1;
-    double cpu = cpu_s() - c0, cpu_d = NAN, cpu_c = NAN;
-    const fea_result *r = &g.result;
-    double total = g.model.mesh_s + r->assemble_s + r->solve_s + r->stress_s, tc = NAN, cu = NAN, cv = NAN;
-    double td = NAN, dd = NAN;
-    if (direct) { /* the same model through CHOLMOD's supernodal Cholesky */
-      fea_solve_options o = {FEA_SOLVER_DIRECT, 0, 0, 0};
-      fea_result rd;
-      fea_error fe;
-      double c1 = cpu_s();
-      if (fea_solve_with(&g.model.mesh, &g.elastic, &g.model.loads, &o, &rd, &fe) != 0)
-        return fprintf(stderr, "%s\n", fe.msg), 1;
-      td = g.model.mesh_s + rd.assemble_s + rd.solve_s + rd.stress_s;
-      /* the mesh is shared: add its time (single-threaded CGAL) */
-      cpu_d = cpu_s() - c1 + g.model.mesh_s;
-      dd = fmax(fabs(rd.max_displacement - r->max_displacement) / rd.max_displacement,
-                fabs(rd.max_von_mises_gauss - r->max_von_mises_gauss) / rd.max_von_mises_gauss);
-      fea_result_free(&rd);
+    char dir[] = "/tmp/dogbox-bench-XXXXXX", path[128], cmd[512];
+    if (ccx && !mkdtemp(dir)) return 1;
+    for (int cond = 0; cond < 1 + loaded; ++cond) {
+      pid_t load = -1;
+      if (cond == 1) {
+        load = bench_load_start(10);
+        if (load < 0) return fprintf(stderr, "cannot start the background load\n"), 1;
+        usleep(300000);
+      }
+      stage_fea_gear g;
+      double c0 = cpu_s();
+      if (stage_fea_run(&car, &sp, 0, 1, &g, err, sizeof err) != 0)
+        return bench_load_stop(load), fprintf(stderr, "%s\n", err), 1;
+      double cpu = cpu_s() - c0, cpu_d = NAN, cpu_c = NAN;
+      const fea_result *r = &g.result;
+      double total = g.model.mesh_s + r->assemble_s + r->solve_s + r->stress_s, tc = NAN, cu = NAN, cv = NAN;
+      double td = NAN, dd = NAN;
+      if (direct) { /* the same model through CHOLMOD's supernodal Cholesky */
+        fea_solve_options o = {FEA_SOLVER_DIRECT, 0, 0, threads};
+        fea_result rd;
+        fea_error fe;
+        double c1 = cpu_s();
+        if (fea_solve_with(&g.model.mesh, &g.elastic, &g.model.loads, &o, &rd, &fe) != 0)
+          return bench_load_stop(load), fprintf(stderr, "%s\n", fe.msg), 1;
+        td = g.model.mesh_s + rd.assemble_s + rd.solve_s + rd.stress_s;
+        /* the mesh is shared: add its time (single-threaded CGAL) */
+        cpu_d = cpu_s() - c1 + g.model.mesh_s;
+        dd = fmax(fabs(rd.max_displacement - r->max_displacement) / rd.max_displacement,
+                  fabs(rd.max_von_mises_gauss - r->max_von_mises_gauss) / rd.max_von_mises_gauss);
+        fea_result_free(&rd);
+      }
+      if (ccx) { /* the same deck each time: written from the first (idle) model */
+        snprintf(path, sizeof path, "%s/b.inp", dir);
+        cad_error ce;
+        if (cond == 0 && cad_ccx_write(path, &g.model.mesh, &g.elastic, &g.model.loads, &ce) != 0)
+          return bench_load_stop(load), fprintf(stderr, "%s\n", ce.msg), 1;
+        snprintf(cmd, sizeof cmd, "cd %s && OMP_NUM_THREADS=%d ccx -i b > ccx.log 2>&1", dir, threads);
+        double t0 = now_s(), cc0 = child_cpu_s();
+        int st = system(cmd);
+        tc = now_s() - t0;
+        cpu_c = child_cpu_s() - cc0;
+        snprintf(path, sizeof path, "%s/b.dat", dir);
+        if (st != 0 || read_dat(path, &cu, &cv) != 0) cu = cv = NAN;
+      }
+      bench_load_stop(load);
+      double cdiff = fmax(fabs(cu - r->max_displacement * 1e3) / cu, fabs(cv - r->max_von_mises_gauss / 1e6) / cv);
+      printf("%6s %8zu %6.3f %6.3f %6.3f %6.3f %4d %7.3f | %7.3f %11.2e | %7.3f %10.6f %10.3f | %9.6f %10.3f %10.2e | %5.1fx %5.1fx | %s\n",
+             cond ? "nice10" : "-", r->dofs, g.model.mesh_s, r->assemble_s, r->solve_s, r->stress_s,
+             r->iterations, total, td, dd, tc, r->max_displacement * 1e3, r->max_von_mises_gauss / 1e6,
+             cu, cv, cdiff, tc / total, td / total, bench_loadavg(la, sizeof la));
+      printf("%6s %8s %6s %6s %6s %6s %4s %7.3f | %7.3f %11s | %7.3f   CPU x_ccx %.1fx x_dir %.1fx\n", "", "", "", "", "", "", "",
+             cpu, cpu_d, "", cpu_c, cpu_c / cpu, cpu_d / cpu);
+      fflush(stdout);
+      stage_fea_free(&g);
     }
     if (ccx) {
-      char dir[] = "/tmp/dogbox-bench-XXXXXX", path[128], cmd[512];
-      if (!mkdtemp(dir)) return 1;
-      snprintf(path, sizeof path, "%s/b.inp", dir);
-      cad_error ce;
-      if (cad_ccx_write(path, &g.model.mesh, &g.elastic, &g.model.loads, &ce) != 0) return fprintf(stderr, "%s\n", ce.msg), 1;
-      snprintf(cmd, sizeof cmd, "cd %s && OMP_NUM_THREADS=%d ccx -i b > ccx.log 2>&1", dir, threads);
-      double t0 = now_s(), cc0 = child_cpu_s();
-      int st = system(cmd);
-      tc = now_s() - t0;
-      cpu_c = child_cpu_s() - cc0;
-      snprintf(path, sizeof path, "%s/b.dat", dir);
-      if (st != 0 || read_dat(path, &cu, &cv) != 0) cu = cv = NAN;
       snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
       if (system(cmd) != 0) return 1;
     }
-    double cdiff = fmax(fabs(cu - r->max_displacement * 1e3) / cu, fabs(cv - r->max_von_mises_gauss / 1e6) / cv);
-    printf("%8zu %6.3f %6.3f %6.3f %6.3f %4d %7.3f | %7.3f %11.2e | %7.3f %10.6f %10.3f | %9.6f %10.3f %10.2e | %5.1fx %5.1fx\n",
-           r->dofs, g.model.mesh_s, r->assemble_s, r->solve_s, r->stress_s, r->iterations, total, td, dd,
-           tc, r->max_displacement * 1e3, r->max_von_mises_gauss / 1e6, cu, cv, cdiff, tc / total, td / total);
-    printf("%8s %6s %6s %6s %6s %4s %7.3f | %7.3f %11s | %7.3f   CPU x_ccx %.1fx x_dir %.1fx\n", "", "", "", "", "", "",
-           cpu, cpu_d, "", cpu_c, cpu_c / cpu, cpu_d / cpu);
-    fflush(stdout);
-    stage_fea_free(&g);
   }
   stage_gears_free(&sp);
   return 0;

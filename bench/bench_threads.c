@@ -15,7 +15,10 @@
  * too). The answers of 1 and T threads are compared (FE: largest relative
  * difference of the displacement and stress maxima; optimiser: objective).
  *
- *   build/bench/bench_threads [reps=N] [nice=N] [only=cmd|fea|opt]
+ * stat=min prints the fastest run instead (what the machine can do when the
+ * other users leave it alone for a moment).
+ *
+ *   build/bench/bench_threads [reps=N] [nice=N] [only=cmd|fea|opt] [stat=min]
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -50,11 +53,14 @@ static int cmp_d(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
+static int use_min; /* stat=min: the fastest run instead of the median */
+
 static double median(double *v, int n) {
   if (n <= 0) return NAN;
   double w[MAX_REPS];
   memcpy(w, v, (size_t)n * sizeof *w);
   qsort(w, (size_t)n, sizeof *w, cmp_d);
+  if (use_min) return w[0];
   return n % 2 ? w[n / 2] : 0.5 * (w[n / 2 - 1] + w[n / 2]);
 }
 
@@ -93,7 +99,8 @@ int main(int argc, char **argv) {
     if (!strncmp(argv[a], "reps=", 5)) reps = atoi(argv[a] + 5);
     else if (!strncmp(argv[a], "nice=", 5)) nice_level = atoi(argv[a] + 5);
     else if (!strncmp(argv[a], "only=", 5)) only = argv[a] + 5;
-    else return fprintf(stderr, "usage: bench_threads [reps=N] [nice=N] [only=cmd|fea|opt]\n"), 2;
+    else if (!strcmp(argv[a], "stat=min")) use_min = 1;
+    else return fprintf(stderr, "usage: bench_threads [reps=N] [nice=N] [only=cmd|fea|opt] [stat=min]\n"), 2;
   }
   if (reps < 1) reps = 1;
   if (reps > MAX_REPS) reps = MAX_REPS;
@@ -131,9 +138,9 @@ int main(int argc, char **argv) {
   }
 
   printf("bench_threads: 1 thread against the default %d (OpenMP's; this machine has %ld cores), "
-         "idle and with one busy loop at nice %d; median of %d runs, s\n",
-         T, sysconf(_SC_NPROCESSORS_ONLN), nice_level, reps);
-  printf("OMP_WAIT_POLICY=%s in this process; load average at start: %s\n",
+         "idle and with one busy loop at nice %d; %s of %d runs, s\n",
+         T, sysconf(_SC_NPROCESSORS_ONLN), nice_level, use_min ? "fastest" : "median", reps);
+  printf("OMP_WAIT_POLICY=%s in this environment; load average at start: %s\n",
          getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "(unset)",
          bench_loadavg(la, sizeof la));
   fflush(stdout);

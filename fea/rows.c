@@ -16,16 +16,24 @@
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdint.h>
+#include <sched.h>
 #include <stdlib.h>
 #include <time.h>
 
 #include "internal.h"
 
 #define MAX_HELPERS 63
-/* rounds of polling before a thread sleeps (some 10–30 µs): a pass follows
- * the last one within microseconds in a PCG iteration, and catching it
- * without a wake-up saves a system call each */
-#define SPIN 2000
+/* How a thread waits (a helper for the next pass, the caller for a helper's
+ * last chunk): polling with a pause for POLL_S (a pass follows the last
+ * within microseconds inside a PCG iteration), then polling with
+ * sched_yield() up to YIELD_S, which hands the core to any other thread
+ * that wants it (the caller's, if the scheduler put both on one core) and
+ * covers the gaps of serial work between passes (the coarse solve, about a
+ * millisecond), then sleeping on a condition variable. A sleeping helper
+ * costs a wake-up, and the scheduler tends to run a woken thread on the
+ * waker's core, preempting the caller. */
+#define POLL_S 20e-6
+#define YIELD_S 2e-3
 
 static size_t chunk_for(size_t n, size_t chunk) {
   if (chunk == 0) chunk = FEA_ROW_CHUNK;
@@ -76,6 +84,31 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Polls (see POLL_S, YIELD_S) until *w differs from v or *quit is set;
+ * 0 when it gave up (the caller then sleeps). */
+static int poll_until(_Atomic uint64_t *w, uint64_t v, atomic_int *quit) {
+  double t0 = now_s(), t = t0;
+  for (unsigned k = 1;; ++k) {
+    if (atomic_load_explicit(w, memory_order_relaxed) != v ||
+        atomic_load_explicit(quit, memory_order_relaxed))
+      return 1;
+    if (k % 64 == 0 && (t = now_s()) - t0 > YIELD_S) return 0;
+    if (t - t0 < POLL_S) relax();
+    else sched_yield();
+  }
+}
+
+/* The same until *done reaches n. */
+static int poll_done(atomic_long *done, long n) {
+  double t0 = now_s(), t = t0;
+  for (unsigned k = 1;; ++k) {
+    if (atomic_load_explicit(done, memory_order_acquire) >= n) return 1; /* the shares are visible */
+    if (k % 64 == 0 && (t = now_s()) - t0 > YIELD_S) return 0;
+    if (t - t0 < POLL_S) relax();
+    else sched_yield();
+  }
+}
+
 /* Takes and runs chunks while the current pass has any; returns how many. */
 static unsigned work(fea_team *t) {
   unsigned mine = 0;
@@ -104,11 +137,7 @@ static void *helper(void *arg) {
     work(t);
     /* nothing to take: wait until the claim word changes (a new pass) */
     uint64_t v = atomic_load(&t->claim);
-    int k = 0;
-    while (k < SPIN && atomic_load_explicit(&t->claim, memory_order_relaxed) == v &&
-           !atomic_load_explicit(&t->quit, memory_order_relaxed))
-      relax(), ++k;
-    if (k == SPIN) {
+    if (!poll_until(&t->claim, v, &t->quit)) {
       pthread_mutex_lock(&t->mu);
       atomic_fetch_add(&t->sleeping, 1);
       while (atomic_load(&t->claim) == v && !atomic_load(&t->quit))
@@ -202,8 +231,7 @@ double fea_team_end(fea_team *t) {
   unsigned mine = work(t);
   double t1 = now_s();
   /* the chunks helpers still run */
-  for (int k = 0; k < SPIN && atomic_load(&t->done) < (long)nc; ++k) relax();
-  if (atomic_load(&t->done) < (long)nc) {
+  if (!poll_done(&t->done, (long)nc)) {
     pthread_mutex_lock(&t->mu);
     atomic_store(&t->waiting, 1);
     while (atomic_load(&t->done) < (long)nc) pthread_cond_wait(&t->done_cv, &t->mu);

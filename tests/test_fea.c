@@ -2,7 +2,7 @@
  * displacement field is reproduced exactly), rigid-body motion carries no
  * stress, a cantilever against Timoshenko beam theory and a thick-walled
  * cylinder against Lamé, each converging as the mesh is refined, TET4 against
- * TET10, and the bad inputs.
+ * TET10, the bad inputs, and answers that do not depend on the thread count.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -610,6 +610,61 @@ static void pcg_against_direct(void **state) {
   }
 }
 
+/* The thread count changes no bit of a PCG answer (the helpers of rows.c
+ * add their shares in chunk order and the coarse factor is single-threaded),
+ * also when two solves run at once on a caller's OpenMP threads (each then
+ * works alone: par_threads gives 1 inside a parallel region); the direct
+ * solve (CHOLMOD's BLAS may use the threads) agrees to round-off. The model
+ * is large enough for the helpers to take part (more than 2048 nodes). */
+static void threads_change_no_answer(void **state) {
+  (void)state;
+  geartooth_pair p;
+  geartooth_outline o;
+  fea_gear_params gp;
+  fea_gear_model gm;
+  dog_gear(0, FEA_TET10, 6e-3, 2e-3, 3, &p, &o, &gp, &gm);
+  assert_true(gm.mesh.n_nodes > 2048);
+  const int threads[3] = {1, 2, 3};
+  fea_result r[3], rp[2], rd[2];
+  fea_error err;
+  for (int k = 0; k < 3; ++k) {
+    fea_solve_options op = {FEA_SOLVER_PCG, 1e-10, 500, threads[k]};
+    if (fea_solve_with(&gm.mesh, &gp.material, &gm.loads, &op, &r[k], &err) != 0) fail_msg("%s", err.msg);
+  }
+  size_t nd = 3 * gm.mesh.n_nodes;
+  for (int k = 1; k < 3; ++k) {
+    assert_int_equal(r[k].iterations, r[0].iterations);
+    assert_memory_equal(r[k].u, r[0].u, nd * sizeof(double));
+    assert_memory_equal(r[k].stress, r[0].stress, 2 * nd * sizeof(double));
+    assert_true(r[k].max_von_mises_gauss == r[0].max_von_mises_gauss);
+  }
+  int failed[2] = {0, 0};
+#pragma omp parallel for num_threads(2)
+  for (int k = 0; k < 2; ++k) {
+    fea_solve_options op = {FEA_SOLVER_PCG, 1e-10, 500, 0};
+    fea_error e;
+    failed[k] = fea_solve_with(&gm.mesh, &gp.material, &gm.loads, &op, &rp[k], &e) != 0;
+  }
+  for (int k = 0; k < 2; ++k) {
+    assert_int_equal(failed[k], 0);
+    assert_memory_equal(rp[k].u, r[0].u, nd * sizeof(double));
+    fea_result_free(&rp[k]);
+  }
+  for (int k = 0; k < 2; ++k) {
+    fea_solve_options od = {FEA_SOLVER_DIRECT, 0, 0, k + 1};
+    if (fea_solve_with(&gm.mesh, &gp.material, &gm.loads, &od, &rd[k], &err) != 0) fail_msg("%s", err.msg);
+  }
+  double du = fabs(rd[1].max_displacement - rd[0].max_displacement) / rd[0].max_displacement;
+  double dg = fabs(rd[1].max_von_mises_gauss - rd[0].max_von_mises_gauss) / rd[0].max_von_mises_gauss;
+  printf("  %zu nodes, PCG %d iterations, bit-identical on 1, 2, 3 threads; direct 1 vs 2 threads: u_max "
+         "%.1e, von Mises %.1e\n", gm.mesh.n_nodes, r[0].iterations, du, dg);
+  assert_true(du < 1e-10 && dg < 1e-10);
+  for (int k = 0; k < 3; ++k) fea_result_free(&r[k]);
+  fea_result_free(&rd[0]), fea_result_free(&rd[1]);
+  fea_gear_model_free(&gm);
+  geartooth_outline_free(&o);
+}
+
 /* The same outline meshes the same way, whatever was meshed before in the
  * process (CGAL carries no state between calls). */
 static void meshing_is_reproducible(void **state) {
@@ -639,6 +694,7 @@ int main(void) {
       cmocka_unit_test(meshing_is_reproducible),
       cmocka_unit_test(dog_gear_mesh),
       cmocka_unit_test(pcg_against_direct),
+      cmocka_unit_test(threads_change_no_answer),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
