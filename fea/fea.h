@@ -131,7 +131,9 @@ typedef struct {
   fea_solver solver;
   double rtol;  /* PCG: stop at ‖b − K u‖ <= rtol ‖b‖; <= 0: 1e-10 */
   int max_iter; /* PCG: <= 0: 500 */
-  int threads;  /* OpenMP threads; <= 0: OpenMP's default (omp_get_max_threads) */
+  int threads;  /* threads of the assembly and solve (the caller and threads − 1
+                 * helpers); <= 0: OpenMP's default (OMP_NUM_THREADS, else one
+                 * per core); always 1 inside an OpenMP parallel region */
 } fea_solve_options;
 
 typedef struct {
@@ -160,8 +162,13 @@ typedef struct {
 int fea_solve(const fea_mesh3d *m, const fea_material *mat, const fea_loads *ld, fea_result *out,
               fea_error *err);
 /* The same with a choice of solver (opt NULL: AUTO, rtol 1e-10). Fails also
- * when PCG does not converge in max_iter iterations. Uses OpenMP threads
- * (OMP_NUM_THREADS) for the matrix products and CHOLMOD's BLAS threads. */
+ * when PCG does not converge in max_iter iterations. Runs its passes over
+ * the matrix on opt->threads threads, which sleep when idle and never hold
+ * the caller up for long on a busy machine (fea/rows.c), and limits
+ * CHOLMOD's BLAS to as many threads (to one for PCG's coarse factor), the
+ * caller's setting restored afterwards (parallel.h). A PCG answer is the
+ * same to the bit for any thread count. Safe to call from several threads
+ * at once. */
 int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads *ld,
                    const fea_solve_options *opt, fea_result *out, fea_error *err);
 void fea_result_free(fea_result *r);

@@ -227,8 +227,10 @@ static void cheb_coef(const vcycle *v, double *rho, double *a, double *c) {
 }
 
 /* Coarse correction z += P Ac⁻¹ Pᵀ r (P: corners copied, mid-side nodes
- * the mean of their edge's ends; fixed dofs neither give nor take). Serial:
- * a scatter over the nodes, a few µs against the products. */
+ * the mean of their edge's ends; fixed dofs neither give nor take). On the
+ * caller alone: the restriction is a scatter (cheap against a product), and
+ * CHOLMOD's triangular solves with one right side do not split into row
+ * chunks. */
 static int coarse(vcycle *v, const double *r, double *z) {
   const fea_pcg_setup *s = v->s;
   double *rc = v->bc->x;
