@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "load.h"
 
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -18,7 +19,9 @@ pid_t bench_load_start(int nice_level) {
    * have had threads) */
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() == 1) _exit(0);
-  setpriority(PRIO_PROCESS, 0, nice_level);
+  errno = 0;
+  int base = getpriority(PRIO_PROCESS, 0);
+  setpriority(PRIO_PROCESS, 0, (errno ? 0 : base) + nice_level);
   volatile double x = 1.0;
   for (;;) x = x * 1.0000001 + 1e-9;
 }

@@ -9,8 +9,10 @@
 #include <stddef.h>
 #include <sys/types.h>
 
-/* Forks the busy loop at niceness `nice_level`; it dies with the benchmark
- * (PR_SET_PDEATHSIG) if the benchmark dies first. Returns its pid, or -1. */
+/* Forks the busy loop at `nice_level` above the benchmark's own niceness
+ * (10: the nice'd background job beside a program run at the default); it
+ * dies with the benchmark (PR_SET_PDEATHSIG) if the benchmark dies first.
+ * Returns its pid, or -1. */
 pid_t bench_load_start(int nice_level);
 /* Kills and reaps the process bench_load_start returned (pid <= 0: nothing). */
 void bench_load_stop(pid_t pid);

@@ -91,16 +91,19 @@ double *fea_bsr_block(const fea_bsr *A, size_t i, size_t j) {
   return lo < A->rowp[i + 1] && A->col[lo] == j ? A->val + 9 * lo : NULL;
 }
 
-void fea_bsr_add_element(fea_bsr *A, const size_t *c, size_t n, const double *Ke) {
+void fea_bsr_add_element_row(fea_bsr *A, const size_t *c, size_t n, const double *Ke, size_t i) {
   size_t N = 3 * n;
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < n; ++j) {
-      double *b = fea_bsr_block(A, c[i], c[j]);
-      const double *k = Ke + 3 * i * N + 3 * j;
-      b[0] += k[0], b[1] += k[1], b[2] += k[2];
-      b[3] += k[N], b[4] += k[N + 1], b[5] += k[N + 2];
-      b[6] += k[2 * N], b[7] += k[2 * N + 1], b[8] += k[2 * N + 2];
-    }
+  for (size_t j = 0; j < n; ++j) {
+    double *b = fea_bsr_block(A, c[i], c[j]);
+    const double *k = Ke + 3 * i * N + 3 * j;
+    b[0] += k[0], b[1] += k[1], b[2] += k[2];
+    b[3] += k[N], b[4] += k[N + 1], b[5] += k[N + 2];
+    b[6] += k[2 * N], b[7] += k[2 * N + 1], b[8] += k[2 * N + 2];
+  }
+}
+
+void fea_bsr_add_element(fea_bsr *A, const size_t *c, size_t n, const double *Ke) {
+  for (size_t i = 0; i < n; ++i) fea_bsr_add_element_row(A, c, n, Ke, i);
 }
 
 typedef struct {

@@ -37,12 +37,16 @@ const size_t *fea_edge_map_find(const fea_edge_map *h, size_t a, size_t b);
  * every result is the same to the bit for any thread count. */
 #define FEA_ROW_CHUNK 128
 #define FEA_MAX_CHUNKS 4096
-/* The assembly computes element matrices in blocks of FEA_ASSEMBLY_BLOCK
- * elements, FEA_ELEMENT_CHUNK per chunk (about 0.2 ms of TET10 stiffness),
- * on the helpers while the caller adds the previous block into the matrix
- * in element order. */
-#define FEA_ASSEMBLY_BLOCK 128
-#define FEA_ELEMENT_CHUNK 8
+/* The assembly takes the elements in blocks of FEA_ASSEMBLY_BLOCK: one pass
+ * computes their matrices, FEA_ELEMENT_CHUNK elements per chunk (about 0.1
+ * ms of TET10 stiffness), and one adds them into the matrix, each chunk the
+ * rows of one of FEA_ROW_CLASSES classes of nodes (a hash of the node
+ * number, so that a block's rows spread evenly): every block of the matrix
+ * gets its elements' shares in element order, the same sums to the bit as
+ * a serial loop. */
+#define FEA_ASSEMBLY_BLOCK 256
+#define FEA_ELEMENT_CHUNK 16
+#define FEA_ROW_CLASSES 16
 /* below this many nodes a solve makes no helper threads */
 #define FEA_PAR_MIN_ROWS 2048
 
@@ -58,12 +62,6 @@ void fea_team_stop(fea_team *t);
  * caller and t's helpers (t NULL: the caller alone); returns when every
  * chunk is done, with the sum of their shares in chunk order. */
 double fea_team_rows(fea_team *t, size_t n, size_t chunk, fea_row_fn f, void *ctx);
-/* The same in two halves, for the caller to do something else meanwhile:
- * begin hands the pass to the helpers, end takes the chunks still left and
- * waits for the rest (without helpers, end runs the whole pass). ctx must
- * stay valid until end, and no other pass may run in between. */
-void fea_team_begin(fea_team *t, size_t n, size_t chunk, fea_row_fn f, void *ctx);
-double fea_team_end(fea_team *t);
 
 /* --------------------------------------------------- node-block matrix (bsr.c) */
 
@@ -88,8 +86,10 @@ int fea_bsr_pattern(const size_t *conn, size_t per, size_t stride, size_t ne, si
 void fea_bsr_free(fea_bsr *A);
 /* The block (i, j), or NULL if not in the pattern. */
 double *fea_bsr_block(const fea_bsr *A, size_t i, size_t j);
-/* Adds a dense element matrix (3n × 3n, row-major) on nodes c[0..n−1]. */
+/* Adds a dense element matrix (3n × 3n, row-major) on nodes c[0..n−1];
+ * _row adds its block row i only (node c[i]'s row of A). */
 void fea_bsr_add_element(fea_bsr *A, const size_t *c, size_t n, const double *Ke);
+void fea_bsr_add_element_row(fea_bsr *A, const size_t *c, size_t n, const double *Ke, size_t i);
 /* y = A x (on the team t, NULL: the caller alone). */
 void fea_bsr_mv(const fea_bsr *A, const double *x, double *y, fea_team *t);
 /* Makes (once) the float copy of the values; -1 when out of memory. */

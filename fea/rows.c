@@ -183,13 +183,15 @@ void fea_team_stop(fea_team *t) {
   free(t);
 }
 
-void fea_team_begin(fea_team *t, size_t n, size_t chunk, fea_row_fn f, void *ctx) {
+/* A pass in two halves: begin hands it to the helpers, end takes the chunks
+ * still left and waits for the rest (a solo pass runs wholly in end). */
+static void begin(fea_team *t, size_t n, size_t chunk, fea_row_fn f, void *ctx) {
   chunk = chunk_for(n, chunk);
   t->f = f, t->ctx = ctx, t->n = n, t->chunk = chunk;
   t->nc = (n + chunk - 1) / chunk;
   t->solo = t->helpers == 0 || t->nc < 2 || t->skip > 0;
   if (t->skip > 0) --t->skip;
-  if (t->solo) return; /* fea_team_end runs it on the caller */
+  if (t->solo) return; /* end() runs it on the caller */
   double t0 = now_s();
   atomic_store(&t->done, 0);
   atomic_store(&t->claim, ((uint64_t)++t->gen << 32) | ((uint64_t)t->nc << 16));
@@ -219,7 +221,7 @@ static void judge(fea_team *t, unsigned mine, double work_s, double wait_s) {
   }
 }
 
-double fea_team_end(fea_team *t) {
+static double end(fea_team *t) {
   size_t nc = t->nc;
   double s = 0;
   if (t->solo) { /* the same chunks, summed in the same order */
@@ -250,6 +252,6 @@ double fea_team_rows(fea_team *t, size_t n, size_t chunk, fea_row_fn f, void *ct
     for (size_t i0 = 0; i0 < n; i0 += chunk) s += f(ctx, i0, i0 + chunk < n ? i0 + chunk : n);
     return s;
   }
-  fea_team_begin(t, n, chunk, f, ctx);
-  return fea_team_end(t);
+  begin(t, n, chunk, f, ctx);
+  return end(t);
 }

@@ -181,19 +181,43 @@ static void singular_msg(fea_error *err, size_t node) {
   set_err(err, msg);
 }
 
-/* The element matrices of one block of elements, computed on the team's
- * threads (the caller adds them into the matrix, in element order, while
- * the helpers compute the next block: the assembly is the same to the bit
- * as a serial loop). */
+/* The element matrices of one block of elements (FEA_ASSEMBLY_BLOCK),
+ * computed and then added into the matrices on the team's threads. */
 typedef struct {
   const fea_mesh3d *m;
   double (*D)[6];
   const unsigned char *fixed; /* per fine dof */
-  int coarse;                 /* also the Galerkin coarse matrices (PCG) */
-  size_t e0;                  /* the block's first element */
+  fea_bsr *K, *Kc;            /* Kc: the Galerkin coarse matrix (PCG), or NULL */
+  const size_t *connc;        /* per element its 4 coarse nodes (PCG) */
+  size_t e0, nb;              /* the block's first element and size */
   double *Ke, *Kce;           /* per element of the block: 3n × 3n, 12 × 12 */
   unsigned char *bad;         /* per element of the block: non-positive volume */
 } stiffness_block;
+
+static inline size_t row_class(size_t node) {
+  return (size_t)(((uint32_t)node * 2654435761u) >> 16) % FEA_ROW_CLASSES;
+}
+
+/* The rows of node classes c0 .. c1−1 of the block's element matrices into
+ * K (and Kc), element by element. */
+static double scatter_rows(void *ctx, size_t c0, size_t c1) {
+  const stiffness_block *a = ctx;
+  size_t n = (size_t)a->m->type, NN = 9 * n * n;
+  for (size_t i = 0; i < a->nb; ++i) {
+    const size_t *c = a->m->conn + n * (a->e0 + i);
+    for (size_t r = 0; r < n; ++r) {
+      size_t cl = row_class(c[r]);
+      if (cl >= c0 && cl < c1) fea_bsr_add_element_row(a->K, c, n, a->Ke + i * NN, r);
+    }
+    if (!a->Kc) continue;
+    const size_t *cc = a->connc + 4 * (a->e0 + i);
+    for (size_t r = 0; r < 4; ++r) {
+      size_t cl = row_class(cc[r]);
+      if (cl >= c0 && cl < c1) fea_bsr_add_element_row(a->Kc, cc, 4, a->Kce + 144 * i, r);
+    }
+  }
+  return 0;
+}
 
 static double stiffness_elements(void *ctx, size_t i0, size_t i1) {
   const stiffness_block *a = ctx;
@@ -203,7 +227,7 @@ static double stiffness_elements(void *ctx, size_t i0, size_t i1) {
     const size_t *c = m->conn + (size_t)n * (a->e0 + i);
     double *Ke = a->Ke + i * (size_t)N * (size_t)N;
     a->bad[i] = element_stiffness(m->type, m->xyz, c, a->D, Ke) != 0;
-    if (a->bad[i] || !a->coarse) continue;
+    if (a->bad[i] || !a->Kc) continue;
     /* Galerkin on the constrained system: the fixed dofs' rows and columns
      * are zero there (K itself gets the element matrix as it is) */
     double Kf[900];
@@ -335,38 +359,24 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
       }
     free(seen);
   }
-  /* the element matrices, block by block: the helpers compute block b + 1
-   * while the caller adds block b into K (and Kc), element by element */
+  /* the element matrices, block by block: computed, then added into K
+   * (and Kc), each a pass over the team (see stiffness_block) */
   {
     size_t B = FEA_ASSEMBLY_BLOCK, NN = (size_t)N * (size_t)N, ne = m->n_elements, bad = SIZE_MAX;
-    stiffness_block blk[2];
-    double *buf = malloc(2 * B * (NN + 144) * sizeof *buf);
-    unsigned char *flags = malloc(2 * B);
+    double *buf = malloc(B * (NN + 144) * sizeof *buf);
+    unsigned char *flags = malloc(B);
     if (!buf || !flags) {
       free(buf), free(flags);
       set_err(err, "fea: out of memory for the stiffness matrix");
       goto done;
     }
-    for (int h = 0; h < 2; ++h)
-      blk[h] = (stiffness_block){m, D, fixed, pcg, 0, buf + (size_t)h * B * (NN + 144),
-                                 buf + (size_t)h * B * (NN + 144) + B * NN, flags + (size_t)h * B};
-    if (ne > 0) fea_team_rows(team, ne < B ? ne : B, FEA_ELEMENT_CHUNK, stiffness_elements, &blk[0]);
-    for (size_t e0 = 0, h = 0; e0 < ne && bad == SIZE_MAX; e0 += B, h ^= 1) {
-      size_t nb = ne - e0 < B ? ne - e0 : B, e1 = e0 + B;
-      if (e1 < ne) {
-        blk[h ^ 1].e0 = e1;
-        fea_team_begin(team, ne - e1 < B ? ne - e1 : B, FEA_ELEMENT_CHUNK, stiffness_elements,
-                       &blk[h ^ 1]);
-      }
-      for (size_t i = 0; i < nb; ++i) {
-        if (blk[h].bad[i]) {
-          bad = e0 + i;
-          break;
-        }
-        fea_bsr_add_element(&K, m->conn + (size_t)n * (e0 + i), (size_t)n, blk[h].Ke + i * NN);
-        if (pcg) fea_bsr_add_element(&Kc, connc + 4 * (e0 + i), 4, blk[h].Kce + 144 * i);
-      }
-      if (e1 < ne) fea_team_end(team);
+    stiffness_block blk = {m, D, fixed, &K, pcg ? &Kc : NULL, connc, 0, 0, buf, buf + B * NN, flags};
+    for (size_t e0 = 0; e0 < ne && bad == SIZE_MAX; e0 += B) {
+      blk.e0 = e0, blk.nb = ne - e0 < B ? ne - e0 : B;
+      fea_team_rows(team, blk.nb, FEA_ELEMENT_CHUNK, stiffness_elements, &blk);
+      for (size_t i = 0; i < blk.nb && bad == SIZE_MAX; ++i)
+        if (blk.bad[i]) bad = e0 + i;
+      if (bad == SIZE_MAX) fea_team_rows(team, FEA_ROW_CLASSES, 1, scatter_rows, &blk);
     }
     free(buf), free(flags);
     if (bad != SIZE_MAX) {
