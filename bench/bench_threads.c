@@ -9,6 +9,9 @@
  *   - the optimiser: the start point and two rounds of `batch` candidates
  *     on the car's first optimiser track (sim_opt_run with threads = T, the
  *     lap workspaces of one opt_env per thread count).
+ * A control comes first: plain arithmetic in 16 equal pieces, which gains
+ * all a second core can give (about 2x on an idle machine): when other users
+ * of the machine hold the cores, it shows how little is to be had.
  * Each figure is the median of `reps` runs (default 5), the thread counts
  * alternating so that a change of the machine's load hits both; the load
  * average is printed beside each row (other users of the machine load it
@@ -18,7 +21,7 @@
  * stat=min prints the fastest run instead (what the machine can do when the
  * other users leave it alone for a moment).
  *
- *   build/bench/bench_threads [reps=N] [nice=N] [only=cmd|fea|opt] [stat=min]
+ *   build/bench/bench_threads [reps=N] [nice=N] [only=control|cmd|fea|opt] [stat=min]
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -36,9 +39,10 @@
 
 #define MAX_REPS 31
 
-enum { P_CMD_SOLVE, P_CMD_WALL, P_ASSEMBLY, P_SOLVE, P_OPT, N_PARTS };
-static const char *PART_NAME[N_PARTS] = {"dogbox fea: solve_s", "dogbox fea: wall", "FE assembly",
-                                         "FE solve (PCG)", "optimiser 1+2 rounds"};
+enum { P_CONTROL, P_CMD_SOLVE, P_CMD_WALL, P_ASSEMBLY, P_SOLVE, P_OPT, N_PARTS };
+static const char *PART_NAME[N_PARTS] = {"control: pure compute", "dogbox fea: solve_s",
+                                         "dogbox fea: wall", "FE assembly", "FE solve (PCG)",
+                                         "optimiser 1+2 rounds"};
 
 typedef struct {
   double s[2][2][MAX_REPS]; /* [condition][thread choice][rep] */
@@ -91,6 +95,22 @@ static int run_cmd(int t, double *solve, double *wall) {
 
 static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(a), fabs(b)); }
 
+/* The control: 16 equal pieces of arithmetic with no memory traffic, on t
+ * threads (OpenMP, dynamic): what a second thread can gain on this machine
+ * at this moment. When other users hold the cores, not even this gains, and
+ * no part below can. */
+static double control(int t) {
+  double t0 = bench_now_s();
+  double sink = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(t) reduction(+ : sink)
+  for (int k = 0; k < 16; ++k) {
+    volatile double x = 1;
+    for (long i = 0; i < 12000000; ++i) x = x * 1.0000001 + 1e-9;
+    sink += x;
+  }
+  return sink > 0 ? bench_now_s() - t0 : NAN;
+}
+
 int main(int argc, char **argv) {
   gsl_set_error_handler_off();
   int reps = 5, nice_level = 10;
@@ -100,7 +120,7 @@ int main(int argc, char **argv) {
     else if (!strncmp(argv[a], "nice=", 5)) nice_level = atoi(argv[a] + 5);
     else if (!strncmp(argv[a], "only=", 5)) only = argv[a] + 5;
     else if (!strcmp(argv[a], "stat=min")) use_min = 1;
-    else return fprintf(stderr, "usage: bench_threads [reps=N] [nice=N] [only=cmd|fea|opt] [stat=min]\n"), 2;
+    else return fprintf(stderr, "usage: bench_threads [reps=N] [nice=N] [only=control|cmd|fea|opt] [stat=min]\n"), 2;
   }
   if (reps < 1) reps = 1;
   if (reps > MAX_REPS) reps = MAX_REPS;
@@ -158,6 +178,8 @@ int main(int argc, char **argv) {
       for (int k = 0; k < 2; ++k) {
         int tc = (r + k) % 2; /* alternate which thread count goes first */
         int t = tc_threads[tc];
+        add(&parts[P_CONTROL], cond, tc, control(t));
+        bench_loadavg(parts[P_CONTROL].loadavg[cond], 64);
         if (do_cmd) {
           double s, w;
           if (run_cmd(t, &s, &w) != 0) {
@@ -202,7 +224,7 @@ int main(int argc, char **argv) {
     parts[P_ASSEMBLY].diff[cond] = parts[P_SOLVE].diff[cond] =
         do_fea ? fmax(rel(fe_u[cond][0], fe_u[cond][1]), rel(fe_vm[cond][0], fe_vm[cond][1])) : NAN;
     parts[P_OPT].diff[cond] = do_opt ? rel(opt_obj[cond][0], opt_obj[cond][1]) : NAN;
-    parts[P_CMD_SOLVE].diff[cond] = parts[P_CMD_WALL].diff[cond] = NAN;
+    parts[P_CMD_SOLVE].diff[cond] = parts[P_CMD_WALL].diff[cond] = parts[P_CONTROL].diff[cond] = NAN;
   }
 
   printf("\n%-22s | %-37s | %-37s\n", "", "idle", "one busy loop at nice 10");

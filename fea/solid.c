@@ -411,10 +411,11 @@ int fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const fea_loads
    * given, no more (a one-thread solve is one thread; nt is 1 inside a
    * caller's parallel region); for PCG's coarse matrix (a seventh of the
    * dofs, some 30 ms on one thread for 31 k dofs) one: OpenBLAS's threads
-   * wait for each other by spinning, which a busy machine punishes (the
-   * solve was 15 % slower on two threads than on one with a background
-   * load, bench/bench_threads), and a one-thread factor is the same to the
-   * bit for any thread count, as the rest of the solve is */
+   * wait for each other by spinning, which a busy machine punishes (with
+   * two BLAS threads the solve took 0.49 s on two threads against 0.42 s
+   * on one beside a background load, load average 4.7, bench_threads), and
+   * a one-thread factor is the same to the bit for any thread count, as
+   * the rest of the solve is */
   par_blas_limit(&blas, pcg ? 1 : nt);
   L = cholmod_l_analyze(A, &cc);
   if (!L || !cholmod_l_factorize(A, L, &cc) || cc.status == CHOLMOD_NOT_POSDEF) {
