@@ -18,6 +18,7 @@
 
 #include "fea.h"
 #include "internal.h"
+#include "parallel.h"
 
 static double now_s(void) {
   struct timespec t;
@@ -174,6 +175,71 @@ static dogbox_status singular_msg(dogbox_error *err, size_t node) {
                      node);
 }
 
+/* The element matrices of one block of elements (FEA_ASSEMBLY_BLOCK),
+ * computed and then added into the matrices on the team's threads. */
+typedef struct {
+  const fea_mesh3d *m;
+  double (*D)[6];
+  const unsigned char *fixed; /* per fine dof */
+  fea_bsr *K, *Kc;            /* Kc: the Galerkin coarse matrix (PCG), or NULL */
+  const size_t *connc;        /* per element its 4 coarse nodes (PCG) */
+  size_t e0, nb;              /* the block's first element and size */
+  double *Ke, *Kce;           /* per element of the block: 3n × 3n, 12 × 12 */
+  unsigned char *bad;         /* per element of the block: non-positive volume */
+} stiffness_block;
+
+static inline size_t row_class(size_t node) {
+  return (size_t)(((uint32_t)node * 2654435761u) >> 16) % FEA_ROW_CLASSES;
+}
+
+/* The rows of node classes c0 .. c1−1 of the block's element matrices into
+ * K (and Kc), element by element. */
+static double scatter_rows(void *ctx, size_t c0, size_t c1) {
+  const stiffness_block *a = ctx;
+  size_t n = (size_t)a->m->type, NN = 9 * n * n;
+  for (size_t i = 0; i < a->nb; ++i) {
+    const size_t *c = a->m->conn + n * (a->e0 + i);
+    for (size_t r = 0; r < n; ++r) {
+      size_t cl = row_class(c[r]);
+      if (cl >= c0 && cl < c1) fea_bsr_add_element_row(a->K, c, n, a->Ke + i * NN, r);
+    }
+    if (!a->Kc) continue;
+    const size_t *cc = a->connc + 4 * (a->e0 + i);
+    for (size_t r = 0; r < 4; ++r) {
+      size_t cl = row_class(cc[r]);
+      if (cl >= c0 && cl < c1) fea_bsr_add_element_row(a->Kc, cc, 4, a->Kce + 144 * i, r);
+    }
+  }
+  return 0;
+}
+
+static double stiffness_elements(void *ctx, size_t i0, size_t i1) {
+  const stiffness_block *a = ctx;
+  const fea_mesh3d *m = a->m;
+  int n = (int)m->type, N = 3 * n;
+  for (size_t i = i0; i < i1; ++i) {
+    const size_t *c = m->conn + (size_t)n * (a->e0 + i);
+    double *Ke = a->Ke + i * (size_t)N * (size_t)N;
+    a->bad[i] = element_stiffness(m->type, m->xyz, c, a->D, Ke) != 0;
+    if (a->bad[i] || !a->Kc) continue;
+    /* Galerkin on the constrained system: the fixed dofs' rows and columns
+     * are zero there (K itself gets the element matrix as it is) */
+    double Kf[900];
+    const double *Kg = Ke;
+    int any = 0;
+    for (int q = 0; q < N; ++q) any |= a->fixed[3 * c[q / 3] + (size_t)(q % 3)];
+    if (any) {
+      memcpy(Kf, Ke, (size_t)N * (size_t)N * sizeof *Kf);
+      for (int q = 0; q < N; ++q)
+        if (a->fixed[3 * c[q / 3] + (size_t)(q % 3)])
+          for (int r = 0; r < N; ++r) Kf[q * N + r] = Kf[r * N + q] = 0;
+      Kg = Kf;
+    }
+    coarse_element(Kg, a->Kce + 144 * i);
+  }
+  return 0;
+}
+
 dogbox_status fea_solve(const fea_mesh3d *m, const fea_material *mat, const fea_loads *ld,
                         fea_result *out, dogbox_error *err) {
   return fea_solve_with(m, mat, ld, NULL, out, err);
@@ -186,7 +252,7 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
   if (!(mat->E > 0) || !(mat->nu > -1 && mat->nu < 0.5)) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "fea: the material needs E > 0 and -1 < nu < 0.5");
   }
-  fea_solve_options o = {FEA_SOLVER_AUTO, 1e-10, 500};
+  fea_solve_options o = {FEA_SOLVER_AUTO, 1e-10, 500, 0};
   if (opt) o = *opt;
   if (o.rtol <= 0) o.rtol = 1e-10;
   if (o.max_iter <= 0) o.max_iter = 500;
@@ -220,6 +286,11 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
   }
   double t0 = now_s();
   int n = (int)m->type, N = 3 * n, pcg = solver == FEA_SOLVER_PCG;
+  /* the helper threads of every pass of this solve (rows.c); none for a
+   * small model, whose passes would be a chunk or two */
+  int nt = par_threads(o.threads, 0);
+  fea_team *team = fea_team_start(nn >= FEA_PAR_MIN_ROWS ? nt : 1);
+  par_blas_scope blas = {0};
   double D[6][6];
   elasticity(mat, D);
   cholmod_common cc;
@@ -229,12 +300,12 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
   long *coarse = NULL, *node_of = NULL;
   size_t *mid = NULL, n_mid = 0, nc = 0, *connc = NULL;
   unsigned char *cfixed = NULL;
-  double *Ke = malloc((size_t)N * N * sizeof *Ke), *b = calloc(nd, sizeof *b), *x = NULL;
+  double *b = calloc(nd, sizeof *b), *x = NULL;
   int rc = DOGBOX_NUMERICAL; /* every failure below sets its own */
   cholmod_sparse *A = NULL;
   cholmod_factor *L = NULL;
   cholmod_dense *B = NULL, *X = NULL;
-  if (!Ke || !b || fea_bsr_pattern(m->conn, (size_t)n, (size_t)n, m->n_elements, nn, &K) != 0) {
+  if (!b || !team || fea_bsr_pattern(m->conn, (size_t)n, (size_t)n, m->n_elements, nn, &K) != 0) {
     rc = dogbox_fail(err, DOGBOX_NO_MEMORY, "fea: out of memory for the stiffness matrix");
     goto done;
   }
@@ -279,27 +350,32 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
       }
     free(seen);
   }
-  for (size_t e = 0; e < m->n_elements; ++e) {
-    const size_t *c = m->conn + (size_t)n * e;
-    if (element_stiffness(m->type, m->xyz, c, D, Ke) != 0) {
-      snprintf(msg, sizeof msg, "fea: element %zu has zero or negative volume (nodes %zu %zu %zu %zu)",
-               e, c[0], c[1], c[2], c[3]);
-      rc = dogbox_fail(err, DOGBOX_BAD_INPUT, "%s", msg);
+  /* the element matrices, block by block: computed, then added into K
+   * (and Kc), each a pass over the team (see stiffness_block) */
+  {
+    size_t B = FEA_ASSEMBLY_BLOCK, NN = (size_t)N * (size_t)N, ne = m->n_elements, bad = SIZE_MAX;
+    double *buf = malloc(B * (NN + 144) * sizeof *buf);
+    unsigned char *flags = malloc(B);
+    if (!buf || !flags) {
+      free(buf), free(flags);
+      rc = dogbox_fail(err, DOGBOX_NO_MEMORY, "fea: out of memory for the stiffness matrix");
       goto done;
     }
-    fea_bsr_add_element(&K, c, (size_t)n, Ke);
-    if (pcg) {
-      /* Galerkin on the constrained system: the fixed dofs' rows and
-       * columns are zero there */
-      int any = 0;
-      for (int q = 0; q < N; ++q) any |= fixed[3 * c[q / 3] + (size_t)(q % 3)];
-      if (any)
-        for (int q = 0; q < N; ++q)
-          if (fixed[3 * c[q / 3] + (size_t)(q % 3)])
-            for (int r = 0; r < N; ++r) Ke[q * N + r] = Ke[r * N + q] = 0;
-      double Kce[144];
-      coarse_element(Ke, Kce);
-      fea_bsr_add_element(&Kc, connc + 4 * e, 4, Kce);
+    stiffness_block blk = {m, D, fixed, &K, pcg ? &Kc : NULL, connc, 0, 0, buf, buf + B * NN, flags};
+    for (size_t e0 = 0; e0 < ne && bad == SIZE_MAX; e0 += B) {
+      blk.e0 = e0, blk.nb = ne - e0 < B ? ne - e0 : B;
+      fea_team_rows(team, blk.nb, FEA_ELEMENT_CHUNK, stiffness_elements, &blk);
+      for (size_t i = 0; i < blk.nb && bad == SIZE_MAX; ++i)
+        if (blk.bad[i]) bad = e0 + i;
+      if (bad == SIZE_MAX) fea_team_rows(team, FEA_ROW_CLASSES, 1, scatter_rows, &blk);
+    }
+    free(buf), free(flags);
+    if (bad != SIZE_MAX) {
+      const size_t *c = m->conn + (size_t)n * bad;
+      snprintf(msg, sizeof msg, "fea: element %zu has zero or negative volume (nodes %zu %zu %zu %zu)",
+               bad, c[0], c[1], c[2], c[3]);
+      rc = dogbox_fail(err, DOGBOX_BAD_INPUT, "%s", msg);
+      goto done;
     }
   }
   /* right side f − K u_c, then the fixed rows and columns become identity
@@ -309,12 +385,12 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
     rc = dogbox_fail(err, DOGBOX_NO_MEMORY, "fea: out of memory");
     goto done;
   }
-  fea_bsr_mv(&K, uc, x);
+  fea_bsr_mv(&K, uc, x, team);
   for (size_t i = 0; i < nd; ++i) b[i] = (ld->force ? ld->force[i] : 0.0) - x[i];
-  fea_bsr_constrain(&K, fixed);
+  fea_bsr_constrain(&K, fixed, team);
   for (size_t i = 0; i < nd; ++i)
     if (fixed[i]) b[i] = fea_bsr_block(&K, i / 3, i / 3)[4 * (i % 3)] * uc[i];
-  if (pcg) fea_bsr_constrain(&Kc, cfixed);
+  if (pcg) fea_bsr_constrain(&Kc, cfixed, team);
   out->assemble_s = now_s() - t0;
   double t1 = now_s();
   A = fea_bsr_to_cholmod(pcg ? &Kc : &K, &cc);
@@ -322,6 +398,16 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
     rc = dogbox_fail(err, DOGBOX_NO_MEMORY, "fea: out of memory for the stiffness matrix");
     goto done;
   }
+  /* CHOLMOD's BLAS: for the direct solve as many threads as the solve was
+   * given, no more (a one-thread solve is one thread; nt is 1 inside a
+   * caller's parallel region); for PCG's coarse matrix (a seventh of the
+   * dofs, some 30 ms on one thread for 31 k dofs) one: OpenBLAS's threads
+   * wait for each other by spinning, which a busy machine punishes (with
+   * two BLAS threads the solve took 0.49 s on two threads against 0.42 s
+   * on one beside a background load, load average 4.7, bench_threads), and
+   * a one-thread factor is the same to the bit for any thread count, as
+   * the rest of the solve is */
+  par_blas_limit(&blas, pcg ? 1 : nt);
   L = cholmod_l_analyze(A, &cc);
   if (!L || !cholmod_l_factorize(A, L, &cc) || cc.status == CHOLMOD_NOT_POSDEF) {
     if (L && cc.status == CHOLMOD_NOT_POSDEF)
@@ -357,8 +443,10 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
     memcpy(x, X->x, nd * sizeof *x);
   } else {
     for (size_t i = 0; i < nd; ++i) x[i] = uc[i];
-    fea_pcg_setup ps = {&K, fixed, coarse, mid, n_mid, nc, L, &cc, o.rtol, o.max_iter};
+    fea_pcg_setup ps = {&K, fixed, coarse, mid, n_mid, nc, L, &cc, o.rtol, o.max_iter, team};
     double relres;
+    /* the coarse solves of the iterations (one right side each, between
+     * the passes of the helpers) keep the one BLAS thread */
     int it = fea_pcg_solve(&ps, b, x, &relres);
     out->iterations = it;
     out->relres = relres;
@@ -371,6 +459,7 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
       goto done;
     }
   }
+  par_blas_restore(&blas);
   out->solve_s = now_s() - t1;
   out->dofs = nf;
   out->solver = solver;
@@ -442,8 +531,10 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
   out->stress_s = now_s() - t2;
   rc = 0;
 done:
+  par_blas_restore(&blas);
+  fea_team_stop(team);
   if (rc != 0) fea_result_free(out);
-  free(Ke), free(b), free(x);
+  free(b), free(x);
   free(fixed), free(uc), free(coarse), free(node_of), free(mid), free(connc), free(cfixed);
   fea_bsr_free(&K), fea_bsr_free(&Kc);
   if (A) cholmod_l_free_sparse(&A, &cc);
