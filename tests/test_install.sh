@@ -4,7 +4,8 @@
 # against the installed package with CMake (find_package(dogbox)) and with
 # pkg-config (shared, and --static against libdogbox.a) runs one design step
 # on the installed data; its output must equal the command's. Also the
-# installed Python package runs through the installed library.
+# installed Python package runs through the installed library. parallel/ stays
+# internal: no header installed, no par_* symbol exported.
 # SPDX-License-Identifier: GPL-3.0-or-later
 set -euo pipefail
 build=$1 cmake=$2 bin=$3 san=${4:-}
@@ -19,6 +20,14 @@ test -f "$prefix/include/dogbox/core.h"
 test ! -e "$prefix/include/dogbox/internal.h"
 test -f "$prefix/share/dogbox/cars/prom2019.yaml"
 test -f "$lib/libdogbox.a"
+# parallel/ is inside the library but not its API: no header, no exported
+# symbol, and its objects in the static archive
+test ! -e "$prefix/include/dogbox/parallel.h"
+dynsyms=$(nm -D --defined-only "$lib/libdogbox.so.0")
+if grep -q ' par_' <<< "$dynsyms"; then
+  echo "libdogbox.so.0 exports parallel.h's par_* symbols" >&2; exit 1
+fi
+grep -q ' T par_threads$' <<< "$(nm "$lib/libdogbox.a" 2>/dev/null)"
 test -f "$lib/pkgconfig/dogbox.pc"
 test -f "$lib/cmake/dogbox/dogboxConfig.cmake"
 # the data the build tree's command would read must not be what is found:
