@@ -88,6 +88,9 @@ typedef struct {
 
 typedef struct {
   int gears, target, n_tracks;
+  int threads; /* the rounds' team: ctx->threads, else optimiser.threads, else OpenMP's
+                * default; 1 inside a caller's parallel region (a round of fewer
+                * candidates uses as many) */
   char track_name[DESIGN_MAX_TRACKS][DESIGN_NAME_MAX];
   double start[SIM_MAX_GEARS];
   sim_opt_result search;       /* the optimum, its objective and the history */

@@ -299,6 +299,7 @@ static dogbox_status finish(dogbox_ctx *ctx, design_env *env, const design_car *
 
 static void names_of(const design_env *env, design_optimise_result *out) {
   out->n_tracks = env->n_tracks;
+  out->threads = env->threads;
   for (int j = 0; j < env->n_tracks; ++j)
     memcpy(out->track_name[j], env->names[j], DESIGN_NAME_MAX);
 }

@@ -150,6 +150,9 @@ typedef struct {
   fea_solver solver;          /* DIRECT or PCG, as used */
   int iterations;             /* PCG iterations (0 for DIRECT) */
   double relres;              /* PCG: final ‖b − K u‖ / ‖b‖ */
+  int threads;                /* threads the passes ran on (the caller and its helpers):
+                               * opt->threads as granted, 1 for a small model or inside a
+                               * parallel region */
 } fea_result;
 
 /* Assembles the stiffness of linear isotropic elasticity (TET4: one point;

@@ -58,6 +58,8 @@ typedef struct fea_team fea_team;
  * for threads <= 1). NULL when out of memory. */
 fea_team *fea_team_start(int threads);
 void fea_team_stop(fea_team *t);
+/* The caller and the helpers t has (1 for t NULL). */
+int fea_team_threads(const fea_team *t);
 /* f over items 0 .. n−1 in chunks of `chunk` (0: FEA_ROW_CHUNK), on the
  * caller and t's helpers (t NULL: the caller alone); returns when every
  * chunk is done, with the sum of their shares in chunk order. */

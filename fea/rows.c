@@ -170,6 +170,8 @@ fea_team *fea_team_start(int threads) {
   return t;
 }
 
+int fea_team_threads(const fea_team *t) { return t ? 1 + t->helpers : 1; }
+
 void fea_team_stop(fea_team *t) {
   if (!t) return;
   pthread_mutex_lock(&t->mu);

@@ -463,6 +463,7 @@ dogbox_status fea_solve_with(const fea_mesh3d *m, const fea_material *mat, const
   out->solve_s = now_s() - t1;
   out->dofs = nf;
   out->solver = solver;
+  out->threads = fea_team_threads(team);
   double t2 = now_s();
 
   /* results */

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -406,6 +407,39 @@ static void bodies(void **state) {
   }
 }
 
+/* The context's threads size the FE of a body (core.h): one gear body at
+ * the default mesh (more nodes than fea/internal.h's FEA_PAR_MIN_ROWS, so
+ * the solve makes helpers), PCG, solved with ctx.threads 1, 2, 3 and 0
+ * (OpenMP's default, omp_get_max_threads()): the result says it ran on that
+ * many threads, and the displacements are the same to the bit (fea.h's
+ * promise for PCG). Both cars. */
+static void bodies_on_the_context_threads(void **state) {
+  (void)state;
+  static const io_override pcg[] = {{"fea.solver=pcg"}};
+  const int want[4] = {1, 2, 3, 0};
+  for (int c = 0; c < N_CARS; ++c) {
+    design_car car;
+    dogbox_ctx ctx;
+    test_car(c, pcg, 1, &car, &ctx);
+    design_material mat;
+    material(&ctx, &car, &mat);
+    design_pairs_result *p = built_pairs(&ctx, &car);
+    design_body_model b[4];
+    for (int k = 0; k < 4; ++k) {
+      ctx.threads = want[k];
+      CHECK_OK(&ctx, design_body(&ctx, &car, &p->pair[0], &mat, 0, 1, &b[k]));
+      assert_true(b[k].model.mesh.n_nodes >= 2048);
+      assert_int_equal(b[k].result.solver, FEA_SOLVER_PCG);
+      assert_int_equal(b[k].result.threads, want[k] ? want[k] : omp_get_max_threads());
+      assert_memory_equal(b[k].result.u, b[0].result.u,
+                          3 * b[0].model.mesh.n_nodes * sizeof(double));
+    }
+    for (int k = 0; k < 4; ++k) design_body_free(&b[k]);
+    design_pairs_free(p);
+    free(p);
+  }
+}
+
 int main(void) {
   dogbox_ctx_init(NULL);
   const struct CMUnitTest tests[] = {
@@ -414,6 +448,7 @@ int main(void) {
       cmocka_unit_test(pairs_and_profile_shift), cmocka_unit_test(pair_refusal_names_the_row),
       cmocka_unit_test(rating),                cmocka_unit_test(drum),
       cmocka_unit_test(drum_refusal_names_the_slider), cmocka_unit_test(bodies),
+      cmocka_unit_test(bodies_on_the_context_threads),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

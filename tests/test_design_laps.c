@@ -46,7 +46,8 @@ static void count(void *user, const char *stage, long done, long total, const ch
  * mean of laps 2..N on the track (1e-12), the combined time of one track is
  * that lap time (eq. 196 of one track, 1e-12), the history holds every
  * evaluation, the start is the analytic optimum of eq. (21) for the same
- * size, and the same seed gives the same gearbox bit for bit. Progress
+ * size, and the same seed gives the same gearbox bit for bit, on the
+ * context's 1 and then 2 threads (which the result reports). Progress
  * reaches the context: one start, one end, evaluations in between. */
 static void optimiser(void **state) {
   (void)state;
@@ -58,6 +59,7 @@ static void optimiser(void **state) {
     test_car(c, quick, 3, &car, &ctx);
     counter cnt = {0};
     ctx.progress = count, ctx.progress_user = &cnt;
+    ctx.threads = 1;
     io_track_set ts;
     CHECK_OK(&ctx, io_tracks_load(&car, 1, FSG, 0, &ts, &ctx.error));
     design_optimise_in in = {&ts.tracks, DESIGN_TARGET_ALL, 4, NULL, 0, 1};
@@ -79,8 +81,14 @@ static void optimiser(void **state) {
     assert_int_equal(cnt.ends, 1);
     assert_true(cnt.partial >= 1);
     ctx.progress = NULL;
+    /* the context's threads size the rounds' team, over the car's
+     * optimiser.threads (core.h), and change nothing of the result */
+    assert_int_equal(r.threads, 1);
+    ctx.threads = 2, car.optimiser.threads = 1;
     CHECK_OK(&ctx, design_optimise(&ctx, &car, &in, &r2));
+    assert_int_equal(r2.threads, 2);
     assert_memory_equal(r.search.ratios, r2.search.ratios, 4 * sizeof(double));
+    assert_true(r.search.objective == r2.search.objective);
     design_optimise_free(&r), design_optimise_free(&r2);
     io_tracks_free(&ts);
   }
