@@ -38,6 +38,7 @@ pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 find_package(CGAL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(Threads REQUIRED)
 find_library(MATH_LIB m REQUIRED)
 
 # The data folder (the default car, tracks, materials): the source tree's
@@ -45,6 +46,7 @@ find_library(MATH_LIB m REQUIRED)
 set(DOGBOX_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(core)
+add_subdirectory(parallel)
 add_subdirectory(sim)
 add_subdirectory(geartooth)
 add_subdirectory(strength)

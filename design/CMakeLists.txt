@@ -3,4 +3,5 @@
 add_library(design OBJECT design_car.c analytic.c optimise.c teeth.c usage.c material.c pairs.c
             rating.c drum.c bodies.c laps.c run.c)
 target_include_directories(design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(design PUBLIC core sim geartooth strength fea shiftdrum OpenMP::OpenMP_C)
+target_link_libraries(design PUBLIC core sim geartooth strength fea shiftdrum OpenMP::OpenMP_C
+                      PRIVATE parallel)
