@@ -49,16 +49,16 @@ if(NOT DEFINED PROJECT_NAME OR PROJECT_NAME STREQUAL "dogbox_fuzz" OR
   file(GLOB MOD_SOURCES ${DOGBOX_ROOT}/sim/*.c ${DOGBOX_ROOT}/geartooth/*.c
        ${DOGBOX_ROOT}/strength/*.c ${DOGBOX_ROOT}/shiftdrum/*.c)
   add_library(readers STATIC ${MOD_SOURCES}
-              ${DOGBOX_ROOT}/core/core.c ${DOGBOX_ROOT}/core/file.c
+              ${DOGBOX_ROOT}/core/core.c ${DOGBOX_ROOT}/core/file.c ${DOGBOX_ROOT}/parallel/parallel.c
               ${DOGBOX_ROOT}/design/design_car.c ${DOGBOX_ROOT}/design/material.c
               ${DOGBOX_ROOT}/io/car.c ${DOGBOX_ROOT}/io/data.c ${DOGBOX_ROOT}/io/yaml_tree.c
               ${DOGBOX_ROOT}/io/text.c ${DOGBOX_ROOT}/io/track.c ${DOGBOX_ROOT}/io/material.c
               ${DOGBOX_ROOT}/cli/cli_value.c ${DOGBOX_ROOT}/cli/input_error.c)
-  foreach(d core sim geartooth strength shiftdrum fea cad_out design io cli)
+  foreach(d core parallel sim geartooth strength shiftdrum fea cad_out design io cli)
     target_include_directories(readers PUBLIC ${DOGBOX_ROOT}/${d})
   endforeach()
   target_link_libraries(readers PUBLIC PkgConfig::GSL PkgConfig::IPOPT PkgConfig::YAML
-                        PkgConfig::JANSSON OpenMP::OpenMP_C m dl)
+                        PkgConfig::JANSSON OpenMP::OpenMP_C m dl pthread)
   foreach(t ${DOGBOX_FUZZ_TARGETS})
     add_executable(${t} ${DOGBOX_FUZZ_DIR}/${t}.c)
     target_link_libraries(${t} PRIVATE readers)
