@@ -100,6 +100,20 @@ for t in "${targets[@]}"; do
     real=1
     break
   done
+  # libFuzzer's slow-unit-* (over 10 s of wall-clock time) are the same:
+  # measured alone in CPU time, one under 1 s is set aside
+  for a in "$crashes"/slow-unit-*; do
+    [ -f "$a" ] || continue
+    case $a in *.min|*.log) continue ;; esac
+    c=$(cpu_s "$t" "$a")
+    if awk -v c="$c" 'BEGIN { exit !(c < 1) }'; then
+      echo "  $(basename "$a"): slow under load only, $c s of CPU alone (set aside)"
+      mv "$a" "$loaded/"
+      rm -f "$a.min" "$a.minimise.log"
+    else
+      echo "  $(basename "$a"): $c s of CPU alone: a real slow input"
+    fi
+  done
   log=build-fuzz/$t.log
   last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(echo "$last" | grep -o 'cov: [0-9]*' || true)
