@@ -32,7 +32,11 @@ if(NOT DEFINED PROJECT_NAME OR PROJECT_NAME STREQUAL "dogbox_fuzz" OR
   # ------------------------------------------------------- libFuzzer build
   project(dogbox_fuzz LANGUAGES C)
   set(CMAKE_C_STANDARD 11)
-  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  # -DDOGBOX_FUZZ_COVERAGE=ON (scripts/coverage.sh --readers): the same
+  # readers and targets with gcc --coverage and replay_main.c, to measure what
+  # the corpora reach
+  option(DOGBOX_FUZZ_COVERAGE "replay build with gcov instead of libFuzzer" OFF)
+  if(NOT DOGBOX_FUZZ_COVERAGE AND NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "the libFuzzer build needs clang: -DCMAKE_C_COMPILER=clang")
   endif()
   find_package(PkgConfig REQUIRED)
@@ -41,8 +45,13 @@ if(NOT DEFINED PROJECT_NAME OR PROJECT_NAME STREQUAL "dogbox_fuzz" OR
   pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
   pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
   find_package(OpenMP REQUIRED COMPONENTS C)
-  set(SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
-  add_compile_options(-Wall -Wextra -Werror ${SAN} -fsanitize=fuzzer-no-link)
+  if(DOGBOX_FUZZ_COVERAGE)
+    set(SAN --coverage -O0 -g)
+    add_compile_options(-Wall -Wextra -Werror ${SAN})
+  else()
+    set(SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
+    add_compile_options(-Wall -Wextra -Werror ${SAN} -fsanitize=fuzzer-no-link)
+  endif()
   add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE
                           DOGBOX_SOURCE_DATA_DIR="${DOGBOX_ROOT}/data" DOGBOX_VERSION="fuzz")
   # the readers and what they call: no FE, no CAD, no plots
@@ -60,9 +69,14 @@ if(NOT DEFINED PROJECT_NAME OR PROJECT_NAME STREQUAL "dogbox_fuzz" OR
   target_link_libraries(readers PUBLIC PkgConfig::GSL PkgConfig::IPOPT PkgConfig::YAML
                         PkgConfig::JANSSON OpenMP::OpenMP_C m dl pthread)
   foreach(t ${DOGBOX_FUZZ_TARGETS})
-    add_executable(${t} ${DOGBOX_FUZZ_DIR}/${t}.c)
+    if(DOGBOX_FUZZ_COVERAGE)
+      add_executable(${t} ${DOGBOX_FUZZ_DIR}/${t}.c ${DOGBOX_FUZZ_DIR}/replay_main.c)
+      target_link_options(${t} PRIVATE ${SAN})
+    else()
+      add_executable(${t} ${DOGBOX_FUZZ_DIR}/${t}.c)
+      target_link_options(${t} PRIVATE ${SAN} -fsanitize=fuzzer)
+    endif()
     target_link_libraries(${t} PRIVATE readers)
-    target_link_options(${t} PRIVATE ${SAN} -fsanitize=fuzzer)
   endforeach()
   return()
 endif()
