@@ -17,3 +17,8 @@ add_executable(bench_threads bench_threads.c load.c)
 target_link_libraries(bench_threads PRIVATE dogbox_static OpenMP::OpenMP_C)
 target_compile_definitions(bench_threads PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>")
 add_dependencies(bench_threads dogbox)
+# one `dogbox lap` process, the eq. (147) fit cache cold and warm
+add_executable(bench_lapcmd bench_lapcmd.c load.c)
+target_link_libraries(bench_lapcmd PRIVATE dogbox_static)
+target_compile_definitions(bench_lapcmd PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>")
+add_dependencies(bench_lapcmd dogbox)

@@ -67,7 +67,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dogboxConfig.cmake
 
 # pkg-config: `pkg-config --libs dogbox` links the shared library; with
 # --static, what the static one needs
-set(DOGBOX_PC_REQUIRES_PRIVATE "gsl ipopt yaml-0.1 jansson plplot assimp")
+set(DOGBOX_PC_REQUIRES_PRIVATE "gsl ipopt yaml-0.1 jansson plplot assimp nettle")
 set(DOGBOX_PC_LIBS_PRIVATE "-lcholmod -lgmp -lmpfr")
 foreach(tk TKSTEP TKXSBase TKShHealing TKMesh TKOffset TKBool TKBO TKPrim TKTopAlgo TKGeomAlgo
            TKBRep TKGeomBase TKG3d TKG2d TKMath TKernel)

@@ -8,6 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config  # C11 toolchain and the CMake build
   libgsl-dev                        # quadrature, roots, interpolation (sim/)
+  nettle-dev                        # SHA-256 of the eq. (147) fit cache's key (sim/fitcache.c)
   coinor-libipopt-dev               # constrained optimisation (analytic optimum)
   liblapack-dev libblas-dev         # named on ipopt.pc's link line (only Recommends there)
   libyaml-dev                       # car files (io/)

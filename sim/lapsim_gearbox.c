@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "fitcache.h"
 #include "lapsim_internal.h"
 
 /* ----------------------------------------------------------- gearbox */
@@ -99,6 +100,13 @@ dogbox_status sim_lap_set_gears(sim_lap *w, int gears, const double *ratios, dog
    * lacks the power to reach the limit in a corner) */
   if (!w->fitted) {
     w->fit_n = w->st.fit_n;
+    /* kept on disk between processes, keyed by every input (fitcache.h) */
+    sim_fit_inputs fin = {w->e, &w->v, &w->d, &w->st, w->gears, w->ratio};
+    if (sim_fit_cache_load(&fin, w->fit_f) == SIM_FIT_CACHE_HIT) {
+      memcpy(w->fit_r, w->st.fit_radius, (size_t)w->fit_n * sizeof *w->fit_r);
+      w->fitted = 1;
+      return 0;
+    }
     for (int k = 0; k < w->fit_n; ++k) {
       double rho = w->st.fit_radius[k], u;
       w->fit_r[k] = rho;
@@ -110,6 +118,7 @@ dogbox_status sim_lap_set_gears(sim_lap *w, int gears, const double *ratios, dog
       fprintf(stderr, "FIT rho=%g u=%.6f uth=%.6f f=%.6f\n", rho, u, uth, w->fit_f[k]);
 #endif
     }
+    sim_fit_cache_store(&fin, w->fit_f);
     w->fitted = 1;
   }
   return 0;

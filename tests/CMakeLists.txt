@@ -29,6 +29,8 @@ dogbox_test(test_fea)
 dogbox_test(test_parallel ${CMAKE_DL_LIBS})
 dogbox_test(test_tyre)
 dogbox_test(test_lapsim)
+# the eq. (147) fit cache (sim/fitcache.h); nettle for the checksums it forges
+dogbox_test(test_fitcache PkgConfig::NETTLE)
 target_compile_definitions(test_lapsim PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 dogbox_cli_test(test_cli_lap)
 dogbox_test(test_strength)
@@ -70,3 +72,9 @@ if(DOGBOX_SANITIZE)
 endif()
 set_tests_properties(test_python PROPERTIES ENVIRONMENT "${DOGBOX_PYTHON_ENV}")
 add_dependencies(dogbox dogbox_shared) # the tests run both
+
+# The eq. (147) fit cache of every test in the build tree, never in the
+# user's $XDG_CACHE_HOME (test_fitcache sets its own folder)
+get_property(DOGBOX_ALL_TESTS DIRECTORY PROPERTY TESTS)
+set_property(TEST ${DOGBOX_ALL_TESTS} APPEND PROPERTY ENVIRONMENT
+             "DOGBOX_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
