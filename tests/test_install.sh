@@ -27,6 +27,11 @@ dynsyms=$(nm -D --defined-only "$lib/libdogbox.so.0")
 if grep -q ' par_' <<< "$dynsyms"; then
   echo "libdogbox.so.0 exports parallel.h's par_* symbols" >&2; exit 1
 fi
+# nor the fit cache of sim/ (sim/fitcache.h is internal)
+test ! -e "$prefix/include/dogbox/fitcache.h"
+if grep -q ' sim_fit_cache' <<< "$dynsyms"; then
+  echo "libdogbox.so.0 exports sim/fitcache.h's symbols" >&2; exit 1
+fi
 grep -q ' T par_threads$' <<< "$(nm "$lib/libdogbox.a" 2>/dev/null)"
 test -f "$lib/pkgconfig/dogbox.pc"
 test -f "$lib/cmake/dogbox/dogboxConfig.cmake"
