@@ -9,6 +9,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -30,6 +31,9 @@ static const char *DEFAULT[] = {
 
 int main(int argc, char **argv) {
   dogbox_ctx_init(NULL); /* turns GSL's abort handler off */
+  /* the fits of eq. (147) computed, not read from the fit cache (unless
+   * DOGBOX_CACHE_DIR says otherwise): bench_lapcmd times the cache */
+  setenv("DOGBOX_CACHE_DIR", "", 0);
   design_car car;
   io_car_errors errs;
   if (io_car_load(NULL, NULL, 0, &car, NULL, &errs)) {
