@@ -123,6 +123,14 @@ void sim_fit_cache_key(const sim_fit_inputs *in, unsigned char key[32]) {
   put_s(&h, DOGBOX_FIT_BUILD);
   put_s(&h, gnu_get_libc_version());
   put_s(&h, gsl_version);
+#if defined(__x86_64__) || defined(__i386__)
+  /* glibc's libm picks its sin, atan, exp by the CPU (FMA and AVX2 variants,
+   * which may differ in the last bit): a cache folder shared by machines
+   * (an NFS home) keeps their fits apart */
+  __builtin_cpu_init();
+  put_i(&h, __builtin_cpu_supports("fma"));
+  put_i(&h, __builtin_cpu_supports("avx2"));
+#endif
   vehicle(&h, in->vehicle);
   driver(&h, in->driver);
   settings(&h, in->settings);

@@ -4,7 +4,8 @@
  *
  * The key is a SHA-256 (nettle) over a version tag, the build (a SHA-256 of
  * sim/'s and core/'s sources taken when the library is built, the compiler
- * and its flags, the C library's and GSL's versions) and every input the
+ * and its flags, the C library's and GSL's versions, whether the CPU has
+ * the FMA and AVX2 that pick libm's variants) and every input the
  * fits read: each field of the vehicle (tyre included), the driver, the lap
  * settings, the engine (its table too) and the gearbox the workspace had
  * when it fitted. A change of any of them, or of the code, is another key:
