@@ -1,5 +1,5 @@
 /* cmd_drum.c — `dogbox drum [CAR.yaml] [--step F] [--stl F] [--dxf F] [--plot F.png] [--json]`.
- * The DXF comes with the control points as CSV beside it (F with .csv).
+ * The DXF comes with the control points as CSV beside it (F_control_points.csv).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cmd_drum.h"
 
@@ -8,7 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "input_error.h"
+#include "cli_table.h"
+#include "progress.h"
 
 #define DEG (180.0 / SIM_PI)
 #define usage(...) cli_input_error("dogbox drum", __VA_ARGS__)
@@ -47,25 +48,13 @@ static void print(const shiftdrum_design *d, FILE *out) {
 }
 
 int cmd_drum(int argc, char **argv) {
-  const char *car_path = NULL, *step = NULL, *stl = NULL, *dxf = NULL, *png = NULL;
-  int json = 0, n_sets = 0, q;
-  io_override sets[MAX_SETS];
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    const char **file = !strcmp(s, "--step") ? &step : !strcmp(s, "--stl") ? &stl
-                      : !strcmp(s, "--dxf") ? &dxf : !strcmp(s, "--plot") ? &png : NULL;
-    if (file) {
-      if (!v) return usage("%s needs a file", s);
-      *file = v, ++k;
-    } else if ((q = cli_shared_arg("dogbox drum", argc, argv, &k, &car_path, sets, &n_sets,
-                                   MAX_SETS))) {
-      if (q == 2) return q;
-    } else if (!strcmp(s, "--json")) {
-      json = 1;
-    } else { /* cli_shared_arg took every argument that is not an option */
-      return usage("unknown option %s", s);
-    }
-  }
+  cli_args a;
+  int q;
+  if ((q = cli_parse(cli_command_named("drum"), argc, argv, &a)) != CLI_GO) return q;
+  const char *car_path = a.car, *step = cli_text(&a, "--step"), *stl = cli_text(&a, "--stl");
+  const char *dxf = cli_text(&a, "--dxf"), *png = cli_text(&a, "--plot");
+  int json = cli_flag(&a, "--json"), n_sets = a.n_sets;
+  const io_override *sets = a.sets;
   design_car car;
   io_car_where where;
   int rc = io_car_load_or_report(car_path, sets, n_sets, &car, &where, stderr);
@@ -92,11 +81,14 @@ int cmd_drum(int argc, char **argv) {
     goto done;
   }
   shiftdrum_design *d = &dr.d;
+  /* the control points beside the DXF under the name `dogbox design` gives
+   * them: drum.dxf → drum_control_points.csv */
   char csv[1100];
   if (dxf) {
     const char *dot = strrchr(dxf, '.'), *slash = strrchr(dxf, '/');
-    if (dot && (!slash || dot > slash)) snprintf(csv, sizeof csv, "%.*s.csv", (int)(dot - dxf), dxf);
-    else snprintf(csv, sizeof csv, "%s.csv", dxf);
+    if (dot && (!slash || dot > slash))
+      snprintf(csv, sizeof csv, "%.*s_control_points.csv", (int)(dot - dxf), dxf);
+    else snprintf(csv, sizeof csv, "%s_control_points.csv", dxf);
   }
   io_drum_files f = {step, stl, dxf, dxf ? csv : NULL, png};
   io_drum_written w;
@@ -105,6 +97,8 @@ int cmd_drum(int argc, char **argv) {
     rc = 1;
     goto done;
   }
+  const char *wrote[5] = {step, stl, dxf, dxf ? csv : NULL, png};
+  cli_print_written("dogbox drum", wrote, 5);
   if (json) {
     io_json_print(io_json_drum(d), stdout, 0);
   } else {

@@ -1,7 +1,8 @@
 /* cmd_lap.c — see cmd_lap.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#include "input_error.h"
+#include "cli_table.h"
 #include "cmd_lap.h"
+#include "progress.h"
 
 #include <errno.h>
 #include <jansson.h>
@@ -13,136 +14,26 @@
 
 #define RPM SIM_RPM_TO_RAD_S
 
-typedef struct {
-  const char *car, *track, *ratios, *telemetry, *laps;
-  int json;
-  io_override sets[MAX_SETS];
-  int n_sets;
-} lap_args;
-
 #define bad(...) cli_input_error("dogbox", __VA_ARGS__)
 
-/* allowed: t (--track), l (--laps), m (--telemetry) */
-static int parse(int argc, char **argv, const char *allowed, lap_args *a) {
-  memset(a, 0, sizeof *a);
-  for (int k = 0, q; k < argc; ++k) {
-    const char *s = argv[k];
-    const char **slot = NULL;
-    if (!strcmp(s, "--track") && strchr(allowed, 't')) slot = &a->track;
-    else if (!strcmp(s, "--laps") && strchr(allowed, 'l')) slot = &a->laps;
-    else if (!strcmp(s, "--telemetry") && strchr(allowed, 'm')) slot = &a->telemetry;
-    else if (!strcmp(s, "--ratios")) slot = &a->ratios;
-    if (slot) {
-      if (k + 1 >= argc) return bad("%s needs a value", s);
-      *slot = argv[++k];
-    } else if ((q = cli_shared_arg("dogbox", argc, argv, &k, &a->car, a->sets, &a->n_sets,
-                                   MAX_SETS))) {
-      if (q == 2) return q;
-    } else if (!strcmp(s, "--json")) {
-      a->json = 1;
-    } else { /* cli_shared_arg took every argument that is not an option */
-      return bad("unknown option %s", s);
-    }
-  }
-  return 0;
-}
-
-static int load(const lap_args *a, design_car *car) {
+static int load(const cli_args *a, design_car *car) {
   return io_car_load_or_report(a->car, a->sets, a->n_sets, car, NULL, stderr);
 }
 
-/* "r1,r2,..." → strictly decreasing positive ratios */
-static int parse_ratios(const char *s, double *r, int *n) {
-  *n = 0;
-  const char *p = s;
-  while (*p) {
-    char *end;
-    errno = 0;
-    double v = strtod(p, &end);
-    if (end == p || errno || !isfinite(v) || !(v > 0)) return -1;
-    if (*n >= SIM_MAX_GEARS) return -2;
-    if (*n && !(v < r[*n - 1])) return -3;
-    r[(*n)++] = v;
-    p = end;
-    if (*p == ',') {
-      ++p;
-      if (!*p) return -1;
-    } else if (*p) {
-      return -1;
-    }
-  }
-  return *n ? 0 : -1;
-}
-
-static int get_ratios(const lap_args *a, const double *def, size_t ndef, double *r, int *n) {
-  if (!a->ratios) {
-    for (size_t k = 0; k < ndef; ++k) r[k] = def[k];
-    *n = (int)ndef;
-    for (int k = 1; k < *n; ++k)
-      if (!(r[k] < r[k - 1])) return bad("the car file's ratios must decrease strictly");
+/* --ratios (parsed, strictly decreasing, by the table), else the car's */
+static int get_ratios(const cli_args *a, const double *def, size_t ndef, double *r, int *n) {
+  const cli_value *v = cli_get(a, "--ratios");
+  if (v->given) {
+    for (int k = 0; k < v->n; ++k) r[k] = v->list[k];
+    *n = v->n;
     return 0;
   }
-  int q = parse_ratios(a->ratios, r, n);
-  if (q == -2) return bad("--ratios: at most %d gears (got more)", SIM_MAX_GEARS);
-  if (q == -3)
-    return bad("--ratios must decrease strictly, first gear first (got %s)", a->ratios);
-  if (q) return bad("--ratios needs positive numbers separated by commas (got %s)", a->ratios);
+  for (size_t k = 0; k < ndef; ++k) r[k] = def[k];
+  *n = (int)ndef;
+  for (int k = 1; k < *n; ++k)
+    if (!(r[k] < r[k - 1])) return bad("the car file's ratios must decrease strictly");
   return 0;
 }
-
-/* ------------------------------------------------------------ telemetry */
-
-typedef struct {
-  char *buf;
-  size_t len, cap;
-  int oom;
-} sbuf;
-
-static void sb_printf(sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void sb_printf(sbuf *b, const char *fmt, ...) {
-  if (b->oom) return;
-  for (;;) {
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(b->buf ? b->buf + b->len : NULL, b->buf ? b->cap - b->len : 0, fmt, ap);
-    va_end(ap);
-    if (n < 0) {
-      b->oom = 1;
-      return;
-    }
-    if (b->buf && b->len + (size_t)n < b->cap) {
-      b->len += (size_t)n;
-      return;
-    }
-    size_t nc = b->cap ? 2 * b->cap : 1 << 16;
-    while (nc < b->len + (size_t)n + 1) nc *= 2;
-    char *g = realloc(b->buf, nc);
-    if (!g) {
-      b->oom = 1;
-      return;
-    }
-    b->buf = g, b->cap = nc;
-  }
-}
-
-static void tel_row(const sim_lap_sample *p, void *ctx) {
-  sbuf *b = ctx;
-  const double D = 180.0 / SIM_PI;
-  sb_printf(b, "%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%d,%.1f,%.4f,%.4f,%.3f", p->t, p->s, p->x,
-            p->y, p->speed, p->ax, p->ay, p->gear, p->w_engine / RPM, p->throttle, p->brake,
-            p->steer * D);
-  for (int k = 0; k < 4; ++k) sb_printf(b, ",%.1f", p->Fz[k]);
-  for (int k = 0; k < 4; ++k) sb_printf(b, ",%.5f", p->K[k]);
-  for (int k = 0; k < 4; ++k) sb_printf(b, ",%.4f", p->alpha[k] * D);
-  sb_printf(b, ",%.4f\n", p->deviation);
-}
-
-static const char *TEL_HEADER =
-    "t_s,s_m,x_m,y_m,speed_m_per_s,ax_m_per_s2,ay_m_per_s2,gear,engine_rpm,throttle,brake,"
-    "steering_wheel_deg,Fz1_N,Fz2_N,Fz3_N,Fz4_N,K1,K2,K3,K4,alpha1_deg,alpha2_deg,alpha3_deg,"
-    "alpha4_deg,deviation_m\n"
-    "# wheels: 1 front right, 2 front left, 3 rear right, 4 rear left; deviation from the "
-    "racing line, positive left\n";
 
 /* ---------------------------------------------------------------- common */
 
@@ -163,7 +54,7 @@ static void session_free(session *s) {
 }
 
 /* loads the car, the track and the gearbox; returns 0 or an exit status */
-static int prepare(const lap_args *a, const char *track, int closed, session *s) {
+static int prepare(const cli_args *a, const char *track, int closed, session *s) {
   int rc;
   if ((rc = load(a, &s->car))) return rc;
   /* the car file's gearbox for the event, unless --ratios gives one */
@@ -185,59 +76,46 @@ static int prepare(const lap_args *a, const char *track, int closed, session *s)
   return 0;
 }
 
-/* checks that the telemetry file can be created (before any work) */
-static int telemetry_writable(const char *path) {
-  char tmp[1100];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "wb");
-  if (!f) return bad("--telemetry %s: cannot create the file: %s", path, strerror(errno));
-  fclose(f);
-  remove(tmp);
-  return 0;
-}
-
 /* ------------------------------------------------------------------ lap */
 
 int cmd_lap(int argc, char **argv) {
-  lap_args a;
+  cli_args a;
   int rc;
-  if ((rc = parse(argc, argv, "tlm", &a))) return rc;
-  if (!a.track) return bad("lap needs --track NAME|FILE");
-  int laps = 0;
-  if (a.laps) {
-    char *end;
-    long v = strtol(a.laps, &end, 10);
-    if (end == a.laps || *end || v < 1 || v > SIM_LAP_MAX_LAPS)
-      return bad("--laps must be an integer from 1 to %d (got %s)", SIM_LAP_MAX_LAPS, a.laps);
-    laps = (int)v;
-  }
+  if ((rc = cli_parse(cli_command_named("lap"), argc, argv, &a)) != CLI_GO) return rc;
+  const char *track = cli_text(&a, "--track"), *telemetry = cli_text(&a, "--telemetry");
+  if (!track) return bad("lap needs --track NAME|FILE");
+  int laps = (int)cli_number(&a, "--laps", 0);
   session s = {0};
-  if (a.telemetry && (rc = telemetry_writable(a.telemetry))) return rc;
-  if ((rc = prepare(&a, a.track, 1, &s))) {
+  if ((rc = prepare(&a, track, 1, &s))) {
     session_free(&s);
     return rc;
   }
   if (!laps) laps = s.car.lap_laps;
-  sbuf tel = {0};
-  if (a.telemetry) sb_printf(&tel, "%s", TEL_HEADER);
+  io_telemetry tel = {0};
   sim_lap_result r;
   dogbox_error e;
-  if (sim_lap_run(s.ws, s.track, laps, &r, a.telemetry ? tel_row : NULL, &tel, &e)) {
+  if (sim_lap_run(s.ws, s.track, laps, &r, telemetry ? io_telemetry_keep : NULL, &tel, &e)) {
     fprintf(stderr, "dogbox lap: %s (track %s)\n", e.msg, s.track_path);
-    free(tel.buf);
+    io_telemetry_free(&tel);
     session_free(&s);
     return 1;
   }
-  if (a.telemetry) {
-    if (tel.oom || io_write_file_atomic(a.telemetry, tel.buf, tel.len)) {
-      fprintf(stderr, "dogbox lap: cannot write %s\n", a.telemetry);
-      free(tel.buf);
+  if (telemetry) {
+    char side[1100];
+    io_telemetry_sidecar(telemetry, side, sizeof side);
+    dogbox_status st = tel.oom ? dogbox_fail(&e, DOGBOX_NO_MEMORY, "out of memory")
+                               : io_telemetry_write(telemetry, side, tel.s, tel.n,
+                                                    sim_track_length(s.track), r.laps, track, &e);
+    io_telemetry_free(&tel);
+    if (st) {
+      fprintf(stderr, "dogbox lap: %s\n", e.msg);
       session_free(&s);
       return 1;
     }
-    free(tel.buf);
+    const char *wrote[2] = {telemetry, side};
+    cli_print_written("dogbox lap", wrote, 2);
   }
-  if (a.json) {
+  if (cli_flag(&a, "--json")) {
     io_json_print(io_json_lap(&r), stdout, 0);
   } else {
     printf("track %s: racing line %.1f m, %d laps, %d gears\n", s.track_path,
@@ -259,9 +137,9 @@ int cmd_lap(int argc, char **argv) {
 /* ---------------------------------------------------------------- accel */
 
 int cmd_accel(int argc, char **argv) {
-  lap_args a;
+  cli_args a;
   int rc;
-  if ((rc = parse(argc, argv, "", &a))) return rc;
+  if ((rc = cli_parse(cli_command_named("accel"), argc, argv, &a)) != CLI_GO) return rc;
   session s = {0};
   if ((rc = prepare(&a, "acceleration_75m", 0, &s))) {
     session_free(&s);
@@ -274,7 +152,7 @@ int cmd_accel(int argc, char **argv) {
     session_free(&s);
     return 1;
   }
-  if (a.json) {
+  if (cli_flag(&a, "--json")) {
     io_json_print(io_json_accel(&r), stdout, 0);
   } else {
     printf("acceleration, %.0f m from standstill, %d gears:\n", s.car.accel_distance, s.gears);

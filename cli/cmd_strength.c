@@ -12,22 +12,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "input_error.h"
+#include "cli_table.h"
 
 #define MAX_BINS 4096
 
 #define bad(...) cli_input_error("dogbox strength", __VA_ARGS__)
-
-static int num(const char *opt, const char *text, double *out) {
-  char *end;
-  double v = text ? strtod(text, &end) : 0;
-  if (!text || end == text || *end || !isfinite(v)) {
-    fprintf(stderr, "dogbox strength: %s needs a number (got %s)\n", opt, text ? text : "nothing");
-    return -1;
-  }
-  *out = v;
-  return 0;
-}
 
 /* The spectrum CSV (README "dogbox strength", io_material.h): a refused row
  * is named by file and line, the other refusals as bad input. */
@@ -43,50 +32,23 @@ static int read_spectrum(const char *path, strength_bin *bins, size_t *n) {
 }
 
 int cmd_strength(int argc, char **argv) {
-  const char *car_path = NULL, *material = NULL, *spectrum = NULL;
-  io_override sets[MAX_SETS];
-  int n_sets = 0, json = 0, best_x1 = 0, have_x2 = 0;
-  double pair_k = 0, m = NAN, z1 = NAN, z2 = NAN, x1 = 0, x2 = 0, ad = 0, alpha = NAN;
-  double width = NAN, torque = NAN, speed = NAN, life_h = NAN;
+  cli_args a;
+  int rc0;
+  if ((rc0 = cli_parse(cli_command_named("strength"), argc, argv, &a)) != CLI_GO) return rc0;
+  const char *car_path = a.car, *material = cli_text(&a, "--material");
+  const char *spectrum = cli_text(&a, "--spectrum");
+  const io_override *sets = a.sets;
+  int n_sets = a.n_sets, json = cli_flag(&a, "--json"), best_x1 = cli_flag(&a, "--best-x1");
+  int have_x2 = cli_flag(&a, "--x2");
+  double pair_k = cli_number(&a, "--pair", 0), m = cli_number(&a, "--m", NAN);
+  double z1 = cli_number(&a, "--z1", NAN), z2 = cli_number(&a, "--z2", NAN);
+  double x1 = cli_number(&a, "--x1", 0), x2 = cli_number(&a, "--x2", 0);
+  double ad = cli_number(&a, "--a", 0), alpha = cli_number(&a, "--alpha", NAN);
+  double width = cli_number(&a, "--width-mm", NAN), torque = cli_number(&a, "--torque-Nm", NAN);
+  double speed = cli_number(&a, "--speed-rpm", NAN), life_h = cli_number(&a, "--life-h", NAN);
   double rack[3] = {NAN, NAN, NAN};
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    int used = 1, r = 0, q;
-    if ((q = cli_shared_arg("dogbox strength", argc, argv, &k, &car_path, sets, &n_sets,
-                            MAX_SETS))) {
-      if (q == 2) return q;
-      continue;
-    }
-    if (!strcmp(s, "--pair")) r = num(s, v, &pair_k);
-    else if (!strcmp(s, "--m")) r = num(s, v, &m);
-    else if (!strcmp(s, "--z1")) r = num(s, v, &z1);
-    else if (!strcmp(s, "--z2")) r = num(s, v, &z2);
-    else if (!strcmp(s, "--x1")) r = num(s, v, &x1);
-    else if (!strcmp(s, "--x2")) r = num(s, v, &x2), have_x2 = 1;
-    else if (!strcmp(s, "--a")) r = num(s, v, &ad);
-    else if (!strcmp(s, "--alpha")) r = num(s, v, &alpha);
-    else if (!strcmp(s, "--width-mm")) r = num(s, v, &width);
-    else if (!strcmp(s, "--torque-Nm")) r = num(s, v, &torque);
-    else if (!strcmp(s, "--speed-rpm")) r = num(s, v, &speed);
-    else if (!strcmp(s, "--life-h")) r = num(s, v, &life_h);
-    else if (!strcmp(s, "--rack")) {
-      if (!v || sscanf(v, "%lf,%lf,%lf", &rack[0], &rack[1], &rack[2]) != 3)
-        return bad("--rack needs HA,HF,RHO, e.g. 1.0,1.25,0.38 (got %s)", v ? v : "nothing");
-    } else if (!strcmp(s, "--material")) { if (!(material = v)) return bad("%s needs a name", s); }
-    else if (!strcmp(s, "--spectrum")) { if (!(spectrum = v)) return bad("%s needs a CSV file", s); }
-    else {
-      used = 0;
-      if (!strcmp(s, "--json")) json = 1;
-      else if (!strcmp(s, "--best-x1")) best_x1 = 1;
-      else return bad("unknown option %s", s); /* cli_shared_arg took the rest */
-    }
-    if (r) return EXIT_INPUT;
-    k += used;
-  }
-  if (!isnan(width) && !(width > 0)) return bad("--width-mm must be > 0 (got %s)", "a zero or negative width");
-  if (!isnan(torque) && !(torque > 0)) return bad("%s must be > 0", "--torque-Nm");
-  if (!isnan(speed) && !(speed > 0)) return bad("%s must be > 0", "--speed-rpm");
-  if (!isnan(life_h) && !(life_h > 0)) return bad("%s must be > 0 hours", "--life-h");
+  const cli_value *rk = cli_get(&a, "--rack");
+  if (rk->given) rack[0] = rk->list[0], rack[1] = rk->list[1], rack[2] = rk->list[2];
   if (!isnan(life_h) && spectrum) return bad("give %s, not both", "either --life-h or --spectrum");
 
   design_car car;
@@ -101,10 +63,6 @@ int cmd_strength(int argc, char **argv) {
   if (pair_k != 0 && explicit_pair) return bad("give either --pair K or --m/--z1/--z2, %s", "not both");
   if (explicit_pair) {
     if (isnan(m) || isnan(z1) || isnan(z2)) return bad("an explicit pair needs --m, --z1 and --z2%s", "");
-    if (z1 != floor(z1) || z2 != floor(z2) || z1 < 5 || z2 < 5 || z1 > 1000 || z2 > 1000)
-      return bad("--z1 and --z2 must be whole tooth counts from 5 to 1000%s", "");
-    if (!(m > 0)) return bad("--m must be > 0 mm%s", "");
-    if (ad < 0) return bad("--a must be > 0 mm%s", "");
     geartooth_pair_params p;
     memset(&p, 0, sizeof p);
     p.m = m * 1e-3, p.z[0] = (int)z1, p.z[1] = (int)z2, p.x[0] = x1, p.x[1] = x2, p.a = ad * 1e-3;
@@ -117,7 +75,7 @@ int cmd_strength(int argc, char **argv) {
     if (design_pair_from_params(&ctx.error, &car, &p, isnan(width) ? 12e-3 : width * 1e-3, &sp) != 0)
       return bad("%s", dogbox_error_text(&ctx.error, err, sizeof err));
   } else {
-    if (pair_k != floor(pair_k) || pair_k < 1)
+    if (pair_k < 1)
       return bad("give --pair K (a row of gears.pairs) or an explicit pair (--m --z1 --z2)%s", "");
     if (design_pair_from_car(&ctx.error, &car, (int)pair_k - 1, &sp) != 0)
       return bad("%s", dogbox_error_text(&ctx.error, err, sizeof err));

@@ -1,6 +1,6 @@
 /* cmd_teeth.c — see cmd_teeth.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#include "input_error.h"
+#include "cli_table.h"
 #include "cmd_teeth.h"
 
 #include <errno.h>
@@ -13,28 +13,6 @@
 
 
 #define bad(...) cli_input_error("dogbox ratios teeth", __VA_ARGS__)
-
-/* "r1,r2,..." → positive numbers; the order is checked by the search, which
- * names the offending gear */
-static int parse_list(const char *s, double *r, int cap, int *n) {
-  *n = 0;
-  const char *p = s;
-  while (*p) {
-    char *end;
-    errno = 0;
-    double v = strtod(p, &end);
-    if (end == p || errno || !isfinite(v)) return -1;
-    if (*n >= cap) return -2;
-    r[(*n)++] = v;
-    p = end;
-    if (*p == ',') {
-      if (!*++p) return -1;
-    } else if (*p) {
-      return -1;
-    }
-  }
-  return *n ? 0 : -1;
-}
 
 static void print(const design_teeth_result *s, FILE *out) {
   const geartooth_teeth_params *p = &s->params;
@@ -69,40 +47,19 @@ static void print(const design_teeth_result *s, FILE *out) {
 }
 
 int cmd_ratios_teeth(int argc, char **argv) {
-  const char *car_path = NULL, *ratios_text = NULL;
-  int json = 0, launch = 0, free_first = 0, no_check = 0;
-  io_override sets[MAX_SETS] = {{NULL}};
-  int n_sets = 0, q;
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k];
-    if (!strcmp(s, "--ratios")) {
-      if (k + 1 >= argc) return bad("--ratios needs r1,r2,...");
-      ratios_text = argv[++k];
-    } else if ((q = cli_shared_arg("dogbox ratios teeth", argc, argv, &k, &car_path, sets,
-                                   &n_sets, MAX_SETS))) {
-      if (q == 2) return q;
-    } else if (!strcmp(s, "--json")) {
-      json = 1;
-    } else if (!strcmp(s, "--launch-gear")) {
-      launch = 1;
-    } else if (!strcmp(s, "--free-first")) {
-      free_first = 1;
-    } else if (!strcmp(s, "--no-pair-check")) {
-      no_check = 1;
-    } else { /* cli_shared_arg took every argument that is not an option */
-      return bad("unknown option %s", s);
-    }
-  }
+  cli_args a;
+  int rc;
+  if ((rc = cli_parse(cli_command_named("ratios teeth"), argc, argv, &a)) != CLI_GO) return rc;
+  int launch = cli_flag(&a, "--launch-gear"), free_first = cli_flag(&a, "--free-first");
+  int no_check = cli_flag(&a, "--no-pair-check");
   design_car car;
-  int rc = io_car_load_or_report(car_path, sets, n_sets, &car, NULL, stderr);
-  if (rc) return rc;
+  if ((rc = io_car_load_or_report(a.car, a.sets, a.n_sets, &car, NULL, stderr))) return rc;
   double r[GEARTOOTH_TEETH_MAX_GEARS + 1];
   int n = 0;
-  if (ratios_text) {
-    int q = parse_list(ratios_text, r, GEARTOOTH_TEETH_MAX_GEARS, &n);
-    if (q == -2) return bad("--ratios: at most %d gears", GEARTOOTH_TEETH_MAX_GEARS);
-    if (q) return bad("--ratios needs numbers separated by commas, first gear first (got %s)",
-                      ratios_text);
+  const cli_value *rv = cli_get(&a, "--ratios");
+  if (rv->given) {
+    /* the order is checked by the search, which names the offending gear */
+    for (int k = 0; k < rv->n && k < GEARTOOTH_TEETH_MAX_GEARS; ++k) r[n++] = rv->list[k];
   } else {
     /* the car file's gearbox, as `dogbox lap` uses it */
     for (size_t k = 0; k < car.lap_ratios_len && k < GEARTOOTH_TEETH_MAX_GEARS; ++k)
@@ -123,7 +80,7 @@ int cmd_ratios_teeth(int argc, char **argv) {
     }
     return bad("%s", err);
   }
-  if (json) io_json_print(io_json_teeth(&st), stdout, 0);
+  if (cli_flag(&a, "--json")) io_json_print(io_json_teeth(&st), stdout, 0);
   else print(&st, stdout);
   return 0;
 }

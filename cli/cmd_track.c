@@ -1,7 +1,8 @@
 /* cmd_track.c — see cmd_track.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#include "input_error.h"
+#include "cli_table.h"
 #include "cmd_track.h"
+#include "progress.h"
 
 #include <errno.h>
 #include <jansson.h>
@@ -13,15 +14,6 @@
 
 
 #define bad(...) cli_input_error("dogbox track generate", __VA_ARGS__)
-
-static int number(const char *opt, const char *text, double *v) {
-  char *end;
-  errno = 0;
-  *v = text ? strtod(text, &end) : NAN;
-  if (!text || end == text || *end || errno || !isfinite(*v))
-    return bad("%s needs a number (got %s)", opt, text ? text : "nothing");
-  return 0;
-}
 
 /* The final check of a layout: the car drives two laps of it with the car
  * file's gearbox (lap.ratios). The rules do not bound what the simulator's
@@ -54,45 +46,20 @@ static int drivable(const double *x, const double *y, const double *wr, const do
   return ok;
 }
 
-static int generate(int argc, char **argv) {
+int cmd_track_generate(int argc, char **argv) {
+  cli_args a;
+  int rc;
+  if ((rc = cli_parse(cli_command_named("track generate"), argc, argv, &a)) != CLI_GO) return rc;
   sim_trackgen_params p;
   sim_trackgen_params_default(&p);
-  const char *out = NULL, *car_path = NULL;
-  int json = 0, check = 1;
-  io_override sets[MAX_SETS] = {{NULL}};
-  int n_sets = 0, q;
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    if (!strcmp(s, "--seed")) {
-      char *end;
-      errno = 0;
-      unsigned long long q = v ? strtoull(v, &end, 10) : 0;
-      if (!v || end == v || *end || errno || v[0] == '-' || q > 0xffffffffULL)
-        return bad("--seed needs a whole number from 0 to 4294967295 (got %s)", v ? v : "nothing");
-      p.seed = (unsigned long)q, ++k;
-    } else if (!strcmp(s, "--length-m")) {
-      if (number(s, v, &p.length)) return EXIT_INPUT;
-      ++k;
-    } else if (!strcmp(s, "--width-m")) {
-      if (number(s, v, &p.width)) return EXIT_INPUT;
-      ++k;
-    } else if (!strcmp(s, "-o")) {
-      if (!v) return bad("-o needs a file name");
-      out = v, ++k;
-    } else if (!strcmp(s, "--json")) {
-      json = 1;
-    } else if (!strcmp(s, "--no-drive-check")) {
-      check = 0;
-    } else if ((q = cli_shared_arg("dogbox track generate", argc, argv, &k, &car_path, sets,
-                                   &n_sets, MAX_SETS))) {
-      if (q == 2) return q;
-    } else { /* cli_shared_arg took every argument that is not an option */
-      return bad("unknown option %s", s);
-    }
-  }
+  const char *out = cli_text(&a, "-o"), *car_path = a.car;
+  int json = cli_flag(&a, "--json"), check = !cli_flag(&a, "--no-drive-check");
+  int n_sets = a.n_sets;
+  const io_override *sets = a.sets;
+  p.seed = (unsigned long)cli_number(&a, "--seed", (double)p.seed);
+  p.length = cli_number(&a, "--length-m", p.length);
+  p.width = cli_number(&a, "--width-m", p.width);
   if (!out) return bad("-o FILE.csv is required");
-  if (!(p.length >= 100 && p.length <= 1e5))
-    return bad("--length-m must be 100 to 100000 (got %g)", p.length);
   if (!(p.width >= p.width_min))
     return bad("--width-m must be at least %g, the rules' minimum track width (got %g)",
                p.width_min, p.width);
@@ -101,8 +68,7 @@ static int generate(int argc, char **argv) {
   sim_engine *engine = NULL;
   dogbox_error e;
   if (check) {
-    int rc = io_car_load_or_report(car_path, sets, n_sets, &car, NULL, stderr);
-    if (rc) return rc;
+    if ((rc = io_car_load_or_report(car_path, sets, n_sets, &car, NULL, stderr))) return rc;
     if (sim_engine_create(&car.engine, &engine, &e) ||
         sim_lap_create(engine, &car.vehicle, &car.driver, &car.lap, &dc.ws, &e) ||
         sim_lap_set_gears(dc.ws, (int)car.lap_ratios_len, car.lap_ratios, &e)) {
@@ -147,6 +113,8 @@ static int generate(int argc, char **argv) {
     return 1;
   }
   free(buf);
+  const char *wrote[1] = {out};
+  cli_print_written("dogbox track generate", wrote, 1);
   int count[5] = {0};
   double straight_max = 0, r_min = INFINITY, r_max = 0, sp_min = INFINITY, sp_max = 0;
   for (size_t k = 0; k < r.n_elements; ++k) {
@@ -193,8 +161,3 @@ static int generate(int argc, char **argv) {
   return 0;
 }
 
-int cmd_track(int argc, char **argv) {
-  if (argc >= 1 && !strcmp(argv[0], "generate")) return generate(argc - 1, argv + 1);
-  fprintf(stderr, "dogbox: track needs a method: dogbox track generate ...\n(see dogbox --help)\n");
-  return EXIT_INPUT;
-}

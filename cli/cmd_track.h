@@ -7,7 +7,7 @@
 #ifndef DOGBOX_CLI_CMD_TRACK_H
 #define DOGBOX_CLI_CMD_TRACK_H
 
-/* argv holds the arguments after `track` */
-int cmd_track(int argc, char **argv);
+/* argv holds the arguments after `track generate` */
+int cmd_track_generate(int argc, char **argv);
 
 #endif

@@ -15,131 +15,62 @@
 #include "cmd_strength.h"
 #include "cmd_teeth.h"
 #include "cmd_track.h"
+#include "cli_table.h"
 #include "input_error.h"
+#include "progress.h"
 
-
-static const char *USAGE =
-    "dogbox " DOGBOX_VERSION " — race-car dog-box gearbox design\n"
-    "\n"
-    "usage:\n"
-    "  dogbox design [CAR.yaml] [-o DIR] [--gears N|A-B] [--set KEY=VALUE]...\n"
-    "      run every stage; write DIR/results.json, DIR/report.md and plots (DIR: out)\n"
-    "  dogbox ratios analytic [CAR.yaml] [--gears N|A-B] [--json] [--set KEY=VALUE]...\n"
-    "      analytical gear-ratio optimum of thesis §2.2 for each gearbox size\n"
-    "  dogbox ratios teeth [CAR.yaml] [--ratios r1,r2,...] [--launch-gear] [--free-first]\n"
-    "              [--no-pair-check] [--json] [--set KEY=VALUE]...\n"
-    "      tooth counts for total ratios (default lap.ratios): final drive and one pair per\n"
-    "      gear (thesis §5.6); --launch-gear adds the eq. (208) gear below\n"
-    "  dogbox gear [CAR.yaml] (--pair K | --m MM --z1 Z1 --z2 Z2 [--x1 X1] [--x2 X2] [--a MM]\n"
-    "              [--alpha DEG] [--rack HA,HF,RHO] [--width-mm B]) [--dxf F] [--stl F] [--svg F] [--json]\n"
-    "      spur pair geometry and checks; F.dxf/F.stl become F-1 and F-2 (pinion, wheel)\n"
-    "  dogbox lap [CAR.yaml] --track NAME|FILE [--laps N] [--ratios r1,r2,...]\n"
-    "             [--telemetry F.csv] [--json] [--set KEY=VALUE]...\n"
-    "      endurance laps with the full-car simulator (thesis §3); objective = mean of laps 2..N\n"
-    "  dogbox accel [CAR.yaml] [--ratios r1,r2,...] [--json] [--set KEY=VALUE]...\n"
-    "      the 75 m acceleration event from standstill\n"
-    "  dogbox track generate [CAR.yaml] [--seed S] [--length-m L] [--width-m W] -o FILE.csv\n"
-    "              [--no-drive-check] [--json] [--set KEY=VALUE]...\n"
-    "      a Formula Student endurance-style track (rules' straights, turns, hairpins,\n"
-    "      slaloms, chicanes), closed, reproducible from its seed (default 1, 1000 m, 4 m wide),\n"
-    "      that the car drives for 2 laps (layouts it cannot drive are skipped)\n"
-    "  dogbox strength [CAR.yaml] (--pair K | --m MM --z1 Z1 --z2 Z2 [--x1 X1] [--x2 X2] [--a MM])\n"
-    "              [--width-mm B] [--torque-Nm T] [--speed-rpm N] [--material NAME]\n"
-    "              [--life-h H | --spectrum F.csv] [--best-x1] [--json]\n"
-    "      ISO 6336 method B pitting and bending, life (Miner), width needed, best x1\n"
-    "  dogbox fea [CAR.yaml] --gear K [--vtu F] [--inp F] [--json]\n"
-    "      finite-element check of gear body K (1 pinion of pair 1, 2 its wheel, 3 pinion of\n"
-    "      pair 2, ...); --vtu for ParaView, --inp the same model for CalculiX\n"
-    "  dogbox drum [CAR.yaml] [--step F] [--stl F] [--dxf F] [--plot F.png] [--json]\n"
-    "      shift drum of thesis §7.2: arrangement, fork travel, Bezier grooves, checks;\n"
-    "      --dxf also writes the control points as CSV beside it\n"
-    "  dogbox config [CAR.yaml] [--set KEY=VALUE]...   validate a car file, print it as JSON\n"
-    "  dogbox config --reference                       print the car-file key reference\n"
-    "  dogbox --help | --version\n"
-    "\n"
-    "CAR.yaml defaults to the shipped car (data/cars/prom2019.yaml). --set overrides any\n"
-    "key, e.g. --set vehicle.mass_kg=240 --set engine.torque_source=table.\n";
-
-typedef struct {
-  const char *car;
-  const char *out;
-  const char *gears;
-  int json, reference;
-  io_override sets[MAX_SETS];
-  int n_sets;
-} args;
 
 #define usage_error(...) cli_input_error("dogbox", __VA_ARGS__)
 
-/* Parses the options shared by the subcommands; allowed is a set of letters:
- * o (-o), g (--gears), j (--json), r (--reference). */
-static int parse_args(int argc, char **argv, const char *allowed, args *a) {
-  memset(a, 0, sizeof *a);
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k];
-    if (!strcmp(s, "--set") || !strncmp(s, "--set=", 6)) {
-      const char *v = s[5] == '=' ? s + 6 : (k + 1 < argc ? argv[++k] : NULL);
-      if (!v) return usage_error("%s needs KEY=VALUE", "--set");
-      if (a->n_sets >= MAX_SETS) return usage_error("too many %s options", "--set");
-      a->sets[a->n_sets++].assignment = v;
-    } else if (!strcmp(s, "-o") && strchr(allowed, 'o')) {
-      if (k + 1 >= argc) return usage_error("%s needs a folder", "-o");
-      a->out = argv[++k];
-    } else if (!strcmp(s, "--gears") && strchr(allowed, 'g')) {
-      if (k + 1 >= argc) return usage_error("%s needs N or A-B", "--gears");
-      a->gears = argv[++k];
-    } else if (!strcmp(s, "--json") && strchr(allowed, 'j')) {
-      a->json = 1;
-    } else if (!strcmp(s, "--reference") && strchr(allowed, 'r')) {
-      a->reference = 1;
-    } else if (s[0] == '-' && s[1]) {
-      return usage_error("unknown option %s", s);
-    } else if (!a->car) {
-      a->car = s;
-    } else {
-      return usage_error("unexpected argument %s (one car file only)", s);
-    }
-  }
-  return 0;
-}
-
-static int parse_gears(const char *s, int *lo, int *hi) {
-  char *end;
-  long a = strtol(s, &end, 10), b = a;
-  if (end == s) return -1;
-  if (*end == '-') {
-    const char *t = end + 1;
-    b = strtol(t, &end, 10);
-    if (end == t) return -1;
-  }
-  if (*end || a < 1 || b < a || b > SIM_MAX_GEARS) return -1;
-  *lo = (int)a, *hi = (int)b;
-  return 0;
-}
-
-static int load_car(const args *a, design_car *car, io_car_where *where) {
+static int load_car(const cli_args *a, design_car *car, io_car_where *where) {
   return io_car_load_or_report(a->car, a->sets, a->n_sets, car, where, stderr);
 }
 
-static int gear_range(const args *a, const design_car *car, int *lo, int *hi) {
-  *lo = car->analytic.gears_min, *hi = car->analytic.gears_max;
-  if (a->gears && parse_gears(a->gears, lo, hi) != 0) {
-    fprintf(stderr, "dogbox: --gears must be N or A-B with 1 <= A <= B <= %d (got %s)\n",
-            SIM_MAX_GEARS, a->gears);
-    return EXIT_INPUT;
+/* --gears N|A-B, else the car's analytic sizes */
+static void gear_range(const cli_args *a, const design_car *car, int *lo, int *hi) {
+  const cli_value *g = cli_get(a, "--gears");
+  *lo = g->given ? g->lo : car->analytic.gears_min;
+  *hi = g->given ? g->hi : car->analytic.gears_max;
+}
+
+/* the files of the folder, wrapped, after "wrote N files in DIR/:" */
+static void print_written(const char *who, const io_outdir *od, FILE *out) {
+  fprintf(out, "%s: wrote %d files in %s/:\n", who, od->n, od->final);
+  int col = 0;
+  for (int k = 0; k < od->n; ++k) {
+    int w = (int)strlen(od->names[k]) + 2;
+    if (col && col + w > 90) fputc('\n', out), col = 0;
+    col += fprintf(out, "%s%s", col ? " " : "  ", od->names[k]);
   }
-  return 0;
+  if (col) fputc('\n', out);
+}
+
+/* report.pdf beside report.html in the staging folder, printed by headless
+ * Chromium; without a browser the design still stands, and says so */
+static dogbox_status report_pdf(dogbox_ctx *ctx, cli_log *log, io_outdir *od) {
+  char browser[1100], html[1400], pdf[1400];
+  if (!io_report_browser(browser, sizeof browser)) {
+    cli_progress_note(log, "report.pdf not written: no Chromium found (install chromium, or set "
+                           "DOGBOX_CHROMIUM; --no-pdf skips this step)");
+    return DOGBOX_OK;
+  }
+  if (!io_outdir_file(od, "report.html", html, sizeof html) ||
+      !io_outdir_file(od, "report.pdf", pdf, sizeof pdf))
+    return dogbox_fail(&ctx->error, DOGBOX_IO, "too many files in the output folder");
+  dogbox_status st = io_report_pdf(browser, html, pdf, 180, &ctx->error);
+  if (st) dogbox_error_within(&ctx->error, "report.pdf (--no-pdf skips it)");
+  return st;
 }
 
 static int cmd_design(int argc, char **argv) {
-  args a;
+  cli_args a;
   design_car car;
   io_car_where where;
   int rc, lo, hi;
-  if ((rc = parse_args(argc, argv, "og", &a)) || (rc = load_car(&a, &car, &where)) ||
-      (rc = gear_range(&a, &car, &lo, &hi)))
-    return rc;
-  const char *out = a.out ? a.out : "out";
+  if ((rc = cli_parse(cli_command_named("design"), argc, argv, &a)) != CLI_GO) return rc;
+  if ((rc = load_car(&a, &car, &where))) return rc;
+  gear_range(&a, &car, &lo, &hi);
+  const char *out = cli_text(&a, "-o") ? cli_text(&a, "-o") : "out";
   dogbox_ctx ctx;
   cli_log log;
   /* analytic, [optimiser], gears, strength, [FE], laps */
@@ -155,10 +86,10 @@ static int cmd_design(int argc, char **argv) {
     return 1;
   }
   dogbox_status st = io_outdir_begin(&od, out, &ctx.error);
-  if (st) {
-    fprintf(stderr, "dogbox design: %s\n", cli_error_text(&ctx.error, NULL, text, sizeof text));
+  if (st) { /* the output path is part of the input */
     free(db), free(r);
-    return 1;
+    return cli_input_error("dogbox design", "-o %s: %s", out,
+                           cli_error_text(&ctx.error, NULL, text, sizeof text));
   }
   if ((st = io_tracks_load(&car, 0, NULL, 1, &tracks, &ctx.error)) ||
       (st = io_materials_load(db, &ctx.error))) {
@@ -170,14 +101,15 @@ static int cmd_design(int argc, char **argv) {
   design_run_in in = {lo, hi, &tracks.tracks, &tracks.report, db};
   st = design_run(&ctx, &car, &in, r);
   if (!st) {
-    fprintf(stderr, "writing %s: plots, results.json, report.md\n", out);
+    cli_progress_note(&log, "writing %s: plots, results.json, report.md, report.html", out);
     io_design_info info = {where.source, a.sets, a.n_sets, &car, tracks.report_path,
                            tracks.report.track};
     st = io_design_write(&ctx, r, &info, &od);
+    if (!st && !cli_flag(&a, "--no-pdf")) st = report_pdf(&ctx, &log, &od);
     if (!st) st = io_outdir_commit(&od, &ctx.error);
     else io_outdir_abort(&od);
   } else {
-    if (log.open) fprintf(stderr, "failed\n");
+    cli_progress_failed(&log);
     io_outdir_abort(&od);
   }
   /* a drum the car file's arrangement cannot make is bad input */
@@ -191,7 +123,7 @@ static int cmd_design(int argc, char **argv) {
             drum ? "; nothing was written" : "");
     return drum ? EXIT_INPUT : 1;
   }
-  fprintf(stderr, "dogbox design: wrote %s/results.json and %s/report.md\n", out, out);
+  print_written("dogbox design", &od, stderr);
   return 0;
 }
 
@@ -234,19 +166,13 @@ static void analytic_print(const design_analytic_result *s, FILE *out) {
           s->launch_first_gear_ratio);
 }
 
-static int cmd_ratios(int argc, char **argv) {
-  if (argc >= 1 && !strcmp(argv[0], "optimise")) return cmd_ratios_optimise(argc - 1, argv + 1);
-  if (argc >= 1 && !strcmp(argv[0], "procedure")) return cmd_ratios_procedure(argc - 1, argv + 1);
-  if (argc >= 1 && !strcmp(argv[0], "teeth")) return cmd_ratios_teeth(argc - 1, argv + 1);
-  if (argc < 1 || strcmp(argv[0], "analytic") != 0)
-    return usage_error("ratios needs a method: %s",
-                       "dogbox ratios analytic|optimise|procedure|teeth ...");
-  args a;
+static int cmd_ratios_analytic(int argc, char **argv) {
+  cli_args a;
   design_car car;
   int rc, lo, hi;
-  if ((rc = parse_args(argc - 1, argv + 1, "gj", &a)) || (rc = load_car(&a, &car, NULL)) ||
-      (rc = gear_range(&a, &car, &lo, &hi)))
-    return rc;
+  if ((rc = cli_parse(cli_command_named("ratios analytic"), argc, argv, &a)) != CLI_GO) return rc;
+  if ((rc = load_car(&a, &car, NULL))) return rc;
+  gear_range(&a, &car, &lo, &hi);
   dogbox_ctx ctx;
   dogbox_ctx_init(&ctx);
   design_analytic_result s;
@@ -256,35 +182,26 @@ static int cmd_ratios(int argc, char **argv) {
     fprintf(stderr, "dogbox ratios analytic: %s\n", dogbox_error_text(&ctx.error, t, sizeof t));
     return 1;
   }
-  if (a.json) io_json_print(io_json_analytic(&s), stdout, 0);
+  if (cli_flag(&a, "--json")) io_json_print(io_json_analytic(&s), stdout, 0);
   else analytic_print(&s, stdout);
   design_analytic_free(&s);
   return 0;
 }
 
 static int cmd_config(int argc, char **argv) {
-  args a;
+  cli_args a;
   design_car car;
   int rc;
-  if ((rc = parse_args(argc, argv, "r", &a))) return rc;
-  if (a.reference) {
+  if ((rc = cli_parse(cli_command_named("config"), argc, argv, &a)) != CLI_GO) return rc;
+  if (cli_flag(&a, "--reference")) {
+    if (a.car || a.n_sets || cli_flag(&a, "--template"))
+      return cli_input_error("dogbox config", "--reference takes no car file, --set or --template");
     io_car_write_reference(stdout);
     return 0;
   }
   if ((rc = load_car(&a, &car, NULL))) return rc;
-  io_json_print(io_car_json(&car), stdout, 0);
-  return 0;
-}
-
-/* strict number: the whole text, finite */
-static int num(const char *opt, const char *text, double *out) {
-  char *end;
-  double v = text ? strtod(text, &end) : 0;
-  if (!text || end == text || *end || !isfinite(v)) {
-    fprintf(stderr, "dogbox gear: %s needs a number (got %s)\n", opt, text ? text : "nothing");
-    return -1;
-  }
-  *out = v;
+  if (cli_flag(&a, "--template")) io_car_write_template(&car, a.car, stdout);
+  else io_json_print(io_car_json(&car), stdout, 0);
   return 0;
 }
 
@@ -296,47 +213,20 @@ static void numbered(const char *f, int i, char *buf, size_t len) {
 }
 
 static int cmd_gear(int argc, char **argv) {
-  args a;
-  memset(&a, 0, sizeof a);
-  const char *dxf = NULL, *stl = NULL, *svg = NULL;
-  double pair_k = 0, m = NAN, z1 = NAN, z2 = NAN, x1 = 0, x2 = 0, ad = 0, alpha = NAN, width = NAN;
-  double rack[3] = {NAN, NAN, NAN};
-  int have_x2 = 0;
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    int used = 1;
-    if (!strcmp(s, "--set")) {
-      if (!v) return usage_error("%s needs KEY=VALUE", "--set");
-      if (a.n_sets >= MAX_SETS) return usage_error("too many %s options", "--set");
-      a.sets[a.n_sets++].assignment = v;
-    } else if (!strcmp(s, "--pair")) { if (num(s, v, &pair_k)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--m")) { if (num(s, v, &m)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--z1")) { if (num(s, v, &z1)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--z2")) { if (num(s, v, &z2)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--x1")) { if (num(s, v, &x1)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--x2")) { if (num(s, v, &x2)) return EXIT_INPUT; have_x2 = 1; }
-    else if (!strcmp(s, "--a")) { if (num(s, v, &ad)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--alpha")) { if (num(s, v, &alpha)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--width-mm")) { if (num(s, v, &width)) return EXIT_INPUT; }
-    else if (!strcmp(s, "--rack")) {
-      if (!v || sscanf(v, "%lf,%lf,%lf", &rack[0], &rack[1], &rack[2]) != 3) {
-        fprintf(stderr, "dogbox gear: --rack needs HA,HF,RHO, e.g. 1.0,1.25,0.38 (got %s)\n", v ? v : "nothing");
-        return EXIT_INPUT;
-      }
-    } else if (!strcmp(s, "--dxf")) { if (!(dxf = v)) return usage_error("%s needs a file", s); }
-    else if (!strcmp(s, "--stl")) { if (!(stl = v)) return usage_error("%s needs a file", s); }
-    else if (!strcmp(s, "--svg")) { if (!(svg = v)) return usage_error("%s needs a file", s); }
-    else {
-      used = 0;
-      if (!strcmp(s, "--json")) a.json = 1;
-      else if (s[0] == '-' && s[1]) return usage_error("unknown option %s", s);
-      else if (!a.car) a.car = s;
-      else return usage_error("unexpected argument %s (one car file only)", s);
-    }
-    k += used;
-  }
-  design_car car;
+  cli_args a;
   int rc;
+  if ((rc = cli_parse(cli_command_named("gear"), argc, argv, &a)) != CLI_GO) return rc;
+  const char *dxf = cli_text(&a, "--dxf"), *stl = cli_text(&a, "--stl"), *svg = cli_text(&a, "--svg");
+  double pair_k = cli_number(&a, "--pair", 0), m = cli_number(&a, "--m", NAN);
+  double z1 = cli_number(&a, "--z1", NAN), z2 = cli_number(&a, "--z2", NAN);
+  double x1 = cli_number(&a, "--x1", 0), x2 = cli_number(&a, "--x2", 0);
+  double ad = cli_number(&a, "--a", 0), alpha = cli_number(&a, "--alpha", NAN);
+  double width = cli_number(&a, "--width-mm", NAN);
+  const cli_value *rk = cli_get(&a, "--rack");
+  double rack[3] = {NAN, NAN, NAN};
+  if (rk->given) rack[0] = rk->list[0], rack[1] = rk->list[1], rack[2] = rk->list[2];
+  int have_x2 = cli_flag(&a, "--x2");
+  design_car car;
   if ((rc = load_car(&a, &car, NULL))) return rc;
   design_pair sp;
   dogbox_error e;
@@ -349,22 +239,6 @@ static int cmd_gear(int argc, char **argv) {
   if (explicit_pair) {
     if (isnan(m) || isnan(z1) || isnan(z2)) {
       fprintf(stderr, "dogbox gear: an explicit pair needs --m, --z1 and --z2\n");
-      return EXIT_INPUT;
-    }
-    if (z1 != floor(z1) || z2 != floor(z2) || z1 < 5 || z2 < 5 || z1 > 1000 || z2 > 1000) {
-      fprintf(stderr, "dogbox gear: --z1 and --z2 must be whole tooth counts from 5 to 1000 (got %g, %g)\n", z1, z2);
-      return EXIT_INPUT;
-    }
-    if (!(m > 0)) {
-      fprintf(stderr, "dogbox gear: --m must be > 0 mm (got %g)\n", m);
-      return EXIT_INPUT;
-    }
-    if (!isnan(width) && !(width > 0)) {
-      fprintf(stderr, "dogbox gear: --width-mm must be > 0 (got %g)\n", width);
-      return EXIT_INPUT;
-    }
-    if (ad < 0) {
-      fprintf(stderr, "dogbox gear: --a must be > 0 mm (got %g)\n", ad);
       return EXIT_INPUT;
     }
     geartooth_pair_params p;
@@ -386,7 +260,7 @@ static int cmd_gear(int argc, char **argv) {
       return EXIT_INPUT;
     }
   } else {
-    if (pair_k != floor(pair_k) || pair_k < 1) {
+    if (pair_k < 1) {
       fprintf(stderr, "dogbox gear: give --pair K (1 to %zu) or an explicit pair (--m --z1 --z2)\n",
               car.gears.n_pairs);
       return EXIT_INPUT;
@@ -406,7 +280,9 @@ static int cmd_gear(int argc, char **argv) {
     design_pair_free(&sp);
     return 1;
   }
-  if (a.json) {
+  const char *wrote[5] = {dx[0], dx[1], st[0], st[1], svg};
+  cli_print_written("dogbox gear", wrote, 5);
+  if (cli_flag(&a, "--json")) {
     io_json_print(io_json_pair(&sp), stdout, 12);
   } else {
     const geartooth_pair *p = &sp.pair;
@@ -432,59 +308,28 @@ static int cmd_gear(int argc, char **argv) {
 }
 
 static int cmd_fea(int argc, char **argv) {
-  args a;
-  memset(&a, 0, sizeof a);
-  const char *vtu = NULL, *inp = NULL;
-  double K = NAN;
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    if (!strcmp(s, "--set")) {
-      if (!v) return usage_error("%s needs KEY=VALUE", "--set");
-      if (a.n_sets >= MAX_SETS) return usage_error("too many %s options", "--set");
-      a.sets[a.n_sets++].assignment = v, ++k;
-    } else if (!strcmp(s, "--gear")) {
-      char *end;
-      K = v ? strtod(v, &end) : NAN;
-      if (!v || *end || K != floor(K) || K < 1) {
-        fprintf(stderr, "dogbox fea: --gear needs a gear number 1, 2, ... (got %s)\n", v ? v : "nothing");
-        return EXIT_INPUT;
-      }
-      ++k;
-    } else if (!strcmp(s, "--vtu")) {
-      if (!(vtu = v)) return usage_error("%s needs a file", s);
-      ++k;
-    } else if (!strcmp(s, "--inp")) {
-      if (!(inp = v)) return usage_error("%s needs a file", s);
-      ++k;
-    } else if (!strcmp(s, "--json")) {
-      a.json = 1;
-    } else if (s[0] == '-' && s[1]) {
-      return usage_error("unknown option %s", s);
-    } else if (!a.car) {
-      a.car = s;
-    } else {
-      return usage_error("unexpected argument %s (one car file only)", s);
-    }
-  }
-  design_car car;
+  cli_args a;
   int rc;
+  if ((rc = cli_parse(cli_command_named("fea"), argc, argv, &a)) != CLI_GO) return rc;
+  const char *vtu = cli_text(&a, "--vtu"), *inp = cli_text(&a, "--inp");
+  double K = cli_number(&a, "--gear", NAN);
+  if (isnan(K)) return cli_input_error("dogbox fea", "--gear K is required (1 the pinion of pair 1, 2 its wheel, ...)");
+  design_car car;
   if ((rc = load_car(&a, &car, NULL))) return rc;
-  if (isnan(K) || K > 2.0 * (double)car.gears.n_pairs) {
-    fprintf(stderr, "dogbox fea: --gear must be 1 to %zu (two gears per pair of gears.pairs)\n",
-            2 * car.gears.n_pairs);
-    return EXIT_INPUT;
-  }
+  if (K > 2.0 * (double)car.gears.n_pairs)
+    return cli_input_error("dogbox fea", "--gear must be 1 to %zu (two gears per pair of gears.pairs; got %g)",
+                           2 * car.gears.n_pairs, K);
   int pair = ((int)K - 1) / 2, gear = ((int)K - 1) % 2;
   design_pair sp;
   design_body_model g;
   dogbox_ctx ctx;
-  dogbox_ctx_init(&ctx);
+  cli_log log;
+  cli_ctx_init(&ctx, &log, 0);
   char err[DOGBOX_PLACE_MAX + DOGBOX_MSG_MAX];
   if (design_pair_from_car(&ctx.error, &car, pair, &sp) != 0) {
     fprintf(stderr, "dogbox fea: %s\n", dogbox_error_text(&ctx.error, err, sizeof err));
     return EXIT_INPUT;
   }
-  fprintf(stderr, "dogbox fea: pair %d gear %d, meshing and solving ...\n", pair + 1, gear + 1);
   design_material_db *db = malloc(sizeof *db);
   design_material mat;
   if (!db || io_materials_load(db, &ctx.error) ||
@@ -502,9 +347,11 @@ static int cmd_fea(int argc, char **argv) {
   if (vtu && cad_vtu_write(vtu, &g.model.mesh, &g.result, &ce) != 0) rc = 1;
   if (!rc && inp && cad_ccx_write(inp, &g.model.mesh, &g.elastic, &g.model.loads, &ce) != 0) rc = 1;
   design_body_summary bs;
+  const char *wrote[2] = {vtu, inp};
+  if (!rc) cli_print_written("dogbox fea", wrote, 2);
   if (rc) {
     fprintf(stderr, "dogbox fea: %s\n", ce.msg);
-  } else if (a.json) {
+  } else if (cli_flag(&a, "--json")) {
     if (design_body_summary_of(&g, sp.pair.g[gear].z, &bs, &ce) != 0) {
       fprintf(stderr, "dogbox fea: %s\n", ce.msg);
       rc = 1;
@@ -538,28 +385,69 @@ static int cmd_fea(int argc, char **argv) {
   return rc;
 }
 
+/* the commands by name (cli_table.h has their options and help) */
+static const struct {
+  const char *name;
+  int (*run)(int argc, char **argv);
+} COMMANDS[] = {
+    {"design", cmd_design},          {"ratios analytic", cmd_ratios_analytic},
+    {"ratios optimise", cmd_ratios_optimise}, {"ratios procedure", cmd_ratios_procedure},
+    {"ratios teeth", cmd_ratios_teeth}, {"gear", cmd_gear},
+    {"lap", cmd_lap},                {"accel", cmd_accel},
+    {"track generate", cmd_track_generate}, {"strength", cmd_strength},
+    {"fea", cmd_fea},                {"drum", cmd_drum},
+    {"config", cmd_config},
+};
+
 int main(int argc, char **argv) {
   /* GSL's abort handler off, once for the process (every command makes its
    * context too) */
   dogbox_ctx_init(NULL);
-  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
-      !strcmp(argv[1], "help")) {
-    fputs(USAGE, argc < 2 ? stderr : stdout);
-    return argc < 2 ? EXIT_INPUT : 0;
+  if (argc < 2) {
+    cli_help_overview(stderr);
+    return EXIT_INPUT;
   }
-  if (!strcmp(argv[1], "--version")) {
+  const char *w = argv[1];
+  if (!strcmp(w, "--help") || !strcmp(w, "-h") || !strcmp(w, "help")) {
+    /* `dogbox help lap` is `dogbox lap --help` */
+    if (argc >= 3 && !strcmp(w, "help")) {
+      char name[128];
+      snprintf(name, sizeof name, "%s%s%s", argv[2], argc >= 4 ? " " : "", argc >= 4 ? argv[3] : "");
+      const cli_command *c = cli_command_named(name);
+      if (!c) c = cli_command_named(argv[2]);
+      if (c) cli_help_command(c, stdout);
+      else if (cli_help_group(argv[2], stdout) != 0) return usage_error("unknown command %s", argv[2]);
+      return 0;
+    }
+    cli_help_overview(stdout);
+    return 0;
+  }
+  if (!strcmp(w, "--version")) {
     puts("dogbox " DOGBOX_VERSION);
     return 0;
   }
-  if (!strcmp(argv[1], "design")) return cmd_design(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "ratios")) return cmd_ratios(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "config")) return cmd_config(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "gear")) return cmd_gear(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "fea")) return cmd_fea(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "lap")) return cmd_lap(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "accel")) return cmd_accel(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "strength")) return cmd_strength(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "track")) return cmd_track(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "drum")) return cmd_drum(argc - 2, argv + 2);
-  return usage_error("unknown command %s", argv[1]);
+  if (!strcmp(w, "--man")) {
+    cli_man_page(stdout);
+    return 0;
+  }
+  if (argc >= 3) { /* two words: ratios optimise, track generate */
+    char name[128];
+    snprintf(name, sizeof name, "%s %s", w, argv[2]);
+    for (size_t k = 0; k < sizeof COMMANDS / sizeof COMMANDS[0]; ++k)
+      if (!strcmp(COMMANDS[k].name, name)) return COMMANDS[k].run(argc - 3, argv + 3);
+  }
+  for (size_t k = 0; k < sizeof COMMANDS / sizeof COMMANDS[0]; ++k)
+    if (!strcmp(COMMANDS[k].name, w)) return COMMANDS[k].run(argc - 2, argv + 2);
+  /* a group word alone, or with --help */
+  if (argc == 2 && cli_help_group(w, NULL) == 0) {
+    fprintf(stderr, "dogbox: %s needs a method:\n", w);
+    cli_help_group(w, stderr);
+    return EXIT_INPUT;
+  }
+  if (argc > 2 && (!strcmp(argv[2], "--help") || !strcmp(argv[2], "-h")) &&
+      cli_help_group(w, stdout) == 0)
+    return 0;
+  if (argc > 2 && cli_help_group(w, NULL) == 0)
+    return usage_error("%s has no method %s (see dogbox %s --help)", w, argv[2], w);
+  return usage_error("unknown command %s (dogbox --help lists them)", w);
 }

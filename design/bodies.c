@@ -40,8 +40,16 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
                         car->fea.quadratic ? FEA_TET10 : FEA_TET4, g->torque, g->drive,
                         {mat->E, mat->nu}, car->gear_body.dog_height};
   fea_solve_options so = {car->fea.solver_pcg ? FEA_SOLVER_PCG : FEA_SOLVER_DIRECT, 1e-10, 500};
+  /* the steps of the model through the context ("body", 0..2 of 2) */
+  dogbox_progress(ctx, "body", 0, 2, "gear body: pair %d gear %d (z %d), meshing", pair + 1,
+                  gear + 1, p->g[gear].z);
+  double t0 = design_now();
   st = fea_gear_model_build(p, gear, &sp->outline[gear], &fp, &g->model, err);
-  if (!st) st = fea_solve_with(&g->model.mesh, &fp.material, &g->model.loads, &so, &g->result, err);
+  if (!st) {
+    dogbox_progress(ctx, "body", 1, 2, "gear body: pair %d gear %d, %zu nodes: assembling and "
+                    "solving", pair + 1, gear + 1, g->model.mesh.n_nodes);
+    st = fea_solve_with(&g->model.mesh, &fp.material, &g->model.loads, &so, &g->result, err);
+  }
   if (st) {
     fea_gear_model_free(&g->model);
     return dogbox_error_within(err, "gear %d of pair %d", gear + 1, pair + 1);
@@ -49,6 +57,8 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
   g->body_max = fea_gear_body_max(&g->model, &g->result, NULL);
   g->safety_factor = g->yield / g->result.max_von_mises;
   g->have = 1;
+  dogbox_progress(ctx, "body", 2, 2, "%zu dofs, %.0f MPa, %.2f s", g->result.dofs,
+                  g->result.max_von_mises / 1e6, design_now() - t0);
   return DOGBOX_OK;
 }
 

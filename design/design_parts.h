@@ -105,9 +105,11 @@ typedef struct {
 typedef struct {
   sim_lap_result r;
   double length;  /* the racing line, m */
-  /* every sample: distance, position, speed (km/h), gear */
+  /* every sample: distance, position, speed (km/h), gear, and the whole
+   * telemetry sample (lap.telemetry_rate_Hz) */
   int n;
   double *s, *x, *y, *u, *g;
+  sim_lap_sample *sample;
   int lap2_from, lap2_to; /* the samples of lap 2 (all when fewer laps) */
 } design_laps_result;
 

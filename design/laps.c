@@ -28,8 +28,15 @@ static void keep(const sim_lap_sample *p, void *ctx) {
       }
       *f[q] = d;
     }
+    sim_lap_sample *smp = realloc(a->sample, (size_t)nc * sizeof *smp);
+    if (!smp) {
+      k->oom = 1;
+      return;
+    }
+    a->sample = smp;
     k->cap = nc;
   }
+  a->sample[a->n] = *p;
   a->s[a->n] = p->s, a->x[a->n] = p->x, a->y[a->n] = p->y, a->u[a->n] = p->speed * 3.6;
   a->g[a->n++] = p->gear;
 }
@@ -68,7 +75,8 @@ dogbox_status design_laps(dogbox_ctx *ctx, const design_car *car, const design_l
 }
 
 void design_laps_free(design_laps_result *r) {
-  free(r->s), free(r->x), free(r->y), free(r->u), free(r->g);
+  free(r->s), free(r->x), free(r->y), free(r->u), free(r->g), free(r->sample);
   r->s = r->x = r->y = r->u = r->g = NULL;
+  r->sample = NULL;
   r->n = 0;
 }

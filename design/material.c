@@ -43,6 +43,11 @@ dogbox_status design_material_resolve(dogbox_ctx *ctx, const design_car *car,
     o += (size_t)snprintf(notes, nlen, "%s: %.0f HRC = HV %.0f (ASTM E140-12 Table 1). ",
                           m->name, m->hardness, hv);
   int found = 0;
+  /* both limits first, then one sentence for the two when they come from
+   * the same diagram at the same hardness (the note would repeat itself) */
+  char note[2][300] = {"", ""};
+  double hv_used[2] = {NAN, NAN};
+  int given[2] = {0, 0};
   for (int c = 0; c < 2; ++c) {
     char crit = c ? 'F' : 'H';
     double user = c ? (isnan(sF_user) ? m->sigma_Flim : sF_user)
@@ -55,24 +60,54 @@ dogbox_status design_material_resolve(dogbox_ctx *ctx, const design_car *car,
         line = &db->lines[k], out->family = db->line_family[k], found = 1;
     if (!isnan(user)) {
       *dst = user;
-      if (o < nlen)
-        o += (size_t)snprintf(notes + o, nlen - o, "sigma_%clim = %.1f MPa given by the user. ",
-                              crit, user * 1e-6);
+      given[c] = 1;
       continue;
     }
     if (!line)
       return dogbox_fail(err, DOGBOX_BAD_INPUT,
                          "material %s: no ISO 6336-5 line for %s %s sigma_%clim in iso6336-5.csv",
                          m->name, m->cls, m->quality, crit);
-    char note[300];
-    double hv_used;
     dogbox_status st = strength_iso5_limit(line, hv, (strength_hardness_policy)policy, dst,
-                                           &hv_used, note, sizeof note, err);
+                                           &hv_used[c], note[c], sizeof note[c], err);
     if (st) return dogbox_error_within(err, "material %s", m->name);
-    if (o < nlen)
+  }
+  /* the same note but for the criterion's name */
+  char same[300] = "";
+  if (!given[0] && !given[1] && hv_used[0] == hv_used[1] && note[0][0]) {
+    char *at = strstr(note[0], "sigma_Hlim");
+    if (at) {
+      snprintf(same, sizeof same, "%s", note[0]);
+      same[at - note[0] + 6] = 'F';
+      if (strcmp(same, note[1])) same[0] = 0;
+      else snprintf(same, sizeof same, "%.*ssigma_Hlim and sigma_Flim%s", (int)(at - note[0]),
+                    note[0], at + 10);
+    }
+  }
+  if (same[0] || (!given[0] && !given[1] && !note[0][0] && !note[1][0] &&
+                  hv_used[0] == hv_used[1])) {
+    if (o < nlen && same[0])
       o += (size_t)snprintf(notes + o, nlen - o,
-                            "sigma_%clim = %.1f MPa (ISO 6336-5 %s %s at HV %.0f%s%s). ", crit,
-                            *dst * 1e-6, m->cls, m->quality, hv_used, note[0] ? "; " : "", note);
+                            "sigma_Hlim = %.1f MPa and sigma_Flim = %.1f MPa (%s). ",
+                            out->sigma_Hlim * 1e-6, out->sigma_Flim * 1e-6, same);
+    else if (o < nlen)
+      o += (size_t)snprintf(notes + o, nlen - o,
+                            "sigma_Hlim = %.1f MPa and sigma_Flim = %.1f MPa (ISO 6336-5 %s %s at "
+                            "HV %.0f). ", out->sigma_Hlim * 1e-6, out->sigma_Flim * 1e-6,
+                            m->cls, m->quality, hv_used[0]);
+  } else {
+    for (int c = 0; c < 2; ++c) {
+      char crit = c ? 'F' : 'H';
+      double v = c ? out->sigma_Flim : out->sigma_Hlim;
+      if (o >= nlen) break;
+      if (given[c])
+        o += (size_t)snprintf(notes + o, nlen - o, "sigma_%clim = %.1f MPa given by the user. ",
+                              crit, v * 1e-6);
+      else
+        o += (size_t)snprintf(notes + o, nlen - o,
+                              "sigma_%clim = %.1f MPa (ISO 6336-5 %s %s at HV %.0f%s%s). ", crit,
+                              v * 1e-6, m->cls, m->quality, hv_used[c], note[c][0] ? "; " : "",
+                              note[c]);
+    }
   }
   if (!found && isnan(sH_user))
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "material %s: class %s %s is not in iso6336-5.csv",

@@ -1360,6 +1360,179 @@ void io_car_write_reference(FILE *out) {
   }
 }
 
+/* --------------------------------------------------------------- template */
+
+/* "# text" wrapped at 90 columns, indented */
+static void yaml_comment(FILE *out, int indent, const char *text) {
+  const char *p = text;
+  int col = 0;
+  while (*p) {
+    while (*p == ' ') ++p;
+    if (!*p) break;
+    const char *e = p;
+    while (*e && *e != ' ') ++e;
+    int w = 0;
+    for (const char *c = p; c < e; ++c) w += ((unsigned char)*c & 0xC0) != 0x80;
+    if (col == 0 || col + 1 + w > 90) {
+      if (col) fputc('\n', out);
+      col = fprintf(out, "%*s#", indent, "");
+    }
+    fputc(' ', out), ++col;
+    fwrite(p, 1, (size_t)(e - p), out);
+    col += w;
+    p = e;
+  }
+  if (col) fputc('\n', out);
+}
+
+/* a number as YAML that reads back to the same double where 15 digits do */
+static void yaml_number(FILE *out, double v) {
+  char b[40];
+  snprintf(b, sizeof b, "%.15g", v);
+  if (strtod(b, NULL) != v) snprintf(b, sizeof b, "%.17g", v);
+  fputs(b, out);
+}
+
+/* the value of leaf d of the struct at base, in the file's units; 0 when an
+ * optional key is absent */
+static int yaml_value(FILE *out, const key_def *d, const char *base) {
+  switch (d->type) {
+  case T_NUM:
+  case T_NUM_AUTO: {
+    double x = *(const double *)(base + d->off);
+    if (isnan(x)) fputs("auto", out);
+    else yaml_number(out, x / d->to_si);
+    return 1;
+  }
+  case T_INT: fprintf(out, "%d", *(const int *)(base + d->off)); return 1;
+  case T_NAME: fprintf(out, "%s", base + d->off); return 1;
+  case T_ENUM: {
+    const char *name = d->enums(*(const int *)(base + d->off));
+    fprintf(out, "%s", name ? name : "");
+    return 1;
+  }
+  case T_NUM_LIST:
+  case T_INT_LIST: {
+    size_t n = *(const size_t *)(base + d->len_off);
+    if (n == 0) return 0;
+    fputc('[', out);
+    for (size_t i = 0; i < n; ++i) {
+      if (i) fputs(", ", out);
+      if (d->type == T_INT_LIST) fprintf(out, "%d", ((const int *)(base + d->off))[i]);
+      else yaml_number(out, ((const double *)(base + d->off))[i] / d->to_si);
+    }
+    fputc(']', out);
+    return 1;
+  }
+  case T_TABLE: return 1; /* written row by row */
+  }
+  return 0;
+}
+
+/* "kg; > 0" or "one of: none, pockets, dogs" */
+static void yaml_what(FILE *out, int indent, const key_def *d) {
+  char r[160] = "", line[400];
+  if (d->type == T_ENUM) {
+    char t[sizeof r];
+    snprintf(r, sizeof r, "one of: %s", enum_join(d->enums, ", ", t, sizeof t));
+  } else if (d->type != T_TABLE && d->type != T_NAME) {
+    range_text(d, r, sizeof r);
+  }
+  char lens[64] = "";
+  if (d->type == T_NUM_LIST || d->type == T_INT_LIST) {
+    if (d->len_min == d->len_max) snprintf(lens, sizeof lens, "; %d entries", d->len_min);
+    else snprintf(lens, sizeof lens, "; %d to %d entries", d->len_min, d->len_max);
+  }
+  snprintf(line, sizeof line, "[%s%s%s%s%s%s]", type_text(d), d->unit[0] ? ", " : "", d->unit,
+           r[0] ? "; " : "", r, lens);
+  yaml_comment(out, indent, line);
+}
+
+static void yaml_leaf(FILE *out, int indent, const key_def *d, const char *name,
+                      const char *base) {
+  fputc('\n', out);
+  yaml_comment(out, indent, d->doc && d->type != T_TABLE ? d->doc : "");
+  if (d->type == T_TABLE) {
+    fprintf(out, "%*s# rows of: %s\n", indent, "", d->doc);
+    for (size_t c = 0; c < d->n_sub; ++c) {
+      char line[800];
+      snprintf(line, sizeof line, "%s%s: %s", d->sub[c].path,
+               d->sub[c].flags & F_OPTIONAL ? " (optional)" : "", d->sub[c].doc);
+      yaml_comment(out, indent, line);
+      yaml_what(out, indent + 2, &d->sub[c]);
+    }
+    size_t n = *(const size_t *)(base + d->len_off);
+    fprintf(out, "%*s%s:\n", indent, "", name);
+    for (size_t i = 0; i < n; ++i) {
+      const char *item = base + d->off + i * d->item_size;
+      fprintf(out, "%*s  - {", indent, "");
+      int first = 1;
+      for (size_t c = 0; c < d->n_sub; ++c) {
+        char *v = NULL;
+        size_t vl = 0;
+        FILE *m = open_memstream(&v, &vl);
+        int have = m && yaml_value(m, &d->sub[c], item);
+        if (m) fclose(m);
+        if (have) fprintf(out, "%s%s: %s", first ? "" : ", ", d->sub[c].path, v), first = 0;
+        free(v);
+      }
+      fputs("}\n", out);
+    }
+    return;
+  }
+  yaml_what(out, indent, d);
+  char *v = NULL;
+  size_t vl = 0;
+  FILE *m = open_memstream(&v, &vl);
+  int have = m && yaml_value(m, d, base);
+  if (m) fclose(m);
+  if (have) fprintf(out, "%*s%s: %s\n", indent, "", name, v);
+  else fprintf(out, "%*s# %s:   (optional; absent here)\n", indent, "", name);
+  free(v);
+}
+
+/* the keys under prefix ("" for the top), each section once where its first
+ * key is in the schema, at indent */
+static void yaml_section(FILE *out, const char *prefix, int indent, const char *base) {
+  size_t L = strlen(prefix);
+  for (size_t k = 0; k < N_SCHEMA; ++k) {
+    const char *path = SCHEMA[k].path;
+    if (L && (strncmp(path, prefix, L) || path[L] != '.')) continue;
+    const char *rest = L ? path + L + 1 : path, *dot = strchr(rest, '.');
+    if (!dot) {
+      yaml_leaf(out, indent, &SCHEMA[k], rest, base);
+      continue;
+    }
+    /* a section: written where its first key is */
+    size_t cl = (size_t)(dot - rest);
+    int before = 0;
+    for (size_t j = 0; j < k && !before; ++j) {
+      const char *pj = SCHEMA[j].path;
+      if (L && (strncmp(pj, prefix, L) || pj[L] != '.')) continue;
+      const char *rj = L ? pj + L + 1 : pj;
+      before = strncmp(rj, rest, cl + 1) == 0;
+    }
+    if (before) continue;
+    char sub[512];
+    snprintf(sub, sizeof sub, "%s%s%.*s", prefix, L ? "." : "", (int)cl, rest);
+    fprintf(out, "%s%*s%.*s:\n", indent ? "" : "\n", indent, "", (int)cl, rest);
+    yaml_section(out, sub, indent + 2, base);
+  }
+}
+
+void io_car_write_template(const design_car *car, const char *source, FILE *out) {
+  fprintf(out,
+          "# A dogbox car file, written by `dogbox config --template` from the schema of "
+          "io/car.c\n# with the values of %s.\n#\n"
+          "# Every key is required unless marked optional, and an unknown key is refused. "
+          "Units are\n# in the key names (dogbox converts to SI on reading). Above each key: "
+          "what it is, and\n# [its type, unit; range]. The full reference is docs/config.md "
+          "(`dogbox config --reference`).\n# Check a file with `dogbox config FILE`; override "
+          "a key on the command line with\n# --set section.key=value.\n",
+          source ? source : "the default car (data/cars/prom2019.yaml)");
+  yaml_section(out, "", 0, (const char *)car);
+}
+
 /* ------------------------------------------------------------------- echo */
 
 static json_t *leaf_json(const key_def *d, const char *base) {

@@ -61,6 +61,13 @@ const char *io_car_default_path(void);
 /* Writes the key reference (Markdown) to out. */
 void io_car_write_reference(FILE *out);
 
+/* Writes car as a complete, commented car file (YAML) to out: every key of
+ * the schema with its meaning, type, unit and range above it, in sections,
+ * an optional key that car lacks as a comment. It loads back to car (to the
+ * 15 significant digits a value is written with). source names where car
+ * came from (NULL: the default car). */
+void io_car_write_template(const design_car *car, const char *source, FILE *out);
+
 /* The car in the file's units, as a JSON object mirroring the file. */
 json_t *io_car_json(const design_car *car);
 

@@ -29,7 +29,7 @@ json_t *io_json_analytic_design(const design_analytic_result *a);
 json_t *io_json_teeth(const design_teeth_result *t);
 
 /* `dogbox ratios optimise --json` (procedure: with its steps). history_csv
- * names the file the history went to. */
+ * names the file the history went to (NULL: none, null in the JSON). */
 json_t *io_json_optimise(const design_car *car, const design_optimise_result *r,
                          const design_procedure_result *procedure, const char *history_csv);
 /* results.json's optimiser: the search, its sensitivity, the optimum and the

@@ -134,7 +134,7 @@ json_t *io_json_optimise(const design_car *car, const design_optimise_result *r,
                          const design_procedure_result *proc, const char *history_csv) {
   json_t *o = json_object(), *lt = json_object(), *dr = json_object();
   json_object_set_new(o, "ratios", reals(r->search.ratios, r->gears));
-  json_object_set_new(o, "objective", json_real(r->search.objective));
+  json_object_set_new(o, "objective_s", json_real(r->search.objective));
   for (int j = 0; j < r->n_tracks; ++j) {
     json_object_set_new(lt, r->track_name[j], json_real(r->optimum.lap_s[j]));
     json_object_set_new(dr, r->track_name[j], reals(r->optimum.downshift_rpm[j] + 1, r->gears - 1));
@@ -143,7 +143,7 @@ json_t *io_json_optimise(const design_car *car, const design_optimise_result *r,
   json_object_set_new(o, "downshift_rpm", dr);
   json_object_set_new(o, "evaluations", json_integer(r->search.evaluations));
   json_object_set_new(o, "seed", json_integer(car->optimiser.seed));
-  json_object_set_new(o, "history_csv", json_string(history_csv));
+  json_object_set_new(o, "history_csv", history_csv ? json_string(history_csv) : json_null());
   if (r->have_sensitivity) json_object_set_new(o, "sensitivity", sensitivity_json(r));
   if (proc) {
     json_t *steps = json_array();
@@ -424,6 +424,28 @@ json_t *io_json_strength(const strength_input *in, const strength_result *r,
     P("S_H", r->S_H);
     P("S_F", r->S_F);
   }
+  /* which load each number is for: the stresses at the heaviest level, the
+   * safeties and the life over every level */
+  json_t *lc = json_object(), *pk = json_object(), *rt = json_object();
+  json_object_set_new(pk, "what", json_string("the heaviest load level, K_A applied"));
+  json_object_set_new(pk, "torque_Nm", json_real(in->torque));
+  json_object_set_new(pk, "speed_rpm", json_real(in->speed * 30 / M_PI));
+  json_t *pkeys = json_array(), *rkeys = json_array();
+  static const char *const PEAK[] = {"F_t_N", "v_m_per_s", "sigma_H0_MPa", "sigma_H_MPa",
+                                     "sigma_HP_MPa", "sigma_F0_MPa", "sigma_F_MPa", "sigma_FP_MPa"};
+  static const char *const RATED[] = {"S_H", "S_F", "life_h", "required_h", "damage",
+                                      "damage_pitting", "damage_bending", "limiting"};
+  for (size_t k = 0; k < sizeof PEAK / sizeof *PEAK; ++k) json_array_append_new(pkeys, json_string(PEAK[k]));
+  for (size_t k = 0; k < (L ? sizeof RATED / sizeof *RATED : 2); ++k)
+    json_array_append_new(rkeys, json_string(RATED[k]));
+  json_object_set_new(pk, "keys", pkeys);
+  json_object_set_new(rt, "what", json_string(L ? "every load level over the required life "
+                                                  "(Miner's rule, ISO 6336-6)"
+                                                : "the heaviest load level"));
+  json_object_set_new(rt, "keys", rkeys);
+  json_object_set_new(lc, "stresses", pk);
+  json_object_set_new(lc, "safeties", rt);
+  json_object_set_new(o, "load_cases", lc);
 #undef S
 #undef P
 #undef PM
@@ -451,6 +473,18 @@ json_t *io_json_rating(const design_rating_result *r, const design_material *m) 
     json_object_set_new(o, "pair", json_integer((json_int_t)k + 1));
     json_object_set_new(o, "load", json_string(p->spectrum_bins ? "usage spectrum"
                                                                 : "peak torque, share"));
+    char what[160];
+    if (p->spectrum_bins)
+      snprintf(what, sizeof what, "the usage spectrum of the final gearbox, %zu levels, over the "
+               "required life (Miner's rule, ISO 6336-6)", p->spectrum_bins);
+    else
+      snprintf(what, sizeof what, "the engine's largest torque over the pair's share of the "
+               "required life");
+    json_object_set_new(json_object_get(json_object_get(o, "load_cases"), "safeties"), "what",
+                        json_string(what));
+    json_object_set_new(json_object_get(json_object_get(o, "load_cases"), "stresses"), "what",
+                        json_string("the engine's largest torque at the input shaft, K_A "
+                                    "applied (the heaviest level any gear sees)"));
     json_object_set_new(o, "spectrum_bins", json_integer((json_int_t)p->spectrum_bins));
     json_object_set_new(o, "usage_share", json_real(p->share));
     json_object_set_new(o, "width_sized", json_boolean(p->sized));

@@ -3,25 +3,31 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "io_summary.h"
 #include "io_write.h"
 
 #define RPM SIM_RPM_TO_RAD_S
 #define DEG (180.0 / SIM_PI)
 
-static void car_and_analytic(FILE *f, const design_car *car, const io_design_info *info,
-                             const design_analytic_result *s) {
+static void car_and_analytic(FILE *f, const design_result *d, const io_design_info *info) {
+  const design_car *car = &d->car;
+  const design_analytic_result *s = &d->analytic;
   const sim_engine_params *ep = sim_engine_params_of(s->engine);
-  fprintf(f, "# dogbox design report\n\n");
+  fprintf(f, "## Car and stages\n\n");
   fprintf(f, "Car file: `%s`", info->car_file);
   for (int k = 0; k < info->n_overrides; ++k)
     fprintf(f, "%s`--set %s`", k ? ", " : " with ", info->overrides[k].assignment);
-  fprintf(f, ".  \nStages run: analytical ratio optimum (thesis §2.2), gear pairs and shop files "
-             "(§7.1, §7.3). Every number below is "
-             "computed by dogbox from the car file; `results.json` holds them all.\n\n");
+  fprintf(f, ".  \nStages run: ");
+  const char *names[IO_MAX_STAGES], *texts[IO_MAX_STAGES];
+  int ns = io_design_stages(d, names, texts);
+  for (int k = 0; k < ns; ++k) fprintf(f, "%s%s", k ? ", " : "", texts[k]);
+  fprintf(f, ". Every number below is computed by dogbox from the car file; `results.json` holds "
+             "them all.\n\n");
 
-  fprintf(f, "## Car\n\n| quantity | value |\n|---|---|\n");
+  fprintf(f, "| quantity | value |\n|---|---|\n");
   fprintf(f, "| mass | %.1f kg |\n| rolling radius R_e | %.3f m |\n", car->vehicle.mass,
           car->vehicle.tyre.rolling_radius);
   fprintf(f, "| drag area C_D·A, air density | %.3g m², %.3g kg/m³ |\n", car->vehicle.drag_area,
@@ -100,7 +106,8 @@ static void car_and_analytic(FILE *f, const design_car *car, const io_design_inf
   fprintf(f, "![speed against time](analytic_accel.png)\n\n");
   fprintf(f, "![engine speed against vehicle speed](analytic_rpm.png)\n\n");
   fprintf(f, "![steps between gears](analytic_steps.png)\n\n");
-  fprintf(f, "Optimisation time: %.3f s for %d–%d gears.\n", s->seconds, s->gears_min, s->gears_max);
+  fprintf(f, "Optimisation time: %.3f s for %d–%d gears.\n\n", s->seconds, s->gears_min,
+          s->gears_max);
 }
 
 static void md_ratios(FILE *f, const double *r, int n) {
@@ -205,7 +212,8 @@ static void optimum(FILE *f, const design_car *car, const design_result *d) {
              "included)\n\n", car->lap_laps);
   fprintf(f, "| gear | ratio | distance | time | time without drive torque [s] |\n"
              "|---|---|---|---|---|\n");
-  for (int k = 0; k < m; ++k)
+  /* the rows of the final gearbox: the usage ran on it, launch gear included */
+  for (int k = 0; k < usage->gears; ++k)
     fprintf(f, "| %d | %.3f | %.1f %% | %.1f %% | %.2f |\n", k + 1, usage->ratios[k],
             100 * usage->gear_distance[k], 100 * usage->gear_time[k], usage->t_unloaded[k]);
   fprintf(f, "\nRecorded: %.0f m in %.1f s; the load spectrum (time and revolutions in %d torque "
@@ -262,37 +270,53 @@ static void rating(FILE *f, const design_car *car, const design_result *d) {
   const design_usage_result *usage = d->optimised ? &d->usage : NULL;
   const char *notes = d->material.notes;
   double T = rt->torque, w = rt->speed;
-  fprintf(f, "## Load capacity, ISO 6336 method B (thesis §7.3)\n\n");
+  fprintf(f, "\n## Load capacity, ISO 6336 method B (thesis §7.3)\n\n");
   if (usage)
-    fprintf(f, "Load: the usage spectrum of the final gearbox (the stage above): per gear its "
+    fprintf(f, "Rated load: the usage spectrum of the final gearbox (the stage above): per gear its "
                "torque × speed classes from the laps, each class at its largest torque, "
                "revolutions scaled from the %.0f m recorded to the required %.0f km × %.2f; "
                "Miner's sum (ISO 6336-6). A gear not used on the tracks is rated at the engine's "
-               "largest torque, %.1f N·m at the input shaft at %.0f rpm, over an equal share. %s\n\n",
-            usage->distance, car->strength.distance * 1e-3, car->strength.life_safety, T,
-            w * 30 / M_PI, notes);
+               "largest torque over an equal share.\n\n",
+            usage->distance, car->strength.distance * 1e-3, car->strength.life_safety);
   else
-    fprintf(f, "Load: the engine's largest torque, %.1f N·m at the input shaft at %.0f rpm. "
-               "Required life: %.0f km × %.2f × usage share. %s\n\n",
-            T, w * 30 / M_PI, car->strength.distance * 1e-3, car->strength.life_safety, notes);
-  fprintf(f, "| pair | z | usage share | required h | width sized mm | S_H | S_F | life h at sized width | "
-             "life h at %s width | limiting |\n|---|---|---|---|---|---|---|---|---|---|\n", "the car's");
+    fprintf(f, "Rated load: the engine's largest torque over the required life, %.0f km × %.2f × "
+               "the usage share.\n\n",
+            car->strength.distance * 1e-3, car->strength.life_safety);
+  fprintf(f, "Material: %s\n\n", notes);
+  fprintf(f, "Two load cases, labelled in each column: the stresses σ_H (contact) and σ_F (root, "
+             "pinion / wheel) are at the heaviest level, the engine's largest torque T_max = %.1f "
+             "N·m at the input shaft at %.0f rpm (K_A = %.2f applied), each against its permissible "
+             "stress at the required cycles; the safeties S_H, S_F and the lives are over the rated "
+             "load (the factor on every level's stress that brings Miner's sum to 1).\n\n",
+          T, w * 30 / M_PI, car->strength.K_A);
+  fprintf(f, "| pair | z | rated load | usage share | required [h] | width sized [mm] | "
+             "σ_H at T_max / σ_HP [MPa] | σ_F at T_max / σ_FP [MPa] | S_H over the rated load | "
+             "S_F over the rated load | life at the sized width [h] | life at the car's width [h] | "
+             "limiting |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (size_t k = 0; k < rt->n; ++k) {
     const design_rating_pair *rp = &rt->pair[k];
     const geartooth_pair *p = &d->pairs.pair[k].pair;
     const strength_life *Ls = &rp->life, *Lcar = &rp->life_car;
-    char bw[48];
+    const strength_result *r = &rp->r;
+    char bw[48], load[64];
     if (rp->sized) snprintf(bw, sizeof bw, "%.2f", rp->width * 1e3);
     else snprintf(bw, sizeof bw, "> %.0f (not met)", car->strength.width_max * 1e3);
+    if (rp->spectrum_bins) snprintf(load, sizeof load, "usage spectrum, %zu levels", rp->spectrum_bins);
+    else snprintf(load, sizeof load, "T_max over the share");
     char l1[32], l2[32];
     snprintf(l1, sizeof l1, isfinite(Ls->life_h) ? "%.3g" : "endurance", Ls->life_h);
     snprintf(l2, sizeof l2, isfinite(Lcar->life_h) ? "%.3g" : "endurance", Lcar->life_h);
-    fprintf(f, "| %zu | %d:%d | %.3f | %.1f | %s | %.3f / %.3f | %.3f / %.3f | %s | %s (%.0f mm) | %s |\n",
-            k + 1, p->g[0].z, p->g[1].z, rp->share, Ls->spectrum_h, bw, Ls->S_H[0], Ls->S_H[1],
-            Ls->S_F[0], Ls->S_F[1], l1, l2, rp->car_width * 1e3, Ls->limiting);
+    fprintf(f, "| %zu | %d:%d | %s | %.3f | %.1f | %s | %.0f / %.0f | %.0f / %.0f, %.0f / %.0f | "
+               "%.3f / %.3f | %.3f / %.3f | %s | %s (%.0f mm) | %s |\n",
+            k + 1, p->g[0].z, p->g[1].z, load, rp->share, Ls->spectrum_h, bw, r->sigma_H[0] * 1e-6,
+            fmin(r->sigma_HP[0], r->sigma_HP[1]) * 1e-6, r->sigma_F[0] * 1e-6,
+            r->sigma_FP[0] * 1e-6, r->sigma_F[1] * 1e-6, r->sigma_FP[1] * 1e-6, Ls->S_H[0],
+            Ls->S_H[1], Ls->S_F[0], Ls->S_F[1], l1, l2, rp->car_width * 1e3, Ls->limiting);
   }
-  fprintf(f, "\nS_H and S_F are pinion / wheel safeties over the required life (S_Hmin %.2f, "
-             "S_Fmin %.2f); the limiting criterion is the smallest safety over its minimum.\n\n",
+  fprintf(f, "\nS_H and S_F are pinion / wheel (S_Hmin %.2f, S_Fmin %.2f); the limiting criterion "
+             "is the smallest safety over its minimum. A σ_H above σ_HP at T_max is no failure "
+             "by itself: T_max is one level of the load, and the safeties weigh every level by "
+             "its cycles.\n\n",
           car->strength.S_Hmin, car->strength.S_Fmin);
 }
 
@@ -373,11 +397,13 @@ static void bodies(FILE *f, const design_car *car, const design_bodies_result *b
 }
 
 static void laps(FILE *md, const design_car *car, const design_laps_result *l,
-                 const char *path) {
+                 const char *path, int optimised) {
   const sim_lap_result *r = &l->r;
   fprintf(md, "\n## Lap simulation (thesis §3, §5.5)\n\n");
-  fprintf(md, "%d laps of `%s` (racing line %.1f m) with the car file's `lap.ratios`:", r->laps,
-          path, l->length);
+  fprintf(md, "%d laps of `%s` (racing line %.1f m) with %s:", r->laps, path, l->length,
+          optimised ? "the final gearbox's total ratios (the tooth counts above, launch gear "
+                      "included)"
+                    : "the car file's `lap.ratios` (the optimiser did not run)");
   for (size_t k = 0; k < car->lap_ratios_len; ++k)
     fprintf(md, "%s %.3f", k ? "," : "", car->lap_ratios[k]);
   fprintf(md, ".\n\n| lap | time [s] |\n|---|---|\n");
@@ -390,18 +416,50 @@ static void laps(FILE *md, const design_car *car, const design_laps_result *l,
   for (int k = 0; k < r->gears; ++k)
     fprintf(md, "| %d | %.1f %% | %.1f %% |\n", k + 1, 100 * r->gear_distance[k],
             100 * r->gear_time[k]);
+  fprintf(md, "\nTelemetry of these laps: `lap_telemetry.csv` (one row per sample, columns in "
+              "`lap_telemetry.json` and docs/lapsim.md).\n");
   fprintf(md, "\n![speed over distance](lap_speed.png)\n\n![racing line by speed](lap_track.png)"
               "\n\n![gear over distance](lap_gear.png)\n");
 }
 
-void io_report(FILE *f, const design_result *d, const io_design_info *info,
-               const io_drum_written *w) {
+int io_design_stages(const design_result *d, const char **names, const char **texts) {
+  int n = 0;
+#define STAGE(N, T) (names[n] = (N), texts[n++] = (T))
+  STAGE("analytic", "analytical ratio optimum (thesis §2.2)");
+  if (d->optimised) {
+    STAGE("optimiser", "stochastic ratio optimum on the tracks (§4, §5.5)");
+    STAGE("teeth", "tooth counts (§5.6)");
+    STAGE("usage", "gear-usage spectrum of the final gearbox (§5.5)");
+  }
+  STAGE("gears", "gear pairs with ISO 6336 profile shift (§7.1, §7.3)");
+  STAGE("strength", "ISO 6336 load capacity and face widths (§7.3)");
+  STAGE("drum", "shift drum (§7.2)");
+  if (d->have_bodies) STAGE("fea", "finite-element check of the gear bodies (§7.4)");
+  STAGE("lap", "laps of the report track (§3)");
+#undef STAGE
+  return n;
+}
+
+void io_report_sections(FILE *f, const design_result *d, const io_design_info *info,
+                        const io_drum_written *w) {
   const design_car *car = &d->car;
-  car_and_analytic(f, car, info, &d->analytic);
+  car_and_analytic(f, d, info);
   if (d->optimised) optimum(f, info->car_in, d);
   gear_pairs(f, car, &d->pairs);
   rating(f, car, d);
   drum(f, &d->drum.d, w);
   if (d->have_bodies) bodies(f, car, &d->bodies);
-  laps(f, car, &d->laps, info->report_track_path);
+  laps(f, car, &d->laps, info->report_track_path, d->optimised);
+}
+
+void io_report(FILE *f, const design_result *d, const io_design_info *info,
+               const io_drum_written *w) {
+  fprintf(f, "# dogbox design report\n\n");
+  io_summary *s = malloc(sizeof *s);
+  if (s) {
+    io_summary_of(d, info, s);
+    io_summary_md(f, s);
+    free(s);
+  }
+  io_report_sections(f, d, info, w);
 }

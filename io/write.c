@@ -11,6 +11,9 @@
 #include "cad_out.h"
 #include "io_json.h"
 #include "io_plot.h"
+#include "io_report.h"
+#include "io_summary.h"
+#include "io_telemetry.h"
 #include "io_write.h"
 
 #ifndef DOGBOX_VERSION
@@ -106,18 +109,11 @@ json_t *io_results_json(const design_result *d, const io_design_info *info,
   for (int k = 0; k < info->n_overrides; ++k)
     json_array_append_new(sets, json_string(info->overrides[k].assignment));
   json_object_set_new(meta, "overrides", sets);
+  /* the stages that ran, as the report's header lists them */
   json_t *stages = json_array();
-  json_array_append_new(stages, json_string("analytic"));
-  if (d->optimised) {
-    json_array_append_new(stages, json_string("optimiser"));
-    json_array_append_new(stages, json_string("teeth"));
-    json_array_append_new(stages, json_string("usage"));
-  }
-  json_array_append_new(stages, json_string("gears"));
-  json_array_append_new(stages, json_string("strength"));
-  json_array_append_new(stages, json_string("lap"));
-  if (d->have_bodies) json_array_append_new(stages, json_string("fea"));
-  json_array_append_new(stages, json_string("drum"));
+  const char *names[IO_MAX_STAGES], *texts[IO_MAX_STAGES];
+  int ns = io_design_stages(d, names, texts);
+  for (int k = 0; k < ns; ++k) json_array_append_new(stages, json_string(names[k]));
   json_object_set_new(meta, "stages", stages);
   json_object_set_new(root, "meta", meta);
   /* as read; the gearbox the design chose is under optimiser and gears */
@@ -147,6 +143,17 @@ json_t *io_results_json(const design_result *d, const io_design_info *info,
   json_object_set_new(dj, "stl_volume_mm3", json_real(w->mesh_volume * 1e9));
   json_object_set_new(dj, "estimated_volume_mm3", json_real(w->estimate_volume * 1e9));
   json_object_set_new(root, "drum", dj);
+  /* the laps of the report track with the final gearbox (meta.stages' lap) */
+  json_t *lap = io_json_lap(&d->laps.r), *lf = json_array();
+  json_object_set_new(lap, "track", json_string(info->report_track_path));
+  json_object_set_new(lap, "lap_length_m", json_real(d->laps.length));
+  json_object_set_new(lap, "ratios", json_array());
+  for (size_t k = 0; k < car->lap_ratios_len; ++k)
+    json_array_append_new(json_object_get(lap, "ratios"), json_real(car->lap_ratios[k]));
+  json_array_append_new(lf, json_string("lap_telemetry.csv"));
+  json_array_append_new(lf, json_string("lap_telemetry.json"));
+  json_object_set_new(lap, "files", lf);
+  json_object_set_new(root, "lap", lap);
   return root;
 }
 
@@ -208,6 +215,11 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
   if (io_plot_laps(&d->laps, info->report_track, file(od, p[0], "lap_speed.png"),
                    file(od, p[1], "lap_gear.png"), file(od, p[2], "lap_track.png")))
     return dogbox_fail(err, DOGBOX_IO, "cannot write the lap plots");
+  if ((st = io_telemetry_write(file(od, p[0], "lap_telemetry.csv"),
+                               file(od, p[1], "lap_telemetry.json"), d->laps.sample,
+                               (size_t)d->laps.n, d->laps.length, d->laps.r.laps,
+                               info->report_track_path, err)))
+    return st;
   json_t *root = io_results_json(d, info, &w);
   char *js = root ? json_dumps(root, IO_JSON_FLAGS) : NULL;
   json_decref(root);
@@ -223,5 +235,15 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
   bad = io_write_file_atomic(file(od, p[0], "report.md"), md, mdlen);
   free(md);
   if (bad) return dogbox_fail(err, DOGBOX_IO, "cannot write report.md into %s", od->stage);
-  return DOGBOX_OK;
+  /* its HTML twin, with the plots just written inline */
+  char *html = NULL;
+  size_t hlen = 0;
+  FILE *hf = open_memstream(&html, &hlen);
+  if (!hf) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+  st = io_report_html(hf, d, info, &w, od->stage, err);
+  fclose(hf);
+  if (!st && io_write_file_atomic(file(od, p[0], "report.html"), html, hlen))
+    st = dogbox_fail(err, DOGBOX_IO, "cannot write report.html into %s", od->stage);
+  free(html);
+  return st;
 }

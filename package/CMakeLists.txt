@@ -41,7 +41,8 @@ set(DOGBOX_HEADERS
     ${CMAKE_SOURCE_DIR}/io/io.h ${CMAKE_SOURCE_DIR}/io/io_api.h ${CMAKE_SOURCE_DIR}/io/io_car.h
     ${CMAKE_SOURCE_DIR}/io/io_json.h ${CMAKE_SOURCE_DIR}/io/io_material.h
     ${CMAKE_SOURCE_DIR}/io/io_outdir.h ${CMAKE_SOURCE_DIR}/io/io_plot.h
-    ${CMAKE_SOURCE_DIR}/io/io_track.h ${CMAKE_SOURCE_DIR}/io/io_write.h)
+    ${CMAKE_SOURCE_DIR}/io/io_track.h ${CMAKE_SOURCE_DIR}/io/io_write.h
+    ${CMAKE_SOURCE_DIR}/io/io_telemetry.h ${CMAKE_SOURCE_DIR}/io/io_report.h)
 set(DOGBOX_HEADERS ${DOGBOX_HEADERS} PARENT_SCOPE)
 
 install(TARGETS dogbox_shared EXPORT dogboxTargets
@@ -64,8 +65,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dogboxConfig.cmake
 
 # pkg-config: `pkg-config --libs dogbox` links the shared library; with
 # --static, what the static one needs
-set(DOGBOX_PC_REQUIRES_PRIVATE "gsl ipopt yaml-0.1 jansson plplot assimp")
-set(DOGBOX_PC_LIBS_PRIVATE "-lcholmod -lgmp -lmpfr")
+set(DOGBOX_PC_REQUIRES_PRIVATE "gsl ipopt yaml-0.1 jansson plplot assimp libcmark-gfm")
+set(DOGBOX_PC_LIBS_PRIVATE "-lcmark-gfm-extensions -lcholmod -lgmp -lmpfr")
 foreach(tk TKSTEP TKXSBase TKShHealing TKMesh TKOffset TKBool TKBO TKPrim TKTopAlgo TKGeomAlgo
            TKBRep TKGeomBase TKG3d TKG2d TKMath TKernel)
   string(APPEND DOGBOX_PC_LIBS_PRIVATE " -l${tk}")

@@ -13,6 +13,11 @@ packages=(
   libyaml-dev                       # car files (io/)
   libjansson-dev                    # results.json (io/)
   libplplot-dev plplot-driver-cairo # PNG plots for the report (io/)
+  libcmark-gfm-dev libcmark-gfm-extensions-dev # report.md rendered to report.html (io/)
+  chromium                          # prints report.html to report.pdf; the browser tests
+  chromium-driver                   # WebDriver for the browser test of report.html
+  poppler-utils                     # pdftotext, pdftoppm: the test reads report.pdf's pages
+  man-db groff-base                 # man -l: the test renders the generated manual page
   libcgal-dev libgmp-dev libmpfr-dev # 2D constrained Delaunay meshing (fea/)
   libsuitesparse-dev libopenblas-dev # CHOLMOD sparse Cholesky on OpenBLAS (fea/)
   calculix-ccx                      # the independent FE reference the tests compare with

@@ -80,7 +80,7 @@ static void writes_the_files(void **state) {
   assert_non_null(strstr(step, "B_SPLINE"));
   free(step);
   char cmd[1024];
-  snprintf(cmd, sizeof cmd, "/usr/bin/python3 %s/tests/check_drum_dxf.py %s/d.dxf %s/d.csv --diameter 45 >/dev/null",
+  snprintf(cmd, sizeof cmd, "/usr/bin/python3 %s/tests/check_drum_dxf.py %s/d.dxf %s/d_control_points.csv --diameter 45 >/dev/null",
            DOGBOX_SOURCE_DIR, tmp, tmp);
   assert_int_equal(system(cmd), 0);
   snprintf(cmd, sizeof cmd, "pngcheck -q %s/d.png", tmp);

@@ -73,24 +73,52 @@ static void lap_json_has_exactly_its_keys(void **state) {
   assert_float_equal(st, 1.0, 1e-9);
   assert_true(json_integer_value(json_object_get(j, "shifts")) > 0);
   json_decref(j);
-  /* telemetry: header with every column, one row per 10 ms */
+  /* telemetry: one header row with every column (the lap and the distance
+   * in it included), then one row per 10 ms and nothing else: no comment
+   * line a CSV reader would take for data */
   char *t = test_slurp(tel);
   assert_non_null(t);
-  assert_non_null(strstr(t, "t_s,s_m,x_m,y_m,speed_m_per_s,ax_m_per_s2,ay_m_per_s2,gear,"
-                            "engine_rpm,throttle,brake,steering_wheel_deg,Fz1_N,Fz2_N,Fz3_N,"
-                            "Fz4_N,K1,K2,K3,K4,alpha1_deg,alpha2_deg,alpha3_deg,alpha4_deg,"
-                            "deviation_m"));
-  size_t rows = 0, commas_bad = 0;
-  for (char *p = t, *nl; (nl = strchr(p, '\n')); p = nl + 1) {
-    if (*p == '#' || *p == 't') continue;
+  assert_true(strncmp(t, "t_s,lap,lap_distance_m,s_m,x_m,y_m,speed_m_per_s,ax_m_per_s2,"
+                         "ay_m_per_s2,gear,engine_rpm,throttle,brake,steering_wheel_deg,Fz1_N,"
+                         "Fz2_N,Fz3_N,Fz4_N,K1,K2,K3,K4,alpha1_deg,alpha2_deg,alpha3_deg,"
+                         "alpha4_deg,deviation_m\n", 215) == 0);
+  size_t rows = 0, commas_bad = 0, comments = 0;
+  int lap_prev = 1, lap_steps_bad = 0, laps_seen = 0;
+  double d_prev = -1;
+  for (char *p = strchr(t, '\n') + 1, *nl; (nl = strchr(p, '\n')); p = nl + 1) {
+    comments += *p == '#' || !(*p == '-' || (*p >= '0' && *p <= '9'));
     ++rows;
     size_t c = 0;
     for (char *q = p; q < nl; ++q) c += *q == ',';
-    commas_bad += c != 24;
+    commas_bad += c != 26;
+    /* the lap counts 1, 2, 3, 4 and the distance within it starts again */
+    double ts, d;
+    int lap;
+    if (sscanf(p, "%lf,%d,%lf", &ts, &lap, &d) != 3) continue;
+    if (lap != lap_prev) {
+      lap_steps_bad += lap != lap_prev + 1 || !(d < d_prev);
+      lap_prev = lap;
+    }
+    laps_seen = lap;
+    d_prev = d;
   }
   free(t);
+  assert_int_equal(comments, 0);
   assert_int_equal(commas_bad, 0);
+  assert_int_equal(lap_steps_bad, 0);
+  assert_int_equal(laps_seen, 4);
   assert_true(rows > 8000); /* 4 laps of ~22 s at 100 Hz */
+  /* the sidecar says what the columns and wheels are */
+  char side[160];
+  snprintf(side, sizeof side, "%s", tel);
+  strcpy(strrchr(side, '.'), ".json");
+  json_error_t je;
+  json_t *sj = json_load_file(side, 0, &je);
+  assert_non_null(sj);
+  assert_int_equal(json_array_size(json_object_get(sj, "columns")), 27);
+  assert_string_equal(json_string_value(json_object_get(json_object_get(sj, "wheels"), "1")),
+                      "front right");
+  json_decref(sj);
   char tmpf[160];
   snprintf(tmpf, sizeof tmpf, "%s.tmp", tel);
   assert_false(exists(tmpf));
@@ -198,12 +226,12 @@ static void bad_input_exits_2(void **state) {
   expect_bad("lap", "needs --track");
   expect_bad("lap --track NoSuchTrack", "unknown track NoSuchTrack");
   expect_bad("lap --track FSG --ratios 7,9", "decrease strictly");
-  expect_bad("lap --track FSG --ratios 9,x", "positive numbers");
+  expect_bad("lap --track FSG --ratios 9,x", "--ratios needs numbers separated by commas");
   expect_bad("lap --track FSG --laps 0", "--laps must be");
   expect_bad("lap --track FSG --bogus", "unknown option --bogus");
   expect_bad("lap --track FSG --set lap.step_ms=9", "lap.step_ms");
   expect_bad("lap --track FSG --set lap.steering_damping=1.2", "lap.steering_damping");
-  expect_bad("accel --ratios 0,-1", "positive numbers");
+  expect_bad("accel --ratios 0,-1", "--ratios: value 1 must be > 0");
   /* an open strip cannot be lapped */
   expect_bad("lap --track acceleration_75m", "does not close");
   /* track files: NaN, too few points, narrower than the car, self-crossing */

@@ -26,7 +26,7 @@ static void optimise_json_has_exactly_its_keys(void **st) {
   assert_int_equal(dogbox(args), 0);
   json_t *j = out_json();
   assert_non_null(j);
-  const char *keys[] = {"ratios", "objective", "lap_times_s", "downshift_rpm", "evaluations",
+  const char *keys[] = {"ratios", "objective_s", "lap_times_s", "downshift_rpm", "evaluations",
                         "seed", "history_csv"};
   assert_int_equal(json_object_size(j), 7);
   for (size_t k = 0; k < 7; ++k) assert_non_null(json_object_get(j, keys[k]));
@@ -34,13 +34,21 @@ static void optimise_json_has_exactly_its_keys(void **st) {
   assert_int_equal(json_array_size(r), 4); /* optimiser.gears of the default car */
   for (size_t k = 1; k < 4; ++k)
     assert_true(json_real_value(json_array_get(r, k)) < json_real_value(json_array_get(r, k - 1)));
-  double obj = json_real_value(json_object_get(j, "objective"));
+  double obj = json_real_value(json_object_get(j, "objective_s"));
   /* one track: the objective is its mean lap */
   assert_true(fabs(obj - json_real_value(json_object_get(json_object_get(j, "lap_times_s"), "FSI"))) <
               1e-9);
   assert_int_equal(json_array_size(json_object_get(json_object_get(j, "downshift_rpm"), "FSI")), 3);
   assert_int_equal(json_integer_value(json_object_get(j, "evaluations")), 12);
   assert_int_equal(json_integer_value(json_object_get(j, "seed")), 3);
+  char want[160];
+  snprintf(want, sizeof want, "%s/h.csv", tmp);
+  assert_string_equal(json_string_value(json_object_get(j, "history_csv")), want);
+  /* the path it wrote is on stderr */
+  char *e = out_text("err");
+  snprintf(want, sizeof want, "wrote %s/h.csv", tmp);
+  assert_non_null(strstr(e, want));
+  free(e);
   /* the history: a header and one row per evaluation, best non-increasing,
    * ending at the objective */
   char p[128];
@@ -61,6 +69,27 @@ static void optimise_json_has_exactly_its_keys(void **st) {
   assert_int_equal(rows, 12);
   assert_true(fabs(best - obj) < 1e-5);
   free(csv);
+  json_decref(j);
+}
+
+/* Without --history nothing is written, in the current folder or anywhere:
+ * history_csv is null. */
+static void no_history_without_the_option(void **st) {
+  (void)st;
+  char args[512];
+  snprintf(args, sizeof args, "cd %s && mkdir -p cwd && cd cwd && %s ratios optimise --json --evals 2 "
+           "--tracks FSI > ../nh.json 2>/dev/null && ls -A | wc -l > ../nh.count", tmp, DOGBOX_BIN);
+  assert_int_equal(system(args), 0);
+  char p[160];
+  snprintf(p, sizeof p, "%s/nh.count", tmp);
+  char *count = test_slurp(p);
+  assert_int_equal(atoi(count), 0);
+  free(count);
+  snprintf(p, sizeof p, "%s/nh.json", tmp);
+  json_error_t e;
+  json_t *j = json_load_file(p, 0, &e);
+  assert_non_null(j);
+  assert_true(json_is_null(json_object_get(j, "history_csv")));
   json_decref(j);
 }
 
@@ -100,7 +129,7 @@ static void downshift_best_never_slower(void **st) {
     assert_int_equal(dogbox(args), 0);
     json_t *j = out_json();
     assert_non_null(j);
-    obj[k] = json_real_value(json_object_get(j, "objective"));
+    obj[k] = json_real_value(json_object_get(j, "objective_s"));
     json_decref(j);
   }
   assert_true(obj[1] <= obj[0]);
@@ -117,7 +146,7 @@ static void accel_event(void **st) {
   assert_non_null(j);
   assert_int_equal(json_array_size(json_object_get(j, "ratios")), 3);
   assert_int_equal(json_object_size(json_object_get(j, "lap_times_s")), 0);
-  double t = json_real_value(json_object_get(j, "objective"));
+  double t = json_real_value(json_object_get(j, "objective_s"));
   assert_true(t > 3 && t < 8); /* a 75 m run of this car */
   json_decref(j);
 }
@@ -189,6 +218,7 @@ static void undrivable_track_reported(void **st) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(optimise_json_has_exactly_its_keys),
+    cmocka_unit_test(no_history_without_the_option),
       cmocka_unit_test(seed_reproducible),
       cmocka_unit_test(downshift_best_never_slower),
       cmocka_unit_test(accel_event),

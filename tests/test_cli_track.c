@@ -100,9 +100,9 @@ static void bad_input_exits_2(void **state) {
   snprintf(a, sizeof a, "track generate --width-m 2.5 -o %s", f);
   expect_refusal(a, "--width-m must be at least 3", f);
   snprintf(a, sizeof a, "track generate --seed -4 -o %s", f);
-  expect_refusal(a, "--seed needs a whole number", f);
+  expect_refusal(a, "--seed must be an integer from 0 to 4294967295", f);
   snprintf(a, sizeof a, "track generate --length-m 10 -o %s", f);
-  expect_refusal(a, "--length-m must be 100 to 100000", f);
+  expect_refusal(a, "--length-m must be from 100 to 100000", f);
   snprintf(a, sizeof a, "track generate --length-m abc -o %s", f);
   expect_refusal(a, "--length-m needs a number", f);
   expect_refusal("track generate --seed 3", "-o FILE.csv is required", NULL);
@@ -112,9 +112,12 @@ static void bad_input_exits_2(void **state) {
   assert_int_equal(dogbox(a), 2);
   assert_false(exists(f));
   expect_refusal("track", "track needs a method", NULL);
-  /* a folder that does not exist: the write fails (1), nothing is left */
+  /* a folder that does not exist: an output path that cannot be written is
+   * bad input (2), refused before any work, and nothing is left */
   snprintf(a, sizeof a, "track generate --no-drive-check -o %s/no/such/dir/t.csv", tmp);
-  assert_int_equal(dogbox(a), 1);
+  expect_refusal(a, "cannot write there", NULL);
+  snprintf(f, sizeof f, "%s/no", tmp);
+  assert_false(exists(f));
 }
 
 int main(void) {
