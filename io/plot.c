@@ -1,6 +1,7 @@
 /* plot.c — see io_plot.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "io_plot.h"
+#include "plot_title.h"
 
 #include <math.h>
 #include <plplot.h>
@@ -40,7 +41,7 @@ int io_plot_png(const io_plot_spec *s, const char *path) {
   plsetopt("geometry", "1000x650");
   plinit();
   pladv(0);
-  plvpor(0.10, s->y2_label ? 0.88 : 0.95, 0.11, 0.90);
+  plvpor(0.13, s->y2_label ? 0.86 : 0.95, 0.14, 0.88);
   double x0, x1, y0, y1;
   range(s, 0, &x0, &x1, 1);
   range(s, 0, &y0, &y1, 0);
@@ -49,7 +50,7 @@ int io_plot_png(const io_plot_spec *s, const char *path) {
   plschr(0.0, 1.1);
   plwind(x0, x1, y0, y1);
   plbox("bcnstg", 0.0, 0, s->y2_label ? "bnstvg" : "bcnstvg", 0.0, 0);
-  pllab(s->x_label, s->y_label, s->title);
+  io_plot_labels(s->x_label, s->y_label, s->title);
 
   const char *texts[IO_PLOT_MAX_SERIES];
   PLINT opts[IO_PLOT_MAX_SERIES], lcol[IO_PLOT_MAX_SERIES], lsty[IO_PLOT_MAX_SERIES];

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "io_plot.h"
+#include "plot_title.h"
 
 #define RPM SIM_RPM_TO_RAD_S
 #define DEG (180.0 / SIM_PI)
@@ -168,7 +169,7 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   plsetopt("geometry", "1000x800");
   plinit();
   pladv(0);
-  plvpas(0.12, 0.82, 0.1, 0.9, 1.0);
+  plvpas(0.12, 0.82, 0.1, 0.88, 1.0);
   plwind(-R * 1.05, R * 1.05, -R * 1.05, R * 1.05);
   plscol0(1, 0, 0, 0);
   plcol0(1);
@@ -177,7 +178,7 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   snprintf(title, sizeof title, "von Mises, pair %d gear %d, %.0f N·m (max %.0f MPa; shown: largest "
            "through the width at the element corners)", g->pair + 1, g->gear + 1, g->torque,
            g->max_von_mises / 1e6);
-  pllab("x [mm]", "y [mm]", title);
+  io_plot_labels("x [mm]", "y [mm]", title);
   plspal1("cmap1_blue_red.pal", 1);
   for (size_t t = 0; t < m2->n_triangles; ++t) {
     PLFLT x[3], y[3];
@@ -230,14 +231,14 @@ static int plot_track(const sim_track *t, const design_laps_result *a, int i0, i
   plsetopt("geometry", "1000x800");
   plinit();
   pladv(0);
-  plvpor(0.11, 0.95, 0.08, 0.92);
+  plvpor(0.12, 0.95, 0.11, 0.88);
   plcol0(1);
   plwind(x0 - pad, x1 + pad, y0 - pad, y1 + pad);
   plbox("bcnstg", 0, 0, "bcnstvg", 0, 0);
   char title[160];
   snprintf(title, sizeof title, "Racing line, lap 2, by speed: blue %.0f km/h to red %.0f km/h",
            u0, u1);
-  pllab("x [m]", "y [m]", title);
+  io_plot_labels("x [m]", "y [m]", title);
   plcol0(2);
   plwidth(1.0);
   plline((PLINT)nc, cx, cy);

@@ -30,10 +30,13 @@ static const char *CSS =
     "main img { display: block; max-height: 125mm; margin: 2mm 0; }\n"
     "code { font-size: 90%; }\n"
     ".pass { color: #15641b; } .fail { color: #b00000; font-weight: bold; }\n"
-    "#summary { break-after: page; font-size: 8.6pt; }\n"
-    "#summary p { margin: 1mm 0; }\n"
-    "#summary table { font-size: 8.2pt; width: 100%; }\n"
-    "#summary .verdict { font-size: 12pt; font-weight: bold; margin: 2mm 0; }\n"
+    "#summary { break-after: page; font-size: 8pt; line-height: 1.25; }\n"
+    "#summary h1 { font-size: 14pt; } #summary h2 { font-size: 10.5pt; margin: 2.5mm 0 1mm 0; }\n"
+    "#summary p { margin: 0.8mm 0; }\n"
+    "#summary table { font-size: 7.4pt; width: 100%; margin: 1mm 0 1.5mm 0; }\n"
+    "#summary th, #summary td { padding: 0.3mm 1.1mm; }\n"
+    "#checks td:first-child { white-space: nowrap; }\n"
+    "#summary .verdict { font-size: 11pt; font-weight: bold; margin: 1.5mm 0; }\n"
     "#summary .car code { font-size: 85%; word-break: break-all; }\n";
 
 /* RFC 4648 base64 (no C library among dogbox's dependencies has it) */

@@ -315,11 +315,12 @@ static void config_command(void **state) {
   free(err);
 }
 
+/* an output folder that cannot be made is bad input: exit 2 (design.md) */
 static void output_path_is_a_file(void **state) {
   (void)state;
   char args[256];
   snprintf(args, sizeof args, "design -o %s/out", tmp); /* tmp/out holds stdout: a file */
-  assert_int_equal(dogbox(args), 1);
+  assert_int_equal(dogbox(args), 2);
   char *err = out_text("err");
   assert_non_null(strstr(err, "is not a folder"));
   free(err);

@@ -1,0 +1,443 @@
+/* test_cli_help.c — the command line explains itself: every command and
+ * option of the table (cli/commands.c) carries its help (unit, default,
+ * range, two examples, exit statuses); the examples parse; `--help` and `-h`
+ * of every command print every option; no option string in cli/ is missing
+ * from the table (an option a command reads or names is one it documents);
+ * the manual page renders; an output path that cannot be written is refused
+ * with exit 2 before any work; and the progress printer gives one line per
+ * stage on a log, and a bar with the count, the best value and the time left
+ * on a terminal.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <ctype.h>
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli_harness.h"
+#include "cli_table.h"
+#include "progress.h"
+
+static int nonempty(const char *s) { return s && *s; }
+
+/* whitespace runs as one space (wrapped help text compared with its source) */
+static char *squeeze(const char *s) {
+  char *o = malloc(strlen(s) + 1), *q = o;
+  int sp = 0;
+  for (; *s; ++s) {
+    if (isspace((unsigned char)*s)) {
+      sp = 1;
+      continue;
+    }
+    if (sp && q > o) *q++ = ' ';
+    sp = 0;
+    *q++ = *s;
+  }
+  *q = 0;
+  return o;
+}
+
+static void every_entry_is_documented(void **state) {
+  (void)state;
+  assert_true(CLI_N_COMMANDS >= 13);
+  for (int k = 0; k < CLI_N_COMMANDS; ++k) {
+    const cli_command *c = &CLI_COMMANDS[k];
+    char want[96];
+    snprintf(want, sizeof want, "dogbox %s", c->name);
+    if (!nonempty(c->synopsis) || !nonempty(c->summary) || !nonempty(c->description))
+      fail_msg("%s: synopsis, summary or description missing", c->name);
+    for (int e = 0; e < 2; ++e)
+      if (!c->examples[e] || strncmp(c->examples[e], want, strlen(want)))
+        fail_msg("%s: example %d must be a `%s ...` command line", c->name, e + 1, want);
+    if (!c->exits || !strstr(c->exits, "0 ") || !strstr(c->exits, "2 "))
+      fail_msg("%s: its exit statuses (0 and 2 at least) are not listed", c->name);
+    int n = 0;
+    for (; n < CLI_MAX_OPTIONS && c->options[n].name; ++n) {
+      const cli_option *o = &c->options[n];
+      if (o->name[0] != '-') fail_msg("%s: option %s", c->name, o->name);
+      if (!nonempty(o->help) || !nonempty(o->unit) || !nonempty(o->def))
+        fail_msg("%s %s: help, unit or default missing", c->name, o->name);
+      for (int j = 0; j < n; ++j)
+        if (!strcmp(c->options[j].name, o->name)) fail_msg("%s: %s twice", c->name, o->name);
+      if (o->kind == CLI_FLAG) continue;
+      if (!nonempty(o->value)) fail_msg("%s %s: the value has no name", c->name, o->name);
+      if (!o->examples || !strchr(o->examples, '|'))
+        fail_msg("%s %s: two example values wanted (\"a|b\")", c->name, o->name);
+      switch (o->kind) {
+      case CLI_NUMBER:
+      case CLI_INTEGER:
+        if (!(o->lim.lo <= o->lim.hi)) fail_msg("%s %s: empty range", c->name, o->name);
+        break;
+      case CLI_LIST:
+        if (!(o->min_n >= 1 && o->min_n <= o->max_n && o->max_n <= CLI_LIST_MAX))
+          fail_msg("%s %s: list lengths", c->name, o->name);
+        break;
+      case CLI_GEARS:
+        if (o->max_n < 1) fail_msg("%s %s: no largest size", c->name, o->name);
+        break;
+      default:
+        if (!nonempty(o->range)) fail_msg("%s %s: no range in words", c->name, o->name);
+      }
+    }
+    assert_true(n < CLI_MAX_OPTIONS); /* the table ends with an empty row */
+  }
+}
+
+/* "dogbox ratios teeth --ratios 1,2 --json" → the arguments after the name */
+static int split_example(const cli_command *c, const char *line, char buf[][256], char **argv) {
+  int n = 0, words = 1;
+  for (const char *p = c->name; *p; ++p) words += *p == ' ';
+  const char *p = line;
+  for (int w = 0; w <= words && *p; ++w) { /* "dogbox" and the command's words */
+    while (*p && *p != ' ') ++p;
+    while (*p == ' ') ++p;
+  }
+  while (*p && n < 64) {
+    size_t q = 0;
+    int quoted = 0;
+    while (*p && (quoted || *p != ' ')) {
+      if (*p == '"') quoted = !quoted;
+      else if (q < 255) buf[n][q++] = *p;
+      ++p;
+    }
+    buf[n][q] = 0;
+    argv[n] = buf[n];
+    ++n;
+    while (*p == ' ') ++p;
+  }
+  return n;
+}
+
+static void examples_parse(void **state) {
+  (void)state;
+  /* output examples name files in a folder of this test's own */
+  char cwd[1024];
+  assert_non_null(getcwd(cwd, sizeof cwd));
+  char ex_dir[128];
+  snprintf(ex_dir, sizeof ex_dir, "%s/examples", tmp);
+  mkdir(ex_dir, 0777);
+  assert_int_equal(chdir(ex_dir), 0);
+  mkdir("out", 0777), mkdir("runs", 0777), mkdir("tracks", 0777);
+  static char buf[64][256];
+  char *argv[64];
+  for (int k = 0; k < CLI_N_COMMANDS; ++k) {
+    const cli_command *c = &CLI_COMMANDS[k];
+    for (int e = 0; e < 2; ++e) {
+      /* a command line that pipes or redirects is parsed up to that */
+      char line[1024];
+      snprintf(line, sizeof line, "%s", c->examples[e]);
+      char *cut = strpbrk(line, "|>&");
+      if (cut) *cut = 0;
+      int n = split_example(c, line, buf, argv);
+      cli_args a;
+      int rc = cli_parse(c, n, argv, &a);
+      if (rc != CLI_GO) fail_msg("%s: example `%s` does not parse (%d)", c->name, c->examples[e], rc);
+    }
+    for (int j = 0; c->options[j].name; ++j) {
+      const cli_option *o = &c->options[j];
+      if (!o->examples) continue;
+      char ex[512];
+      snprintf(ex, sizeof ex, "%s", o->examples);
+      for (char *v = strtok(ex, "|"); v; v = strtok(NULL, "|")) {
+        char val[256];
+        size_t L = strlen(v);
+        if (v[0] == '"' && L > 1 && v[L - 1] == '"') snprintf(val, sizeof val, "%.*s", (int)L - 2, v + 1);
+        else snprintf(val, sizeof val, "%s", v);
+        char *av[2] = {(char *)o->name, val};
+        cli_args a;
+        int rc = cli_parse(c, 2, av, &a);
+        if (rc != CLI_GO) fail_msg("%s %s: example value %s does not parse", c->name, o->name, val);
+        if (!cli_get(&a, o->name)->given) fail_msg("%s %s: not taken", c->name, o->name);
+      }
+    }
+  }
+  assert_int_equal(chdir(cwd), 0);
+}
+
+/* the help of each command names every option with its unit, default,
+ * range and examples, the files and the exit statuses */
+static void help_prints_every_option(void **state) {
+  (void)state;
+  for (int k = 0; k < CLI_N_COMMANDS; ++k) {
+    const cli_command *c = &CLI_COMMANDS[k];
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    cli_help_command(c, f);
+    fclose(f);
+    char *h = squeeze(text);
+    free(text);
+    for (int j = 0; c->options[j].name; ++j) {
+      const cli_option *o = &c->options[j];
+      char want[600];
+      snprintf(want, sizeof want, "unit: %s; default: %s", o->unit, o->def);
+      char *w = squeeze(want);
+      if (!strstr(h, o->name) || !strstr(h, w)) fail_msg("%s --help: %s (%s)", c->name, o->name, w);
+      free(w);
+      if (o->range) {
+        w = squeeze(o->range);
+        if (!strstr(h, w)) fail_msg("%s --help: the range of %s", c->name, o->name);
+        free(w);
+      }
+      if (o->examples) {
+        snprintf(want, sizeof want, "e.g. %s ", o->name);
+        if (!strstr(h, want)) fail_msg("%s --help: the examples of %s", c->name, o->name);
+      }
+    }
+    char *ex = squeeze(c->exits), *e0 = squeeze(c->examples[0]), *e1 = squeeze(c->examples[1]);
+    if (!strstr(h, ex) || !strstr(h, e0) || !strstr(h, e1))
+      fail_msg("%s --help: exit statuses or examples missing", c->name);
+    free(ex), free(e0), free(e1), free(h);
+  }
+}
+
+/* the commands a source file serves (the table rows its options come from) */
+static const struct {
+  const char *file;
+  const char *commands[6];
+} SOURCES[] = {
+    {"main.c", {"design", "ratios analytic", "config", "gear", "fea", NULL}},
+    {"cmd_lap.c", {"lap", "accel", NULL}},
+    {"cmd_optimise.c", {"ratios optimise", "ratios procedure", NULL}},
+    {"cmd_teeth.c", {"ratios teeth", NULL}},
+    {"cmd_track.c", {"track generate", NULL}},
+    {"cmd_strength.c", {"strength", NULL}},
+    {"cmd_fea.c", {"fea", NULL}},
+    {"cmd_drum.c", {"drum", NULL}},
+};
+
+static int in_table(const char *cmd, const char *opt) {
+  const cli_command *c = cli_command_named(cmd);
+  for (int j = 0; c && c->options[j].name; ++j)
+    if (!strcmp(c->options[j].name, opt) || (c->options[j].alias && !strcmp(c->options[j].alias, opt)))
+      return 1;
+  return 0;
+}
+
+static int in_any_table(const char *opt) {
+  if (!strcmp(opt, "--help") || !strcmp(opt, "-h") || !strcmp(opt, "--version") ||
+      !strcmp(opt, "--man"))
+    return 1;
+  for (int k = 0; k < CLI_N_COMMANDS; ++k)
+    if (in_table(CLI_COMMANDS[k].name, opt)) return 1;
+  return 0;
+}
+
+/* Every string literal of cli/ that starts with an option ("--laps ...",
+ * "-o") names an option of the table, and every option a command reads
+ * (cli_get, cli_flag, cli_text, cli_number) is in that command's table: a
+ * command cannot accept or mention an option its help does not document. */
+static void source_options_are_in_the_table(void **state) {
+  (void)state;
+  char dir[512];
+  snprintf(dir, sizeof dir, "%s/cli", DOGBOX_SOURCE_DIR);
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  struct dirent *de;
+  int files = 0, reads = 0;
+  while ((de = readdir(d))) {
+    size_t L = strlen(de->d_name);
+    if (L < 3 || strcmp(de->d_name + L - 2, ".c")) continue;
+    if (!strcmp(de->d_name, "commands.c") || !strcmp(de->d_name, "help.c")) continue; /* the table, its printer */
+    char p[1024];
+    snprintf(p, sizeof p, "%s/%s", dir, de->d_name);
+    char *src = test_slurp(p);
+    assert_non_null(src);
+    ++files;
+    const char *const *mine = NULL;
+    for (size_t k = 0; k < sizeof SOURCES / sizeof SOURCES[0]; ++k)
+      if (!strcmp(SOURCES[k].file, de->d_name)) mine = SOURCES[k].commands;
+    for (char *q = src; (q = strchr(q, '"'));) {
+      char *e = q + 1;
+      while (*e && *e != '"') e += *e == '\\' ? 2 : 1;
+      if (!*e) break;
+      /* the option at the start of the literal */
+      char opt[64] = "";
+      if (q[1] == '-' && (isalpha((unsigned char)q[2]) ||
+                          (q[2] == '-' && isalpha((unsigned char)q[3])))) {
+        size_t n = 0;
+        for (char *c = q + 1; c < e && n < 63 && (isalnum((unsigned char)*c) || *c == '-'); ++c)
+          opt[n++] = *c;
+        opt[n] = 0;
+      }
+      if (opt[0] && strlen(opt) > 1 && !in_any_table(opt))
+        fail_msg("cli/%s: \"%s\" is no option of the table", de->d_name, opt);
+      /* the accessors: in one of this file's commands */
+      int accessor = 0;
+      static const char *const F[] = {"cli_get(&a, ", "cli_flag(&a, ", "cli_text(&a, ",
+                                      "cli_number(&a, "};
+      for (size_t k = 0; k < 4; ++k) {
+        size_t fl = strlen(F[k]);
+        if ((size_t)(q - src) >= fl && !strncmp(q - fl, F[k], fl)) accessor = 1;
+      }
+      if (accessor && opt[0]) {
+        ++reads;
+        if (!mine) fail_msg("cli/%s reads options but serves no command of this test", de->d_name);
+        int ok = 0;
+        for (int k = 0; mine[k]; ++k) ok |= in_table(mine[k], opt);
+        if (!ok) fail_msg("cli/%s reads %s, which none of its commands' tables has", de->d_name, opt);
+      }
+      q = e + 1;
+    }
+    free(src);
+  }
+  closedir(d);
+  assert_true(files >= 8);
+  assert_true(reads >= 40);
+}
+
+/* the binary: --help and -h of every command, the list of all commands */
+static void every_command_helps(void **state) {
+  (void)state;
+  for (int k = 0; k < CLI_N_COMMANDS; ++k) {
+    const cli_command *c = &CLI_COMMANDS[k];
+    const char *flags[3] = {"--help", "-h", "--json --help"};
+    for (int f = 0; f < 3; ++f) {
+      char args[160], want[160];
+      snprintf(args, sizeof args, "%s %s", c->name, flags[f]);
+      int rc = dogbox_run("", args);
+      if (rc != 0) fail_msg("dogbox %s exits %d", args, rc);
+      char *out = out_text("out");
+      snprintf(want, sizeof want, "dogbox %s — ", c->name);
+      if (strncmp(out, want, strlen(want))) fail_msg("dogbox %s: %.80s", args, out);
+      free(out);
+    }
+  }
+  assert_int_equal(dogbox_run("", "--help"), 0);
+  char *out = out_text("out");
+  for (int k = 0; k < CLI_N_COMMANDS; ++k) {
+    char want[96];
+    snprintf(want, sizeof want, "  %s ", CLI_COMMANDS[k].name);
+    if (!strstr(out, want)) fail_msg("dogbox --help does not list %s", CLI_COMMANDS[k].name);
+  }
+  free(out);
+  assert_int_equal(dogbox_run("", "-h"), 0);
+  assert_int_equal(dogbox_run("", "ratios --help"), 0);
+  out = out_text("out");
+  assert_non_null(strstr(out, "ratios optimise"));
+  assert_non_null(strstr(out, "ratios procedure"));
+  free(out);
+}
+
+/* the manual page: every command and option, and groff renders it without a
+ * warning */
+static void man_page_renders(void **state) {
+  (void)state;
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd, "%s --man > %s/dogbox.1 && MANWIDTH=100 man --warnings -l %s/dogbox.1 "
+           "> %s/man.txt 2> %s/man.err", DOGBOX_BIN, tmp, tmp, tmp, tmp);
+  assert_int_equal(system(cmd), 0);
+  char p[256];
+  snprintf(p, sizeof p, "%s/man.err", tmp);
+  char *err = test_slurp(p);
+  if (err && *err) fail_msg("man warns: %s", err);
+  free(err);
+  snprintf(p, sizeof p, "%s/man.txt", tmp);
+  char *txt = test_slurp(p);
+  assert_non_null(txt);
+  for (int k = 0; k < CLI_N_COMMANDS; ++k) {
+    const cli_command *c = &CLI_COMMANDS[k];
+    char want[96];
+    snprintf(want, sizeof want, "dogbox %s", c->name);
+    if (!strstr(txt, want)) fail_msg("man page: %s", want);
+    for (int j = 0; c->options[j].name; ++j)
+      if (!strstr(txt, c->options[j].name)) fail_msg("man page: %s %s", c->name, c->options[j].name);
+  }
+  assert_non_null(strstr(txt, "EXIT STATUS"));
+  free(txt);
+}
+
+/* every option that writes a file or a folder, given a path under a folder
+ * that does not exist: exit 2, nothing made, before any work */
+static void unwritable_outputs_exit_2(void **state) {
+  (void)state;
+  int n = 0;
+  for (int k = 0; k < CLI_N_COMMANDS; ++k) {
+    const cli_command *c = &CLI_COMMANDS[k];
+    for (int j = 0; c->options[j].name; ++j) {
+      const cli_option *o = &c->options[j];
+      if (o->kind != CLI_OUT_FILE && o->kind != CLI_OUT_DIR) continue;
+      char args[512], p[256];
+      /* a folder path through a file: not even -o's parents can be made */
+      snprintf(args, sizeof args, "%s %s %s/err/x/out.file", c->name, o->name, tmp);
+      int rc = dogbox_run("", args);
+      if (rc != 2) fail_msg("dogbox %s exits %d, not 2", args, rc);
+      char *err = out_text("err");
+      if (!strstr(err, o->name)) fail_msg("dogbox %s: the message does not name %s: %s", args, o->name, err);
+      free(err);
+      snprintf(p, sizeof p, "%s/err/x", tmp);
+      struct stat st;
+      if (stat(p, &st) == 0) fail_msg("dogbox %s made %s", args, p);
+      ++n;
+    }
+  }
+  assert_true(n >= 12);
+}
+
+/* progress: on a log one line per stage; on a terminal a bar that says how
+ * many, the best so far and the time left */
+static void progress_lines(void **state) {
+  (void)state;
+  char *text = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&text, &len);
+  cli_log l;
+  cli_log_init(&l, f, 0, 3);
+  cli_progress(&l, "analytic", 0, 1, "analytical ratio optimum");
+  cli_progress(&l, "analytic", 1, 1, "0.5 s");
+  cli_progress(&l, "optimiser", 0, 1, "stochastic optimum");
+  cli_progress(&l, "search", 0, 100, "3 tracks");
+  for (int k = 1; k < 100; ++k) cli_progress(&l, "search", k, 100, "3 tracks, best 62.2 s");
+  cli_progress(&l, "search", 100, 100, "optimiser (3 tracks): 100 evaluations, best 62.2 s");
+  cli_progress(&l, "optimiser", 1, 1, "done in 5 s");
+  cli_progress(&l, "bodies", 0, 4, "FE check of 4 gear bodies");
+  for (int k = 1; k <= 4; ++k) {
+    cli_progress(&l, "body", 0, 2, "meshing");
+    cli_progress(&l, "body", 1, 2, "solving");
+    cli_progress(&l, "body", 2, 2, "done");
+    cli_progress(&l, "bodies", k, 4, "gear body k");
+  }
+  fclose(f);
+  /* one line for each stage, one for the search: 5 */
+  int lines = 0;
+  for (char *p = text; *p; ++p) lines += *p == '\n';
+  if (lines != 5) fail_msg("%d lines on a log:\n%s", lines, text);
+  assert_non_null(strstr(text, "[1/3] analytical ratio optimum ... 0.5 s\n"));
+  assert_non_null(strstr(text, "[3/3] FE check of 4 gear bodies ... 4 bodies, "));
+  assert_null(strchr(text, '\r'));
+  free(text);
+
+  text = NULL, len = 0;
+  f = open_memstream(&text, &len);
+  cli_log_init(&l, f, 1, 0);
+  cli_progress(&l, "search", 0, 200, "FSG");
+  l.t_bar -= 10; /* ten seconds ago: 50 of 200 done → 30 s left */
+  cli_progress(&l, "search", 50, 200, "FSG, best 21.3456 s");
+  fclose(f);
+  if (!strstr(text, "50/200") || !strstr(text, "best 21.3456 s") || !strstr(text, "30 s left"))
+    fail_msg("the bar: %s", text);
+  assert_non_null(strchr(text, '\r'));
+  free(text);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(every_entry_is_documented),
+      cmocka_unit_test(examples_parse),
+      cmocka_unit_test(help_prints_every_option),
+      cmocka_unit_test(source_options_are_in_the_table),
+      cmocka_unit_test(every_command_helps),
+      cmocka_unit_test(man_page_renders),
+      cmocka_unit_test(unwritable_outputs_exit_2),
+      cmocka_unit_test(progress_lines),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
