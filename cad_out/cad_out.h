@@ -67,8 +67,12 @@ dogbox_status cad_mesh_write(const char *path, const char *format, const geartoo
                              double width, double tol, cad_mesh_stats *st, dogbox_error *err);
 
 /* VTK XML unstructured grid (.vtu, ASCII) of a tetrahedral mesh with the
- * displacement (m), the stress tensor and von Mises and largest principal
- * stress (Pa) at the nodes, for ParaView. r may be NULL (mesh only).
+ * displacement, the stress tensor and von Mises and largest principal
+ * stress at the nodes, for ParaView, in mm and MPa as every other exchange
+ * file of dogbox (the CalculiX deck, DXF, STL): said in a comment at the top,
+ * in a `units` field and in each array's name (coordinates_mm,
+ * displacement_mm, von_mises_MPa, max_principal_MPa, stress_MPa). r may be
+ * NULL (mesh only).
  * Hand-written: Debian has no C VTK writer library. */
 dogbox_status cad_vtu_write(const char *path, const fea_mesh3d *m, const fea_result *r,
                             dogbox_error *err);

@@ -16,13 +16,20 @@ dogbox_status cad_vtu_write(const char *path, const fea_mesh3d *m, const fea_res
   /* VTK_TETRA = 10, VTK_QUADRATIC_TETRA = 24; VTK's quadratic tetra orders
    * its mid-side nodes (0,1) (1,2) (2,0) (0,3) (1,3) (2,3), as C3D10 does */
   int vtk_type = n == 10 ? 24 : 10;
-  fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-             "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
+  /* mm and MPa, as the CalculiX deck, the DXF and the STL: one unit system
+   * in every exchange file, said in the file and in the field names */
+  fprintf(f, "<?xml version=\"1.0\"?>\n<!-- dogbox gear body: units mm, N, MPa (coordinates and "
+             "displacement in mm, stresses in MPa) -->\n<VTKFile type=\"UnstructuredGrid\" "
+             "version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
+             "<FieldData><DataArray type=\"String\" Name=\"units\" NumberOfTuples=\"1\" "
+             "format=\"ascii\">109 109 32 78 32 77 80 97 0</DataArray></FieldData>\n"
              "<Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n",
           m->n_nodes, m->n_elements);
-  fprintf(f, "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+  fprintf(f, "<Points><DataArray type=\"Float64\" Name=\"coordinates_mm\" NumberOfComponents=\"3\" "
+             "format=\"ascii\">\n");
   for (size_t k = 0; k < m->n_nodes; ++k)
-    fprintf(f, "%.9g %.9g %.9g\n", m->xyz[3 * k], m->xyz[3 * k + 1], m->xyz[3 * k + 2]);
+    fprintf(f, "%.9g %.9g %.9g\n", m->xyz[3 * k] * 1e3, m->xyz[3 * k + 1] * 1e3,
+            m->xyz[3 * k + 2] * 1e3);
   fprintf(f, "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
   for (size_t e = 0; e < m->n_elements; ++e) {
     for (int i = 0; i < n; ++i) fprintf(f, "%zu ", m->conn[(size_t)n * e + (size_t)i]);
@@ -34,19 +41,20 @@ dogbox_status cad_vtu_write(const char *path, const fea_mesh3d *m, const fea_res
   for (size_t e = 0; e < m->n_elements; ++e) fprintf(f, "%d\n", vtk_type);
   fprintf(f, "</DataArray>\n</Cells>\n");
   if (r) {
-    fprintf(f, "<PointData Vectors=\"displacement_m\" Scalars=\"von_mises_Pa\">\n"
-               "<DataArray type=\"Float64\" Name=\"displacement_m\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+    fprintf(f, "<PointData Vectors=\"displacement_mm\" Scalars=\"von_mises_MPa\">\n"
+               "<DataArray type=\"Float64\" Name=\"displacement_mm\" NumberOfComponents=\"3\" format=\"ascii\">\n");
     for (size_t k = 0; k < m->n_nodes; ++k)
-      fprintf(f, "%.9g %.9g %.9g\n", r->u[3 * k], r->u[3 * k + 1], r->u[3 * k + 2]);
-    fprintf(f, "</DataArray>\n<DataArray type=\"Float64\" Name=\"von_mises_Pa\" format=\"ascii\">\n");
-    for (size_t k = 0; k < m->n_nodes; ++k) fprintf(f, "%.9g\n", r->von_mises[k]);
-    fprintf(f, "</DataArray>\n<DataArray type=\"Float64\" Name=\"max_principal_Pa\" format=\"ascii\">\n");
-    for (size_t k = 0; k < m->n_nodes; ++k) fprintf(f, "%.9g\n", r->principal[k]);
-    fprintf(f, "</DataArray>\n<DataArray type=\"Float64\" Name=\"stress_Pa\" NumberOfComponents=\"6\" format=\"ascii\">\n");
+      fprintf(f, "%.9g %.9g %.9g\n", r->u[3 * k] * 1e3, r->u[3 * k + 1] * 1e3, r->u[3 * k + 2] * 1e3);
+    fprintf(f, "</DataArray>\n<DataArray type=\"Float64\" Name=\"von_mises_MPa\" format=\"ascii\">\n");
+    for (size_t k = 0; k < m->n_nodes; ++k) fprintf(f, "%.9g\n", r->von_mises[k] * 1e-6);
+    fprintf(f, "</DataArray>\n<DataArray type=\"Float64\" Name=\"max_principal_MPa\" format=\"ascii\">\n");
+    for (size_t k = 0; k < m->n_nodes; ++k) fprintf(f, "%.9g\n", r->principal[k] * 1e-6);
+    fprintf(f, "</DataArray>\n<DataArray type=\"Float64\" Name=\"stress_MPa\" NumberOfComponents=\"6\" format=\"ascii\">\n");
     for (size_t k = 0; k < m->n_nodes; ++k) {
       const double *s = r->stress + 6 * k;
       /* VTK's symmetric tensor order: xx yy zz xy yz xz */
-      fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", s[0], s[1], s[2], s[3], s[4], s[5]);
+      fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", s[0] * 1e-6, s[1] * 1e-6, s[2] * 1e-6,
+              s[3] * 1e-6, s[4] * 1e-6, s[5] * 1e-6);
     }
     fprintf(f, "</DataArray>\n</PointData>\n");
   }

@@ -394,10 +394,22 @@ static void fea_command(void **state) {
   assert_int_equal(json_object_size(o), sizeof keys / sizeof *keys);
   for (size_t j = 0; j < sizeof keys / sizeof *keys; ++j)
     if (!json_object_get(o, keys[j])) fail_msg("key %s missing", keys[j]);
-  json_decref(o);
-  /* the VTU is well-formed XML with as many points as nodes; the deck runs in CalculiX */
+  /* the VTU is well-formed XML, in mm and MPa like the deck (its header and
+   * its array names say so); the deck runs in CalculiX */
   snprintf(p, sizeof p, "%s/g.vtu", tmp);
-  assert_int_equal(shell("/usr/bin/python3 -c \"import xml.etree.ElementTree as E; E.parse('%s')\"", p), 0);
+  double vm = json_real_value(json_object_get(o, "max_von_mises_MPa"));
+  json_decref(o);
+  char py[1500];
+  snprintf(py, sizeof py,
+           "/usr/bin/python3 -c \"import xml.etree.ElementTree as E\n"
+           "t = open('%s').read(); assert 'units mm, N, MPa' in t.split(chr(10))[1]\n"
+           "r = E.parse('%s').getroot(); a = {d.get('Name'): d for d in r.iter('DataArray')}\n"
+           "xyz = [float(v) for v in a['coordinates_mm'].text.split()]\n"
+           "vm = max(float(v) for v in a['von_mises_MPa'].text.split())\n"
+           "assert 20 < max(abs(v) for v in xyz) < 200, max(xyz)\n"
+           "assert abs(vm - %.9g) < 1e-3 * vm, vm\n"
+           "assert 'stress_MPa' in a and 'displacement_mm' in a\"", p, p, vm);
+  assert_int_equal(system(py), 0);
   snprintf(args, sizeof args, "cd %s && OMP_NUM_THREADS=1 ccx -i g > ccx.log 2>&1 && grep -q displacements g.dat", tmp);
   assert_int_equal(system(args), 0);
   const char *bad[] = {"fea --gear 0", "fea --gear 11", "fea --gear 1.5", "fea", "fea --gear 1 --set fea.layers=0",

@@ -1,0 +1,212 @@
+#!/usr/bin/python3
+"""test_report.py DIR — the report of a design agrees with itself and with
+results.json (DIR: a `dogbox design` folder, made by the report_design
+fixture of tests/CMakeLists.txt with the optimiser and the FE on):
+
+- report.md opens with its summary; the summary's PASS/FAIL count is the one
+  results.json implies (the checks of every pair, the ISO 6336 safeties and
+  widths, the FE safeties, the drum's checks, recounted here);
+- the stages the header lists are meta.stages, and results.json has a key
+  for each (the `lap` key among them);
+- the gear-usage table has one row per gear of the final gearbox, its shares
+  are results.json's and add up to 100 %;
+- every stress and safety of the strength table and results.json names its
+  load case; the material sentence is not repeated;
+- the lap section names the gearbox it drove, and the design wrote the
+  telemetry of those laps (a CSV that the csv module reads, lap and
+  lap_distance_m among its columns, a sidecar describing each column);
+- report.html is self-contained (every image a data URL, no outside
+  reference, no script), opens with the summary, and holds every table and
+  image of report.md;
+- no plot has ink at its edges (check_png_margins.py).
+Exit 0 when all hold. SPDX-License-Identifier: GPL-3.0-or-later"""
+import csv
+import glob
+import html.parser
+import json
+import os
+import re
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print('FAIL:', what)
+
+
+def md_tables(md):
+    """the Markdown tables: lists of rows of cells, header first"""
+    tables, cur = [], []
+    for line in md.split('\n'):
+        if line.startswith('|'):
+            cells = [c.strip() for c in line.strip().strip('|').split('|')]
+            if not all(re.fullmatch(r'-+', c) for c in cells):
+                cur.append(cells)
+        elif cur:
+            tables.append(cur)
+            cur = []
+    if cur:
+        tables.append(cur)
+    return tables
+
+
+def expected_failures(r):
+    """the failing checks results.json implies, counted as the summary counts"""
+    n = 0
+    for g in r['gears']:
+        n += sum(1 for c in g['checks'].values() if c['result'] != 'pass')
+    smin_h = r['car']['strength']['S_Hmin']
+    smin_f = r['car']['strength']['S_Fmin']
+    for s in r['strength']:
+        n += min(s['S_H']) < smin_h * (1 - 1e-9)
+        n += min(s['S_F']) < smin_f * (1 - 1e-9)
+        n += (not s['width_sized']) or s['car_width_mm'] < s['width_mm'] * (1 - 1e-9)
+    for b in r['fea']:
+        n += b['safety_factor'] < 1
+    n += sum(1 for c in r['drum']['checks'].values() if c['result'] != 'pass')
+    total = sum(len(g['checks']) for g in r['gears']) + 3 * len(r['strength']) + len(r['fea']) + \
+        len(r['drum']['checks'])
+    return n, total
+
+
+class Html(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.imgs, self.refs, self.tables, self.scripts, self.order = [], [], [], 0, []
+        self.where = None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag in ('section', 'main'):
+            self.order.append(a.get('id'))
+            self.where = a.get('id')
+        if tag == 'img':
+            self.imgs.append((self.where, a.get('src', '')))
+        if tag == 'table':
+            self.tables.append(self.where)
+        if tag == 'script':
+            self.scripts += 1
+        for k in ('href', 'src'):
+            if k in a and tag != 'img':
+                self.refs.append(a[k])
+        if tag == 'link':
+            self.refs.append(a.get('href', ''))
+
+
+def main():
+    d = sys.argv[1]
+    r = json.load(open(os.path.join(d, 'results.json')))
+    md = open(os.path.join(d, 'report.md'), encoding='utf-8').read()
+
+    # the summary first, its verdicts those of results.json
+    heads = re.findall(r'^## (.+)$', md, re.M)
+    check(heads and heads[0] == 'Summary', 'report.md opens with ## Summary (got %s)' % heads[:1])
+    nfail, total = expected_failures(r)
+    if nfail:
+        check('**%d of %d checks FAIL**' % (nfail, total) in md,
+              'summary says %d of %d checks FAIL' % (nfail, total))
+    else:
+        check('**All %d checks PASS.**' % total in md, 'summary says all %d checks PASS' % total)
+    summary = md.split('## Summary', 1)[1].split('\n## ', 1)[0]
+    st = md_tables(summary)
+    check(len(st[0]) - 1 == len(r['gears']), 'summary gearbox table: one row per gear')
+    for k, g in enumerate(r['gears']):
+        teeth = '%d:%d' % tuple(g['teeth'])
+        check(st[0][k + 1][1] == teeth, 'summary gear %d teeth %s' % (k + 1, teeth))
+
+    # the stages run: meta.stages, each with its results key
+    stages = r['meta']['stages']
+    line = re.search(r'^Stages run: (.+?)\. Every number', md, re.M)
+    check(line is not None, 'report.md lists the stages run')
+    if line:
+        listed = re.split(r', (?![^()]*\))', line.group(1))
+        check(len(listed) == len(stages), 'stages listed %d, meta.stages %d' % (len(listed), len(stages)))
+        check(('finite-element' in line.group(1)) == ('fea' in stages), 'FE in the stage list iff it ran')
+        check(('stochastic' in line.group(1)) == ('optimiser' in stages), 'optimiser in the list iff it ran')
+    keys = {'analytic': 'analytic', 'optimiser': 'optimiser', 'teeth': 'optimiser', 'usage': 'usage',
+            'gears': 'gears', 'strength': 'strength', 'drum': 'drum', 'fea': 'fea', 'lap': 'lap'}
+    for s in stages:
+        check(keys.get(s) in r, 'results.json has the key of stage %s' % s)
+    check('lap' in stages and 'objective_s' in r.get('lap', {}), 'results.json lap.objective_s')
+
+    # gear usage: the rows of the final gearbox
+    if 'usage' in r:
+        part = md.split('### Gear usage of the final gearbox', 1)[1]
+        t = md_tables(part)[0]
+        ug = r['usage']['gears']
+        check(len(t) - 1 == len(ug) == len(r['gears']),
+              'gear usage rows %d, usage gears %d, gears %d' % (len(t) - 1, len(ug), len(r['gears'])))
+        shares = [float(row[2].rstrip(' %')) for row in t[1:]]
+        check(abs(sum(shares) - 100) < 0.06 * len(shares), 'gear usage distances add up to 100 %% (%.1f)' % sum(shares))
+        for k, row in enumerate(t[1:]):
+            check(abs(float(row[2].rstrip(' %')) - 100 * ug[k]['distance_fraction']) < 0.051,
+                  'gear usage %d: report %s, results.json %.4f' % (k + 1, row[2], ug[k]['distance_fraction']))
+
+    # strength: the load case of every number
+    part = md.split('## Load capacity, ISO 6336 method B', 1)[1].split('\n## ', 1)[0]
+    t = md_tables(part)[0]
+    head = ' | '.join(t[0])
+    check('σ_H at T_max' in head and 'S_H over the rated load' in head and 'rated load' in t[0],
+          'the strength table labels its load cases: %s' % head)
+    for s in r['strength']:
+        lc = s.get('load_cases', {})
+        check('what' in lc.get('stresses', {}) and 'sigma_H_MPa' in lc.get('stresses', {}).get('keys', []),
+              'strength[%d].load_cases.stresses' % s['pair'])
+        check('what' in lc.get('safeties', {}) and 'S_H' in lc.get('safeties', {}).get('keys', []),
+              'strength[%d].load_cases.safeties' % s['pair'])
+    notes = r['strength'][0]['material_notes'].strip()
+    check(md.count(notes) == 1, 'the material sentence once in report.md (%d)' % md.count(notes))
+    for phrase in re.findall(r'HV \d+ is above[^.;]*', notes):
+        check(notes.count(phrase) == 1, 'the material note does not repeat: %s' % phrase)
+
+    # the laps: the gearbox named, its telemetry written
+    part = md.split('## Lap simulation', 1)[1]
+    if 'optimiser' in stages:
+        check("final gearbox" in part.split('\n\n')[1] and "car file's `lap.ratios`" not in part,
+              'the lap section names the final gearbox')
+    obj = re.search(r'Objective \(mean of laps 2\.\.\d+\): \*\*([\d.]+) s\*\*', part)
+    check(obj and abs(float(obj.group(1)) - r['lap']['objective_s']) < 6e-4, 'lap objective as results.json')
+    with open(os.path.join(d, 'lap_telemetry.csv'), newline='') as f:
+        rows = list(csv.reader(f))
+    side = json.load(open(os.path.join(d, 'lap_telemetry.json')))
+    check(rows[0][:3] == ['t_s', 'lap', 'lap_distance_m'], 'telemetry columns t_s, lap, lap_distance_m')
+    check([c['name'] for c in side['columns']] == rows[0], 'the sidecar describes every column')
+    check(all(len(x) == len(rows[0]) for x in rows[1:]), 'every telemetry row has every column')
+    laps = sorted({int(x[1]) for x in rows[1:]})
+    check(laps == list(range(1, len(r['lap']['lap_times_s']) + 1)), 'telemetry laps %s' % laps)
+    check(max(float(x[2]) for x in rows[1:]) <= side['lap_length_m'] + 1e-3, 'lap_distance_m within a lap')
+
+    # report.html: self-contained, the summary first, every table and image
+    h = open(os.path.join(d, 'report.html'), encoding='utf-8').read()
+    p = Html()
+    p.feed(h)
+    check(p.order[:2] == ['summary', 'report'], 'report.html: the summary, then the report (%s)' % p.order)
+    check(p.scripts == 0, 'report.html has no script')
+    check(not [x for x in p.refs if x and not x.startswith('#')], 'report.html refers to nothing outside: %s' % p.refs[:3])
+    check(all(src.startswith('data:image/') for _, src in p.imgs), 'every image is inline')
+    md_images = re.findall(r'!\[[^]]*\]\(([^)]+)\)', md)
+    check(len([1 for w, _ in p.imgs if w == 'report']) == len(md_images),
+          'report.html has the %d images of report.md' % len(md_images))
+    body_tables = len(md_tables(md)) - len(st)
+    check(p.tables.count('report') == body_tables, 'report.html holds the %d tables of report.md (%d)'
+          % (body_tables, p.tables.count('report')))
+    check(p.tables.count('summary') >= 2, 'the summary page has its tables')
+
+    # the plots keep their titles and labels on the page
+    pngs = sorted(glob.glob(os.path.join(d, '*.png')))
+    check(len(pngs) >= 10, 'plots written')
+    q = subprocess.run(['/usr/bin/python3', os.path.join(HERE, 'check_png_margins.py')] + pngs,
+                       capture_output=True, text=True)
+    check(q.returncode == 0, 'plot margins: %s' % q.stdout.strip())
+
+    print('%d failure(s)' % len(failures))
+    return 1 if failures else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
