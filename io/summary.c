@@ -41,14 +41,16 @@ int io_design_checks(const design_result *d, io_check *out, int max) {
     const strength_life *L = &rp->life;
     snprintf(g, sizeof g, "pair %zu ISO 6336", k + 1);
     double sh = fmin(L->S_H[0], L->S_H[1]), sf = fmin(L->S_F[0], L->S_F[1]);
-    /* the safeties over the rated load at the sized width; 1e-9: the sizing
-     * stops on the limit */
+    /* the safeties over the rated load at the width they were computed at:
+     * the sized one, or the widest allowed when none meets the targets
+     * (rp->in.b; rp->width is NaN then); 1e-9: the sizing stops on the limit */
+    const char *at = rp->sized ? "the sized width" : "the widest allowed,";
     add(out, max, &n, g, "pitting S_H", sh >= car->strength.S_Hmin * (1 - 1e-9),
-        "S_H %.3f (pinion %.3f, wheel %.3f) >= S_Hmin %.2f at %.2f mm", sh, L->S_H[0], L->S_H[1],
-        car->strength.S_Hmin, rp->width * 1e3);
+        "S_H %.3f (pinion %.3f, wheel %.3f) >= S_Hmin %.2f at %s %.2f mm", sh, L->S_H[0],
+        L->S_H[1], car->strength.S_Hmin, at, rp->in.b * 1e3);
     add(out, max, &n, g, "bending S_F", sf >= car->strength.S_Fmin * (1 - 1e-9),
-        "S_F %.3f (pinion %.3f, wheel %.3f) >= S_Fmin %.2f at %.2f mm", sf, L->S_F[0], L->S_F[1],
-        car->strength.S_Fmin, rp->width * 1e3);
+        "S_F %.3f (pinion %.3f, wheel %.3f) >= S_Fmin %.2f at %s %.2f mm", sf, L->S_F[0],
+        L->S_F[1], car->strength.S_Fmin, at, rp->in.b * 1e3);
     if (rp->sized)
       add(out, max, &n, g, "face width", rp->car_width >= rp->width * (1 - 1e-9),
           "needed %.2f mm, shop files %.2f mm", rp->width * 1e3, rp->car_width * 1e3);

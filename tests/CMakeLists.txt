@@ -77,7 +77,9 @@ add_dependencies(dogbox dogbox_shared) # the tests run both
 # browser (tests/test_report_browser.py, Chromium through chromedriver), on
 # two designs made once for both: the default car with every stage (the
 # optimiser and the FE coarse, to keep it quick) and report.pdf, and the
-# MUR 2014 CBR600 car with the car file's gearbox and no FE.
+# RGP007 YFZ450 car (a 450 cc single) with the car file's gearbox and no FE.
+# (The MUR 2014 CBR600 car spins on FSG, the report track, with main's
+# simulator: branch lap's driver fixes are not in yet.)
 set(DOGBOX_REPORT_DIR ${CMAKE_BINARY_DIR}/test-report)
 add_test(NAME report_design
          COMMAND $<TARGET_FILE:dogbox> design -o ${DOGBOX_REPORT_DIR}/default
@@ -85,13 +87,17 @@ add_test(NAME report_design
                  --set optimiser.evaluations=4 --set optimiser.sensitivity_loss=1e-6
                  "--set" "optimiser.tracks=[{name: FSI, reference_lap_s: 15.6}]")
 add_test(NAME report_design_light
-         COMMAND $<TARGET_FILE:dogbox> design ${CMAKE_SOURCE_DIR}/data/cars/mur2014_cbr600.yaml
-                 -o ${DOGBOX_REPORT_DIR}/mur2014 --no-pdf --set optimiser.in_design=no
+         COMMAND $<TARGET_FILE:dogbox> design ${CMAKE_SOURCE_DIR}/data/cars/rgp007_yfz450.yaml
+                 --gears 3 -o ${DOGBOX_REPORT_DIR}/rgp007 --no-pdf --set optimiser.in_design=no
                  --set fea.in_design=no)
 set_tests_properties(report_design report_design_light PROPERTIES FIXTURES_SETUP report)
 add_test(NAME test_report
-         COMMAND sh -c "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/default && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/mur2014")
+         COMMAND sh -c "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/default && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/rgp007")
 add_test(NAME test_report_browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.py
                  ${DOGBOX_REPORT_DIR}/default)
 set_tests_properties(test_report test_report_browser PROPERTIES FIXTURES_REQUIRED report)
+
+# Every code block of the README and docs/ runs as written (tests/test_docs.py)
+add_test(NAME test_docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py
+                                ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})

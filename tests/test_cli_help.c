@@ -4,7 +4,8 @@
  * of every command print every option; no option string in cli/ is missing
  * from the table (an option a command reads or names is one it documents);
  * the manual page renders; an output path that cannot be written is refused
- * with exit 2 before any work; and the progress printer gives one line per
+ * with exit 2 before any work; every command names each file it wrote and
+ * writes nothing else (nothing into the current folder); and the progress printer gives one line per
  * stage on a log, and a bar with the count, the best value and the time left
  * on a terminal.
  * SPDX-License-Identifier: GPL-3.0-or-later */
@@ -382,6 +383,77 @@ static void unwritable_outputs_exit_2(void **state) {
   assert_true(n >= 12);
 }
 
+/* Every command that writes files names each one it wrote on stderr
+ * ("dogbox CMD: wrote PATH"), and writes nothing it does not name: the
+ * gear's two DXFs from one --dxf, the drum's control points beside its DXF
+ * under the name the design gives them, the telemetry's sidecar, the
+ * history only where --history says. Each case in a folder of its own;
+ * FILES the names expected in it, the first word the folder. */
+static const struct {
+  const char *args, *files[7];
+} WRITES[] = {
+    {"gear --pair 1 --dxf W/g.dxf --stl W/g.stl --svg W/p.svg",
+     {"W", "g-1.dxf", "g-2.dxf", "g-1.stl", "g-2.stl", "p.svg"}},
+    {"drum --dxf W/drum.dxf --step W/drum.step --stl W/drum.stl --plot W/drum.png",
+     {"W", "drum.dxf", "drum_control_points.csv", "drum.step", "drum.stl", "drum.png"}},
+    {"lap --track FSI --laps 2 --telemetry W/run.csv", {"W", "run.csv", "run.json"}},
+    {"ratios optimise --tracks FSI --evals 2 --history W/h.csv", {"W", "h.csv"}},
+    {"track generate --seed 3 -o W/t.csv", {"W", "t.csv"}},
+    {"fea --gear 1 --vtu W/g.vtu --inp W/g.inp --set fea.mesh_size_mm=10 --set fea.root_size_mm=4 "
+     "--set fea.layers=2",
+     {"W", "g.vtu", "g.inp"}},
+};
+
+static void commands_print_what_they_wrote(void **state) {
+  (void)state;
+  for (size_t k = 0; k < sizeof WRITES / sizeof *WRITES; ++k) {
+    char dir[160], args[1024], cmd[512];
+    snprintf(dir, sizeof dir, "%s/writes%zu", tmp, k);
+    snprintf(cmd, sizeof cmd, "mkdir -p %s && cd %s && mkdir -p cwd", dir, dir);
+    assert_int_equal(system(cmd), 0);
+    /* W/ → the case's folder; run from an empty cwd, which must stay empty */
+    const char *a = WRITES[k].args;
+    size_t n = 0;
+    for (const char *q = a; *q && n + 200 < sizeof args; ++q) {
+      if (q[0] == 'W' && q[1] == '/' && (q == a || q[-1] == ' '))
+        n += (size_t)snprintf(args + n, sizeof args - n, "%s/", dir), ++q;
+      else
+        args[n++] = *q;
+    }
+    args[n] = 0;
+    char run[2048];
+    snprintf(run, sizeof run, "cd %s/cwd && %s %s >%s/out 2>%s/err </dev/null", dir, DOGBOX_BIN,
+             args, tmp, tmp);
+    int rc = system(run);
+    if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0) {
+      char *err = out_text("err");
+      fail_msg("dogbox %s exits %d: %s", args, WEXITSTATUS(rc), err);
+    }
+    char *err = out_text("err");
+    int expected = 0;
+    for (int f = 1; f < 7 && WRITES[k].files[f]; ++f, ++expected) {
+      char want[600], path[400];
+      snprintf(path, sizeof path, "%s/%s", dir, WRITES[k].files[f]);
+      snprintf(want, sizeof want, ": wrote %s\n", path);
+      if (access(path, F_OK)) fail_msg("dogbox %s did not write %s", args, path);
+      if (!strstr(err, want)) fail_msg("dogbox %s does not say it wrote %s:\n%s", args, path, err);
+    }
+    /* nothing else: the folder holds the expected files and cwd, cwd nothing */
+    int found = 0, in_cwd = 0;
+    DIR *d = opendir(dir);
+    for (struct dirent *e; (e = readdir(d));)
+      found += e->d_name[0] != '.' && strcmp(e->d_name, "cwd");
+    closedir(d);
+    snprintf(cmd, sizeof cmd, "%s/cwd", dir);
+    d = opendir(cmd);
+    for (struct dirent *e; (e = readdir(d));) in_cwd += e->d_name[0] != '.';
+    closedir(d);
+    if (found != expected) fail_msg("dogbox %s wrote %d files, named %d", args, found, expected);
+    if (in_cwd) fail_msg("dogbox %s wrote into the current folder", args);
+    free(err);
+  }
+}
+
 /* progress: on a log one line per stage; on a terminal a bar that says how
  * many, the best so far and the time left */
 static void progress_lines(void **state) {
@@ -437,6 +509,7 @@ int main(void) {
       cmocka_unit_test(every_command_helps),
       cmocka_unit_test(man_page_renders),
       cmocka_unit_test(unwritable_outputs_exit_2),
+      cmocka_unit_test(commands_print_what_they_wrote),
       cmocka_unit_test(progress_lines),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

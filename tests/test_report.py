@@ -3,7 +3,7 @@
 results.json (DIR: a `dogbox design` folder, made by the report_design
 fixture of tests/CMakeLists.txt with the optimiser and the FE on):
 
-- report.md opens with its summary; the summary's PASS/FAIL count is the one
+- report.md opens with its summary and prints no nan or inf; the summary's PASS/FAIL count is the one
   results.json implies (the checks of every pair, the ISO 6336 safeties and
   widths, the FE safeties, the drum's checks, recounted here);
 - the stages the header lists are meta.stages, and results.json has a key
@@ -113,6 +113,9 @@ def main():
     else:
         check('**All %d checks PASS.**' % total in md, 'summary says all %d checks PASS' % total)
     summary = md.split('## Summary', 1)[1].split('\n## ', 1)[0]
+    # no number printed as nan or inf (a width not met printed its NaN)
+    bad = re.findall(r'[^\n]{0,60}\b(?:nan|-?inf)\b[^\n]{0,20}', md, re.I)
+    check(not bad, 'report.md prints no nan or inf: %s' % bad[:2])
     st = md_tables(summary)
     check(len(st[0]) - 1 == len(r['gears']), 'summary gearbox table: one row per gear')
     for k, g in enumerate(r['gears']):
@@ -199,7 +202,10 @@ def main():
 
     # the plots keep their titles and labels on the page
     pngs = sorted(glob.glob(os.path.join(d, '*.png')))
-    check(len(pngs) >= 10, 'plots written')
+    # every plot of report.md written (ten more, of the bodies, when the FE ran)
+    check(md_images and all(os.path.exists(os.path.join(d, x)) for x in md_images),
+          'the plots of report.md written')
+    check(len(pngs) >= 7 + 10 * ('fea' in stages), 'plots written (%d)' % len(pngs))
     q = subprocess.run(['/usr/bin/python3', os.path.join(HERE, 'check_png_margins.py')] + pngs,
                        capture_output=True, text=True)
     check(q.returncode == 0, 'plot margins: %s' % q.stdout.strip())
