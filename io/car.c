@@ -1385,11 +1385,15 @@ static void yaml_comment(FILE *out, int indent, const char *text) {
   if (col) fputc('\n', out);
 }
 
-/* a number as YAML that reads back to the same double where 15 digits do */
-static void yaml_number(FILE *out, double v) {
+/* si in the file's unit as YAML: the fewest digits that the reader (file
+ * value × to_si, read_number) turns back into the same double, so that
+ * 3000 rpm is written 3000, not the 3000.0000000000005 of si / to_si */
+static void yaml_number(FILE *out, double si, double to_si) {
   char b[40];
-  snprintf(b, sizeof b, "%.15g", v);
-  if (strtod(b, NULL) != v) snprintf(b, sizeof b, "%.17g", v);
+  for (int digits = 1; digits <= 17; ++digits) {
+    snprintf(b, sizeof b, "%.*g", digits, si / to_si);
+    if (strtod(b, NULL) * to_si == si) break;
+  }
   fputs(b, out);
 }
 
@@ -1401,7 +1405,7 @@ static int yaml_value(FILE *out, const key_def *d, const char *base) {
   case T_NUM_AUTO: {
     double x = *(const double *)(base + d->off);
     if (isnan(x)) fputs("auto", out);
-    else yaml_number(out, x / d->to_si);
+    else yaml_number(out, x, d->to_si);
     return 1;
   }
   case T_INT: fprintf(out, "%d", *(const int *)(base + d->off)); return 1;
@@ -1419,7 +1423,7 @@ static int yaml_value(FILE *out, const key_def *d, const char *base) {
     for (size_t i = 0; i < n; ++i) {
       if (i) fputs(", ", out);
       if (d->type == T_INT_LIST) fprintf(out, "%d", ((const int *)(base + d->off))[i]);
-      else yaml_number(out, ((const double *)(base + d->off))[i] / d->to_si);
+      else yaml_number(out, ((const double *)(base + d->off))[i], d->to_si);
     }
     fputc(']', out);
     return 1;

@@ -5,7 +5,8 @@
  * from the table (an option a command reads or names is one it documents);
  * the manual page renders; an output path that cannot be written is refused
  * with exit 2 before any work; every command names each file it wrote and
- * writes nothing else (nothing into the current folder); and the progress printer gives one line per
+ * writes nothing else (nothing into the current folder); config --template
+ * writes a complete car file that loads back to the same car; and the progress printer gives one line per
  * stage on a log, and a bar with the count, the best value and the time left
  * on a terminal.
  * SPDX-License-Identifier: GPL-3.0-or-later */
@@ -454,6 +455,35 @@ static void commands_print_what_they_wrote(void **state) {
   }
 }
 
+/* `dogbox config --template [CAR]` writes a complete, commented car file
+ * (check_template.py: every key of docs/config.md, each with its comment, no
+ * conversion digits) that loads back to the same car: `dogbox config` of it
+ * prints what `dogbox config` of the car prints. On three cars, and without
+ * a car (the default car's values). */
+static void config_template_round_trips(void **state) {
+  (void)state;
+  const char *cars[] = {"", DOGBOX_SOURCE_DIR "/data/cars/prom2019.yaml",
+                        DOGBOX_SOURCE_DIR "/data/cars/mur2014_cbr600.yaml",
+                        DOGBOX_SOURCE_DIR "/data/cars/rgp007_yfz450.yaml"};
+  for (size_t k = 0; k < sizeof cars / sizeof *cars; ++k) {
+    const char *as_read = k ? cars[k] : DOGBOX_SOURCE_DIR "/data/cars/prom2019.yaml";
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd,
+             "cd %s && %s config --template %s > t%zu.yaml && %s config t%zu.yaml > t%zu.json && "
+             "%s config %s > o%zu.json && cmp -s t%zu.json o%zu.json && "
+             "/usr/bin/python3 %s/tests/check_template.py t%zu.yaml %s/docs/config.md > c%zu.txt",
+             tmp, DOGBOX_BIN, cars[k], k, DOGBOX_BIN, k, k, DOGBOX_BIN, as_read, k, k, k,
+             DOGBOX_SOURCE_DIR, k, DOGBOX_SOURCE_DIR, k);
+    if (system(cmd) != 0) {
+      char p[128];
+      snprintf(p, sizeof p, "%s/c%zu.txt", tmp, k);
+      char *why = test_slurp(p);
+      fail_msg("config --template %s: not the same car, or incomplete: %s", cars[k],
+               why ? why : "");
+    }
+  }
+}
+
 /* progress: on a log one line per stage; on a terminal a bar that says how
  * many, the best so far and the time left */
 static void progress_lines(void **state) {
@@ -510,6 +540,7 @@ int main(void) {
       cmocka_unit_test(man_page_renders),
       cmocka_unit_test(unwritable_outputs_exit_2),
       cmocka_unit_test(commands_print_what_they_wrote),
+      cmocka_unit_test(config_template_round_trips),
       cmocka_unit_test(progress_lines),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
