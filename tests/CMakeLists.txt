@@ -77,7 +77,8 @@ add_dependencies(dogbox dogbox_shared) # the tests run both
 # browser (tests/test_report_browser.py, Chromium through chromedriver), on
 # two designs made once for both: the default car with every stage (the
 # optimiser and the FE coarse, to keep it quick) and report.pdf, and the
-# RGP007 YFZ450 car (a 450 cc single) with the car file's gearbox and no FE.
+# RGP007 YFZ450 car (a 450 cc single) with the car file's gearbox and no FE,
+# both with report.pdf.
 # (The MUR 2014 CBR600 car spins on FSG, the report track, with main's
 # simulator: branch lap's driver fixes are not in yet.)
 set(DOGBOX_REPORT_DIR ${CMAKE_BINARY_DIR}/test-report)
@@ -88,16 +89,18 @@ add_test(NAME report_design
                  "--set" "optimiser.tracks=[{name: FSI, reference_lap_s: 15.6}]")
 add_test(NAME report_design_light
          COMMAND $<TARGET_FILE:dogbox> design ${CMAKE_SOURCE_DIR}/data/cars/rgp007_yfz450.yaml
-                 --gears 3 -o ${DOGBOX_REPORT_DIR}/rgp007 --no-pdf --set optimiser.in_design=no
+                 --gears 3 -o ${DOGBOX_REPORT_DIR}/rgp007 --set optimiser.in_design=no
                  --set fea.in_design=no)
 set_tests_properties(report_design report_design_light PROPERTIES FIXTURES_SETUP report)
 add_test(NAME test_report
          COMMAND sh -c "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/default && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/rgp007")
 add_test(NAME test_report_browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.py
-                 ${DOGBOX_REPORT_DIR}/default)
+                 ${DOGBOX_REPORT_DIR}/default ${DOGBOX_REPORT_DIR}/rgp007)
 set_tests_properties(test_report test_report_browser PROPERTIES FIXTURES_REQUIRED report)
 
 # Every code block of the README and docs/ runs as written (tests/test_docs.py)
 add_test(NAME test_docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py
                                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+# the blocks include searches and designs of minutes each (more under ASan)
+set_tests_properties(test_docs report_design PROPERTIES TIMEOUT 3600)

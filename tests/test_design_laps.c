@@ -207,8 +207,9 @@ static void whole_design(void **state) {
     io_design_info info = {"car.yaml", NULL, 0, &car, ts.report_path, ts.report.track};
     io_drum_written w = {0};
     json_t *j = io_results_json(r, &info, &w);
+    /* a key per stage run (meta.stages), the laps' `lap` among them */
     static const char *const KEYS[] = {"meta",     "car", "analytic", "gears",
-                                       "strength", "fea", "drum"};
+                                       "strength", "fea", "drum",     "lap"};
     assert_int_equal(json_object_size(j), sizeof KEYS / sizeof *KEYS);
     for (size_t k = 0; k < sizeof KEYS / sizeof *KEYS; ++k)
       assert_non_null(json_object_get(j, KEYS[k]));

@@ -82,8 +82,11 @@ class Binding(unittest.TestCase):
             res = dogbox.design(out, set={"optimiser.in_design": False, "fea.in_design": False})
             with open(os.path.join(out, "results.json")) as f:
                 self.assertEqual(res, json.load(f))
+            # the stages in the order they ran, each with its key
             self.assertEqual(res["meta"]["stages"],
-                             ["analytic", "gears", "strength", "lap", "drum"])
+                             ["analytic", "gears", "strength", "drum", "lap"])
+            for stage in res["meta"]["stages"]:
+                self.assertIn(stage, res)
             self.assertEqual(len(res["gears"]), len(res["car"]["gears"]["pairs"]))
             self.assertTrue(os.path.exists(os.path.join(out, "report.md")))
             # a drum the car's arrangement cannot make: refused, nothing written

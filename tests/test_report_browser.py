@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""test_report_browser.py DIR — report.html of a design folder in a real
+"""test_report_browser.py DIR... — report.html of each design folder in a real
 browser: Debian's Chromium, driven over the W3C WebDriver protocol by
 chromedriver (plain HTTP, the standard library's urllib). It
 
@@ -109,8 +109,7 @@ def summary_on_page_1(pdf, what):
     check('Car and stages' in p2, '%s: the report starts on page 2' % what)
 
 
-def main():
-    d = os.path.abspath(sys.argv[1])
+def check_folder(d):
     html = os.path.join(d, 'report.html')
     profile = tempfile.mkdtemp(prefix='dogbox-browser-')
     work = tempfile.mkdtemp(prefix='dogbox-browser-out-')
@@ -163,9 +162,15 @@ def main():
         summary_on_page_1(own, 'report.pdf of the design')
     else:
         check(False, 'the design wrote report.pdf')
-    print('screenshot and print in %s' % work if failures else '%d failure(s)' % len(failures))
+    print('%s: screenshot and print in %s' % (d, work) if failures else '%s: checked' % d)
     if not failures:
         shutil.rmtree(work, ignore_errors=True)
+
+
+def main():
+    for d in sys.argv[1:]:
+        check_folder(os.path.abspath(d))
+    print('%d failure(s)' % len(failures))
     return 1 if failures else 0
 
 
