@@ -44,6 +44,14 @@
   {.name = "--z" #N, .kind = CLI_INTEGER, .value = "Z" #N, .unit = "teeth", .def = "none",        \
    .lim = {5, 1000, 0, 0}, .examples = EX,                                                       \
    .help = "Teeth of the " WHO " of an explicit pair."}
+#define OPT_X1                                                                                   \
+  {.name = "--x1", .kind = CLI_NUMBER, .value = "X1", .unit = "1 (of the module)", .def = "0",    \
+   .lim = {-3, 3, 0, 0}, .examples = "0.2|0.3",                                                  \
+   .help = "Profile shift coefficient of the pinion of an explicit pair."}
+#define OPT_X2                                                                                   \
+  {.name = "--x2", .kind = CLI_NUMBER, .value = "X2", .unit = "1 (of the module)",                \
+   .def = "0, or from --a", .lim = {-3, 3, 0, 0}, .examples = "-0.2|0",                          \
+   .help = "Profile shift coefficient of the wheel of an explicit pair."}
 #define OPT_A                                                                                    \
   {.name = "--a", .kind = CLI_NUMBER, .value = "MM", .unit = "mm",                               \
    .def = "the reference centre distance of the shifts given", .lim = {0, 10000, 1, 0},          \
@@ -257,12 +265,8 @@ const cli_command CLI_COMMANDS[] = {
          OPT_M,
          OPT_Z(1, "pinion", "14|17"),
          OPT_Z(2, "wheel", "36|40"),
-         {.name = "--x1", .kind = CLI_NUMBER, .value = "X1", .unit = "1 (of the module)",
-          .def = "0", .lim = {-3, 3, 0, 0}, .examples = "0.2|0.3",
-          .help = "Profile shift coefficient of the pinion of an explicit pair."},
-         {.name = "--x2", .kind = CLI_NUMBER, .value = "X2", .unit = "1 (of the module)",
-          .def = "0, or from --a", .lim = {-3, 3, 0, 0}, .examples = "-0.2|0",
-          .help = "Profile shift coefficient of the wheel of an explicit pair."},
+         OPT_X1,
+         OPT_X2,
          OPT_A,
          OPT_ALPHA,
          OPT_RACK,
@@ -387,12 +391,8 @@ const cli_command CLI_COMMANDS[] = {
          OPT_M,
          OPT_Z(1, "pinion", "14|17"),
          OPT_Z(2, "wheel", "36|40"),
-         {.name = "--x1", .kind = CLI_NUMBER, .value = "X1", .unit = "1 (of the module)",
-          .def = "0", .lim = {-3, 3, 0, 0}, .examples = "0.2|0.3",
-          .help = "Profile shift coefficient of the pinion of an explicit pair."},
-         {.name = "--x2", .kind = CLI_NUMBER, .value = "X2", .unit = "1 (of the module)",
-          .def = "0, or from --a", .lim = {-3, 3, 0, 0}, .examples = "-0.2|0",
-          .help = "Profile shift coefficient of the wheel of an explicit pair."},
+         OPT_X1,
+         OPT_X2,
          OPT_A,
          OPT_ALPHA,
          OPT_RACK,

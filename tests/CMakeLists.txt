@@ -79,16 +79,19 @@ add_dependencies(dogbox dogbox_shared) # the tests run both
 # optimiser and the FE coarse, to keep it quick) and report.pdf, and the
 # RGP007 YFZ450 car (a 450 cc single) with the car file's gearbox and no FE,
 # both with report.pdf.
+# Their stderr (not a terminal: one line per stage) is kept in DIR.stderr.
 # (The MUR 2014 CBR600 car spins on FSG, the report track, with main's
 # simulator: branch lap's driver fixes are not in yet.)
 set(DOGBOX_REPORT_DIR ${CMAKE_BINARY_DIR}/test-report)
 add_test(NAME report_design
-         COMMAND $<TARGET_FILE:dogbox> design -o ${DOGBOX_REPORT_DIR}/default
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_logged.sh ${DOGBOX_REPORT_DIR}/default.stderr
+                 $<TARGET_FILE:dogbox> design -o ${DOGBOX_REPORT_DIR}/default
                  --set fea.mesh_size_mm=10 --set fea.root_size_mm=4 --set fea.layers=2
                  --set optimiser.evaluations=4 --set optimiser.sensitivity_loss=1e-6
                  "--set" "optimiser.tracks=[{name: FSI, reference_lap_s: 15.6}]")
 add_test(NAME report_design_light
-         COMMAND $<TARGET_FILE:dogbox> design ${CMAKE_SOURCE_DIR}/data/cars/rgp007_yfz450.yaml
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_logged.sh ${DOGBOX_REPORT_DIR}/rgp007.stderr
+                 $<TARGET_FILE:dogbox> design ${CMAKE_SOURCE_DIR}/data/cars/rgp007_yfz450.yaml
                  --gears 3 -o ${DOGBOX_REPORT_DIR}/rgp007 --set optimiser.in_design=no
                  --set fea.in_design=no)
 set_tests_properties(report_design report_design_light PROPERTIES FIXTURES_SETUP report)

@@ -484,6 +484,33 @@ static void config_template_round_trips(void **state) {
   }
 }
 
+/* The command end to end: `ratios optimise` on a terminal (script(1) gives
+ * it one) draws a bar on stderr with the count, the time left and the best
+ * so far; on a log it prints one line, no bar. */
+static void optimiser_progress_on_a_terminal_and_a_log(void **state) {
+  (void)state;
+  char cmd[1024], p[160];
+  snprintf(cmd, sizeof cmd,
+           "cd %s && script -qec '%s ratios optimise --evals 6 --tracks FSI >/dev/null' tty.txt "
+           ">/dev/null </dev/null && %s ratios optimise --evals 6 --tracks FSI >/dev/null 2>log.txt",
+           tmp, DOGBOX_BIN, DOGBOX_BIN);
+  assert_int_equal(system(cmd), 0);
+  snprintf(p, sizeof p, "%s/tty.txt", tmp);
+  char *tty = test_slurp(p);
+  assert_non_null(tty);
+  if (!strstr(tty, "\r") || !strstr(tty, "/6, ") || !strstr(tty, " left") ||
+      !strstr(tty, "| best "))
+    fail_msg("no bar with count, time left and best on a terminal:\n%s", tty);
+  free(tty);
+  snprintf(p, sizeof p, "%s/log.txt", tmp);
+  char *log = test_slurp(p);
+  assert_non_null(log);
+  if (strchr(log, '\r') || strcmp(log + strcspn(log, "\n"), "\n") ||
+      !strstr(log, "6 evaluations") || !strstr(log, "best "))
+    fail_msg("not one line on a log:\n%s", log);
+  free(log);
+}
+
 /* progress: on a log one line per stage; on a terminal a bar that says how
  * many, the best so far and the time left */
 static void progress_lines(void **state) {
@@ -542,6 +569,7 @@ int main(void) {
       cmocka_unit_test(commands_print_what_they_wrote),
       cmocka_unit_test(config_template_round_trips),
       cmocka_unit_test(progress_lines),
+      cmocka_unit_test(optimiser_progress_on_a_terminal_and_a_log),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

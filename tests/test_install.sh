@@ -4,7 +4,8 @@
 # against the installed package with CMake (find_package(dogbox)) and with
 # pkg-config (shared, and --static against libdogbox.a) runs one design step
 # on the installed data; its output must equal the command's. Also the
-# installed Python package runs through the installed library.
+# installed Python package runs through the installed library, and the
+# manual page is installed (share/man/man1/dogbox.1) and renders.
 # SPDX-License-Identifier: GPL-3.0-or-later
 set -euo pipefail
 build=$1 cmake=$2 bin=$3 san=${4:-}
@@ -21,6 +22,13 @@ test -f "$prefix/share/dogbox/cars/prom2019.yaml"
 test -f "$lib/libdogbox.a"
 test -f "$lib/pkgconfig/dogbox.pc"
 test -f "$lib/cmake/dogbox/dogboxConfig.cmake"
+# the manual page: installed, the one the command prints, and man renders it
+# with a section per command
+test -x "$prefix/bin/dogbox"
+"$bin" --man | cmp - "$prefix/share/man/man1/dogbox.1"
+MANWIDTH=100 man -l "$prefix/share/man/man1/dogbox.1" 2>/dev/null > "$tmp/man.txt"
+grep -q "ratios procedure" "$tmp/man.txt"
+grep -q -- "--template" "$tmp/man.txt"
 # the data the build tree's command would read must not be what is found:
 # no DOGBOX_DATA_DIR, and the program checks the folder is under the prefix
 unset DOGBOX_DATA_DIR

@@ -18,7 +18,9 @@ fixture of tests/CMakeLists.txt with the optimiser and the FE on):
 - report.html is self-contained (every image a data URL, no outside
   reference, no script), opens with the summary, and holds every table and
   image of report.md;
-- no plot has ink at its edges (check_png_margins.py).
+- no plot has ink at its edges (check_png_margins.py);
+- when DIR.stderr holds the design's stderr (not a terminal): one line per
+  stage run, numbered over them, no bar; the files it wrote named at the end.
 Exit 0 when all hold. SPDX-License-Identifier: GPL-3.0-or-later"""
 import csv
 import glob
@@ -209,6 +211,31 @@ def main():
     q = subprocess.run(['/usr/bin/python3', os.path.join(HERE, 'check_png_margins.py')] + pngs,
                        capture_output=True, text=True)
     check(q.returncode == 0, 'plot margins: %s' % q.stdout.strip())
+
+    # the design's stderr when it was kept (the fixtures: not a terminal): one
+    # line per stage, numbered [k/N] over the stages run, no bar; the files
+    # it wrote named at the end, each there
+    log = d.rstrip('/') + '.stderr'
+    if os.path.exists(log):
+        text = open(log, encoding='utf-8').read()
+        check('\r' not in text and '\033' not in text, 'stderr of a log has no bar')
+        numbered = [x for x in stages if x in ('analytic', 'optimiser', 'gears', 'strength', 'fea', 'lap')]
+        heads = re.findall(r'^\[(\d+)/(\d+)\] .+ \.\.\. .+$', text, re.M)
+        check([(int(a), int(b)) for a, b in heads] == [(k + 1, len(numbered)) for k in range(len(numbered))],
+              'one line [k/%d] per stage run: %s' % (len(numbered), heads))
+        if 'optimiser' in stages:
+            check(re.search(r'^\[2/\d+\] .*\n(?:.*\n)*?.*\d+ evaluations.*best [\d.]+ s', text, re.M),
+                  'the search says its evaluations and its best')
+        if 'fea' in stages:
+            check(re.search(r'FE check of %d gear bodies .* \.\.\. ' % len(r['fea']), text),
+                  'the FE stage line counts its bodies')
+        m = re.search(r'^dogbox design: wrote (\d+) files in (.+)/:\n((?:  .+\n?)+)', text, re.M)
+        check(m is not None, 'the design names the files it wrote')
+        if m:
+            names = m.group(3).split()
+            check(int(m.group(1)) == len(names) == len(os.listdir(d)),
+                  'wrote %s files, %d named, %d in the folder' % (m.group(1), len(names), len(os.listdir(d))))
+            check(all(os.path.exists(os.path.join(d, x)) for x in names), 'every named file is there')
 
     print('%d failure(s)' % len(failures))
     return 1 if failures else 0
