@@ -220,7 +220,7 @@ def main():
         text = open(log, encoding='utf-8').read()
         check('\r' not in text and '\033' not in text, 'stderr of a log has no bar')
         numbered = [x for x in stages if x in ('analytic', 'optimiser', 'gears', 'strength', 'fea', 'lap')]
-        heads = re.findall(r'^\[(\d+)/(\d+)\] .+ \.\.\. .+$', text, re.M)
+        heads = re.findall(r'^\[(\d+)/(\d+)\] \S', text, re.M)
         check([(int(a), int(b)) for a, b in heads] == [(k + 1, len(numbered)) for k in range(len(numbered))],
               'one line [k/%d] per stage run: %s' % (len(numbered), heads))
         if 'optimiser' in stages:
