@@ -115,8 +115,12 @@ typedef void (*dogbox_progress_fn)(void *user, const char *stage, long done, lon
                                    const char *text);
 
 typedef struct {
-  /* OpenMP threads of the parallel steps (the optimiser's evaluations);
-   * 0: the car's optimiser.threads, and where that is 0 one per core */
+  /* Threads of the parallel steps: the optimiser's evaluations (0: the
+   * car's optimiser.threads, and where that is 0 OpenMP's default,
+   * OMP_NUM_THREADS or one per core) and the FE assembly and solve of the
+   * gear bodies (0: OpenMP's default). One inside a caller's OpenMP
+   * parallel region. The optimiser's result and a PCG solve are the same
+   * for any count; a direct solve agrees to round-off (CHOLMOD's BLAS). */
   int threads;
   dogbox_progress_fn progress; /* NULL: quiet */
   void *progress_user;

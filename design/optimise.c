@@ -5,12 +5,12 @@
  * itself is sim_opt_run (sim/). See design_ratios.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
-#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
+#include "parallel.h"
 
 #define RPM SIM_RPM_TO_RAD_S
 #define MAX_THREADS 64
@@ -76,9 +76,10 @@ dogbox_status design_env_create(dogbox_ctx *ctx, const design_car *car, const de
     design_env_free(&env);
     return st;
   }
-  env->threads = ctx->threads > 0               ? ctx->threads
-                 : car->optimiser.threads > 0 ? car->optimiser.threads
-                                              : omp_get_max_threads();
+  /* the context's threads, else the car's, else OpenMP's default; one
+   * inside a caller's parallel region (par_threads), where the rounds run
+   * on the calling thread alone and need one set of workspaces */
+  env->threads = par_threads(ctx->threads > 0 ? ctx->threads : car->optimiser.threads, 0);
   if (env->threads > MAX_THREADS) env->threads = MAX_THREADS;
   for (int k = 0; k < env->threads; ++k)
     for (int r = 0; r < 2; ++r) {
@@ -298,6 +299,7 @@ static dogbox_status finish(dogbox_ctx *ctx, design_env *env, const design_car *
 
 static void names_of(const design_env *env, design_optimise_result *out) {
   out->n_tracks = env->n_tracks;
+  out->threads = env->threads;
   for (int j = 0; j < env->n_tracks; ++j)
     memcpy(out->track_name[j], env->names[j], DESIGN_NAME_MAX);
 }
