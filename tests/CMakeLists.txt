@@ -108,3 +108,7 @@ add_test(NAME test_docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tes
                                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # the blocks include searches and designs of minutes each (more under ASan)
 set_tests_properties(test_docs report_design PROPERTIES TIMEOUT 3600)
+if(DOGBOX_SANITIZE)
+  set_tests_properties(test_docs PROPERTIES ENVIRONMENT
+                       "DOGBOX_PYTHON_LD_PRELOAD=${DOGBOX_ASAN_RT} ${DOGBOX_UBSAN_RT}")
+endif()

@@ -107,6 +107,11 @@ def run_block(lang, directive, arg, text, cwd, env, src, build, dogbox):
         if directive == 'syntax-only':
             compile(text, 'block', 'exec')
             return None
+        # an instrumented library in an uninstrumented interpreter (the ASan
+        # build): its runtimes first, as test_python has them
+        pre = os.environ.get('DOGBOX_PYTHON_LD_PRELOAD')
+        if pre:
+            env = dict(env, LD_PRELOAD=pre, ASAN_OPTIONS='detect_leaks=0:abort_on_error=1')
         q = subprocess.run(['/usr/bin/python3', '-'], input=text, cwd=cwd, env=env,
                            capture_output=True, text=True, timeout=900)
         return None if q.returncode == 0 else 'exit %d: %s' % (q.returncode, q.stderr[-1500:])
