@@ -8,8 +8,12 @@
 #ifndef DOGBOX_CLI_VALUE_H
 #define DOGBOX_CLI_VALUE_H
 
+#include <stddef.h>
+
 /* A closed range [lo, hi], or (lo, hi] when lo_open; unit for messages ("mm",
- * "N·m", "" for none). */
+ * "N·m", "" or NULL for none); ±HUGE_VAL for an open end. The option table
+ * (cli_table.h) holds one per numeric option, so its --help prints the same
+ * range that refuses a value. */
 typedef struct {
   double lo, hi;
   int lo_open;
@@ -27,6 +31,17 @@ int cli_integer(const char *who, const char *opt, const char *text, long long lo
 /* "v1,v2,..." of min_n to max_n numbers, each in r. Returns 0 or 2. */
 int cli_list(const char *who, const char *opt, const char *text, cli_range r, int min_n,
              int max_n, double *out, int *n);
+
+/* "> 0 and <= 50 mm", ">= 1", "any finite number": the range in words, as
+ * the messages and --help print it. */
+const char *cli_range_text(cli_range r, char *buf, size_t len);
+
+/* a list already read by cli_list that must decrease strictly (total ratios,
+ * first gear first); 0 or 2 */
+int cli_decreasing(const char *who, const char *opt, const char *text, const double *v, int n);
+
+/* "N" or "A-B" with 1 <= A <= B <= max (gearbox sizes); 0 or 2 */
+int cli_gears(const char *who, const char *opt, const char *text, int max, int *lo, int *hi);
 
 /* Whether v (already a number) is in r; 0, or 2 after "WHO: WHAT must be ...". */
 int cli_in_range(const char *who, const char *what, double v, cli_range r);

@@ -114,9 +114,12 @@ static void bad_input_exits_2(void **state) {
   assert_int_equal(dogbox(a), 2);
   assert_false(exists(f));
   expect_refusal("track", "track needs a method", NULL);
-  /* a folder that does not exist: the write fails (1), nothing is left */
+  /* a folder that does not exist: an output path that cannot be written is
+   * bad input (2), refused before any work, and nothing is left */
   snprintf(a, sizeof a, "track generate --no-drive-check -o %s/no/such/dir/t.csv", tmp);
-  assert_int_equal(dogbox(a), 1);
+  expect_refusal(a, "cannot write there", NULL);
+  snprintf(f, sizeof f, "%s/no", tmp);
+  assert_false(exists(f));
 }
 
 int main(void) {
