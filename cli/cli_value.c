@@ -10,10 +10,21 @@
 
 #include "input_error.h"
 
-static void range_text(cli_range r, char *buf, size_t len) {
-  snprintf(buf, len, "%s %g and <= %g%s%s", r.lo_open ? ">" : ">=", r.lo, r.hi,
-           r.unit && r.unit[0] ? " " : "", r.unit ? r.unit : "");
+const char *cli_range_text(cli_range r, char *buf, size_t len) {
+  const char *sp = r.unit && r.unit[0] ? " " : "", *u = r.unit ? r.unit : "";
+  int has_lo = isfinite(r.lo), has_hi = isfinite(r.hi);
+  if (has_lo && has_hi)
+    snprintf(buf, len, "%s %g and <= %g%s%s", r.lo_open ? ">" : ">=", r.lo, r.hi, sp, u);
+  else if (has_lo)
+    snprintf(buf, len, "%s %g%s%s", r.lo_open ? ">" : ">=", r.lo, sp, u);
+  else if (has_hi)
+    snprintf(buf, len, "<= %g%s%s", r.hi, sp, u);
+  else
+    snprintf(buf, len, "any finite number");
+  return buf;
 }
+
+static void range_text(cli_range r, char *buf, size_t len) { cli_range_text(r, buf, len); }
 
 static int inside(double v, cli_range r) {
   return (r.lo_open ? v > r.lo : v >= r.lo) && v <= r.hi;
@@ -104,5 +115,35 @@ int cli_rack(const char *who, const char *text, double rack[3]) {
       (rc = cli_in_range(who, "--rack HF (the dedendum)", rack[1], CLI_RACK_HF)) ||
       (rc = cli_in_range(who, "--rack RHO (the root radius)", rack[2], CLI_RACK_RHO)))
     return rc;
+  return 0;
+}
+
+int cli_decreasing(const char *who, const char *opt, const char *text, const double *v, int n) {
+  for (int k = 1; k < n; ++k)
+    if (!(v[k] < v[k - 1]))
+      return cli_input_error(who, "%s must decrease strictly, first gear first (got %.*s)", opt,
+                             SHOWN, text);
+  return 0;
+}
+
+int cli_gears(const char *who, const char *opt, const char *text, int max, int *lo, int *hi) {
+  char *end;
+  long a = -1, b = -1;
+  int ok = 0;
+  if (text && *text >= '0' && *text <= '9') {
+    errno = 0;
+    a = strtol(text, &end, 10), b = a;
+    ok = !errno;
+    if (ok && *end == '-') {
+      const char *t = end + 1;
+      ok = *t >= '0' && *t <= '9';
+      if (ok) b = strtol(t, &end, 10), ok = !errno;
+    }
+    ok = ok && !*end && a >= 1 && b >= a && b <= max;
+  }
+  if (!ok)
+    return cli_input_error(who, "%s must be N or A-B with 1 <= A <= B <= %d (got %.*s)", opt, max,
+                           SHOWN, text ? text : "nothing");
+  *lo = (int)a, *hi = (int)b;
   return 0;
 }

@@ -15,6 +15,7 @@
 #include "cli_value.h"
 #include "input_error.h"
 #include "results.h"
+#include "cli_table.h"
 
 #define MAX_BINS 4096
 
@@ -34,45 +35,23 @@ static int read_spectrum(const char *path, strength_bin *bins, size_t *n) {
 }
 
 int cmd_strength(int argc, char **argv) {
-  const char *car_path = NULL, *material = NULL, *spectrum = NULL;
-  io_override sets[MAX_SETS];
-  int n_sets = 0, json = 0, best_x1 = 0, have_x2 = 0, have_a = 0;
-  long long pair_k = 0, z1 = 0, z2 = 0;
-  double m = NAN, x1 = 0, x2 = 0, ad = 0, alpha = NAN;
-  double width = NAN, torque = NAN, speed = NAN, life_h = NAN;
+  cli_args a;
+  int rc0;
+  if ((rc0 = cli_parse(cli_command_named("strength"), argc, argv, &a)) != CLI_GO) return rc0;
+  const char *car_path = a.car, *material = cli_text(&a, "--material");
+  const char *spectrum = cli_text(&a, "--spectrum");
+  const io_override *sets = a.sets;
+  int n_sets = a.n_sets, json = cli_flag(&a, "--json"), best_x1 = cli_flag(&a, "--best-x1");
+  int have_x2 = cli_flag(&a, "--x2"), have_a = cli_flag(&a, "--a");
+  double pair_k = cli_arg_number(&a, "--pair", 0), m = cli_arg_number(&a, "--m", NAN);
+  double z1 = cli_arg_number(&a, "--z1", 0), z2 = cli_arg_number(&a, "--z2", 0);
+  double x1 = cli_arg_number(&a, "--x1", 0), x2 = cli_arg_number(&a, "--x2", 0);
+  double ad = cli_arg_number(&a, "--a", 0), alpha = cli_arg_number(&a, "--alpha", NAN);
+  double width = cli_arg_number(&a, "--width-mm", NAN), torque = cli_arg_number(&a, "--torque-Nm", NAN);
+  double speed = cli_arg_number(&a, "--speed-rpm", NAN), life_h = cli_arg_number(&a, "--life-h", NAN);
   double rack[3] = {NAN, NAN, NAN};
-  const char *W = "dogbox strength";
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    int used = 1, r = 0, q;
-    if ((q = cli_shared_arg(W, argc, argv, &k, &car_path, sets, &n_sets, MAX_SETS))) {
-      if (q == 2) return q;
-      continue;
-    }
-    if (!strcmp(s, "--pair")) r = cli_integer(W, s, v, 1, DESIGN_MAX_PAIRS, &pair_k);
-    else if (!strcmp(s, "--m")) r = cli_number(W, s, v, CLI_MODULE_MM, &m);
-    else if (!strcmp(s, "--z1")) r = cli_integer(W, s, v, CLI_TEETH_MIN, CLI_TEETH_MAX, &z1);
-    else if (!strcmp(s, "--z2")) r = cli_integer(W, s, v, CLI_TEETH_MIN, CLI_TEETH_MAX, &z2);
-    else if (!strcmp(s, "--x1")) r = cli_number(W, s, v, CLI_SHIFT, &x1);
-    else if (!strcmp(s, "--x2")) r = cli_number(W, s, v, CLI_SHIFT, &x2), have_x2 = 1;
-    else if (!strcmp(s, "--a")) r = cli_number(W, s, v, CLI_CENTRE_MM, &ad), have_a = 1;
-    else if (!strcmp(s, "--alpha")) r = cli_number(W, s, v, CLI_ALPHA_DEG, &alpha);
-    else if (!strcmp(s, "--width-mm")) r = cli_number(W, s, v, CLI_WIDTH_MM, &width);
-    else if (!strcmp(s, "--torque-Nm")) r = cli_number(W, s, v, CLI_TORQUE_NM, &torque);
-    else if (!strcmp(s, "--speed-rpm")) r = cli_number(W, s, v, CLI_SPEED_RPM, &speed);
-    else if (!strcmp(s, "--life-h")) r = cli_number(W, s, v, CLI_LIFE_H, &life_h);
-    else if (!strcmp(s, "--rack")) r = cli_rack(W, v, rack);
-    else if (!strcmp(s, "--material")) { if (!(material = v)) return bad("%s needs a name", s); }
-    else if (!strcmp(s, "--spectrum")) { if (!(spectrum = v)) return bad("%s needs a CSV file", s); }
-    else {
-      used = 0;
-      if (!strcmp(s, "--json")) json = 1;
-      else if (!strcmp(s, "--best-x1")) best_x1 = 1;
-      else return bad("unknown option %s", s); /* cli_shared_arg took the rest */
-    }
-    if (r) return r;
-    k += used;
-  }
+  const cli_value *rk = cli_get(&a, "--rack");
+  if (rk->given) rack[0] = rk->list[0], rack[1] = rk->list[1], rack[2] = rk->list[2];
   if (!isnan(life_h) && spectrum) return bad("give %s, not both", "either --life-h or --spectrum");
 
   design_car car;

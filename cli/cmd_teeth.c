@@ -3,6 +3,7 @@
 #include "cli_value.h"
 #include "input_error.h"
 #include "results.h"
+#include "cli_table.h"
 #include "cmd_teeth.h"
 
 #include <errno.h>
@@ -49,40 +50,19 @@ static void print(const design_teeth_result *s, FILE *out) {
 }
 
 int cmd_ratios_teeth(int argc, char **argv) {
-  const char *car_path = NULL, *ratios_text = NULL;
-  int json = 0, launch = 0, free_first = 0, no_check = 0;
-  io_override sets[MAX_SETS] = {{NULL}};
-  int n_sets = 0, q;
-  for (int k = 0; k < argc; ++k) {
-    const char *s = argv[k];
-    if (!strcmp(s, "--ratios")) {
-      if (k + 1 >= argc) return bad("--ratios needs r1,r2,...");
-      ratios_text = argv[++k];
-    } else if ((q = cli_shared_arg("dogbox ratios teeth", argc, argv, &k, &car_path, sets,
-                                   &n_sets, MAX_SETS))) {
-      if (q == 2) return q;
-    } else if (!strcmp(s, "--json")) {
-      json = 1;
-    } else if (!strcmp(s, "--launch-gear")) {
-      launch = 1;
-    } else if (!strcmp(s, "--free-first")) {
-      free_first = 1;
-    } else if (!strcmp(s, "--no-pair-check")) {
-      no_check = 1;
-    } else { /* cli_shared_arg took every argument that is not an option */
-      return bad("unknown option %s", s);
-    }
-  }
+  cli_args a;
+  int rc;
+  if ((rc = cli_parse(cli_command_named("ratios teeth"), argc, argv, &a)) != CLI_GO) return rc;
+  int launch = cli_flag(&a, "--launch-gear"), free_first = cli_flag(&a, "--free-first");
+  int no_check = cli_flag(&a, "--no-pair-check");
   design_car car;
-  int rc = io_car_load_or_report(car_path, sets, n_sets, &car, NULL, stderr);
-  if (rc) return rc;
+  if ((rc = io_car_load_or_report(a.car, a.sets, a.n_sets, &car, NULL, stderr))) return rc;
   double r[GEARTOOTH_TEETH_MAX_GEARS + 1];
   int n = 0;
-  if (ratios_text) {
+  const cli_value *rv = cli_get(&a, "--ratios");
+  if (rv->given) {
     /* the order is checked by the search, which names the offending gear */
-    if ((rc = cli_list("dogbox ratios teeth", "--ratios", ratios_text, CLI_RATIO, 1,
-                       GEARTOOTH_TEETH_MAX_GEARS, r, &n)))
-      return rc;
+    for (int k = 0; k < rv->n && k < GEARTOOTH_TEETH_MAX_GEARS; ++k) r[n++] = rv->list[k];
   } else {
     /* the car file's gearbox, as `dogbox lap` uses it */
     for (size_t k = 0; k < car.lap_ratios_len && k < GEARTOOTH_TEETH_MAX_GEARS; ++k)
@@ -103,6 +83,7 @@ int cmd_ratios_teeth(int argc, char **argv) {
     }
     return bad("%s", err);
   }
+  int json = cli_flag(&a, "--json");
   if ((rc = cli_json("dogbox ratios teeth", io_json_teeth(&st), 0, json))) return rc;
   if (!json) print(&st, stdout);
   return 0;

@@ -45,6 +45,9 @@ dogbox_cli_test(test_cli_track)
 dogbox_test(test_shiftdrum)
 target_compile_definitions(test_shiftdrum PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 dogbox_cli_test(test_cli_drum)
+# the option table, its help, the man page, the progress printer (cli/)
+dogbox_cli_test(test_cli_help)
+target_link_libraries(test_cli_help PRIVATE dogbox_cli)
 # the design steps through the library, on two cars (design_cars.h)
 dogbox_test(test_core)
 dogbox_test(test_design)
@@ -83,9 +86,49 @@ add_dependencies(dogbox dogbox_shared) # the tests run both
 # LD_PRELOAD shim); each run exits 1 and leaves none of its files.
 add_library(fault_shim SHARED fault/fault_shim.c)
 target_link_libraries(fault_shim PRIVATE dl)
+# the shim must export write, fsync and rename (the tree's default is hidden)
+set_target_properties(fault_shim PROPERTIES C_VISIBILITY_PRESET default)
 add_test(NAME test_faults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault/faults.sh $<TARGET_FILE:dogbox>
                  $<TARGET_FILE:fault_shim>)
+# The report of a design (tests/test_report.py) and report.html in a real
+# browser (tests/test_report_browser.py, Chromium through chromedriver), on
+# two designs made once for both: the default car with every stage (the
+# optimiser and the FE coarse, to keep it quick) and report.pdf, and the
+# RGP007 YFZ450 car (a 450 cc single) with the car file's gearbox and no FE,
+# both with report.pdf.
+# Their stderr (not a terminal: one line per stage) is kept in DIR.stderr.
+# (The MUR 2014 CBR600 car spins on FSG, the report track, with main's
+# simulator: branch lap's driver fixes are not in yet.)
+set(DOGBOX_REPORT_DIR ${CMAKE_BINARY_DIR}/test-report)
+add_test(NAME report_design
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_logged.sh ${DOGBOX_REPORT_DIR}/default.stderr
+                 $<TARGET_FILE:dogbox> design -o ${DOGBOX_REPORT_DIR}/default
+                 --set fea.mesh_size_mm=10 --set fea.root_size_mm=4 --set fea.layers=2
+                 --set optimiser.evaluations=4 --set optimiser.sensitivity_loss=1e-6
+                 "--set" "optimiser.tracks=[{name: FSI, reference_lap_s: 15.6}]")
+add_test(NAME report_design_light
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_logged.sh ${DOGBOX_REPORT_DIR}/rgp007.stderr
+                 $<TARGET_FILE:dogbox> design ${CMAKE_SOURCE_DIR}/data/cars/rgp007_yfz450.yaml
+                 --gears 3 -o ${DOGBOX_REPORT_DIR}/rgp007 --set optimiser.in_design=no
+                 --set fea.in_design=no)
+set_tests_properties(report_design report_design_light PROPERTIES FIXTURES_SETUP report)
+add_test(NAME test_report
+         COMMAND sh -c "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/default && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/rgp007")
+add_test(NAME test_report_browser
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.py
+                 ${DOGBOX_REPORT_DIR}/default ${DOGBOX_REPORT_DIR}/rgp007)
+set_tests_properties(test_report test_report_browser PROPERTIES FIXTURES_REQUIRED report)
+
+# Every code block of the README and docs/ runs as written (tests/test_docs.py)
+add_test(NAME test_docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py
+                                ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+# the blocks include searches and designs of minutes each (more under ASan)
+set_tests_properties(test_docs report_design PROPERTIES TIMEOUT 3600)
+if(DOGBOX_SANITIZE)
+  set_tests_properties(test_docs PROPERTIES ENVIRONMENT
+                       "DOGBOX_PYTHON_LD_PRELOAD=${DOGBOX_ASAN_RT} ${DOGBOX_UBSAN_RT}")
+endif()
 
 # The eq. (147) fit cache of every test in the build tree, never in the
 # user's $XDG_CACHE_HOME (test_fitcache sets its own folder)

@@ -55,8 +55,8 @@ check() {
 printf '| command | failing call | calls (each failed in turn) | message of the first |\n|---|---|---|---|\n'
 check "gear --dxf --stl --svg" "g-1.dxf g-2.dxf g-1.stl g-2.stl g.svg" \
   "$dogbox" gear --pair 1 --dxf g.dxf --stl g.stl --svg g.svg
-check "lap --telemetry" "tel.csv" "$dogbox" lap --track FSG --laps 1 --telemetry tel.csv
-check "drum --dxf --plot" "d.dxf d.csv d.png" "$dogbox" drum --dxf d.dxf --plot d.png
+check "lap --telemetry" "tel.csv tel.json" "$dogbox" lap --track FSG --laps 1 --telemetry tel.csv
+check "drum --dxf --plot" "d.dxf d_control_points.csv d.png" "$dogbox" drum --dxf d.dxf --plot d.png
 check "track generate -o" "t.csv" "$dogbox" track generate --length-m 800 -o t.csv --no-drive-check
 
 echo "faults: $runs faulty runs, $failures failures" >&2
