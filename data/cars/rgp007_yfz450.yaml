@@ -6,7 +6,7 @@
 # centre of pressure, tyre radius, downforce and drag at 35 mph, the engine
 # curve, the stock YFZ primary (2.81) and gearbox, final drive 36:13 and the
 # shift time. The source marks its aero values, CoG height and weight bias
-# as uncertain (FIXME), and its shift time as a guess. Values the source
+# as uncertain (its authors flag them with FIXME comments), and its shift time as a guess. Values the source
 # lacks are marked ASSUMPTION; most of them are the default car's
 # (prom2019.yaml, the thesis' Tables 5-8). Units are in every key name.
 
