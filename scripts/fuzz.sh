@@ -8,6 +8,7 @@
 #
 #   scripts/fuzz.sh [MINUTES] [TARGET...]     (TARGET: car, set, track_csv, ...)
 #   FUZZ_SECONDS=20 scripts/fuzz.sh            (a smoke run: 20 s per target)
+#   FUZZ_BUILD=build-fuzz-b scripts/fuzz.sh 10 spectrum   (own build folder)
 #
 # Needs clang and libclang-rt-14-dev (Debian 12); CI does not run it. The
 # corpora grow in build-fuzz/corpus/TARGET (seeded from the shipped files and
@@ -18,6 +19,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
+# the build folder (FUZZ_BUILD, default build-fuzz): two runs on different
+# targets at once each take their own
+build=${FUZZ_BUILD:-build-fuzz}
 minutes=${1:-10}
 [ $# -gt 0 ] && shift
 seconds=${FUZZ_SECONDS:-$((minutes * 60))}
@@ -27,8 +31,8 @@ for tool in clang; do
   command -v $tool >/dev/null || { echo "fuzz.sh: needs $tool (apt-get install clang libclang-rt-14-dev)"; exit 2; }
 done
 
-cmake -S tests/fuzz -B build-fuzz -DCMAKE_C_COMPILER=clang >/dev/null
-cmake --build build-fuzz -j "${FUZZ_JOBS:-2}" >/dev/null
+cmake -S tests/fuzz -B "$build" -DCMAKE_C_COMPILER=clang >/dev/null
+cmake --build $build -j "${FUZZ_JOBS:-2}" >/dev/null
 
 # the seeds of each target: the shipped files of its kind
 seeds() {
@@ -56,12 +60,12 @@ export DOGBOX_DATA_DIR=$root/data
 # allocator's memory of freed blocks
 export ASAN_OPTIONS=quarantine_size_mb=16:detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-: > build-fuzz/summary.txt
+: > $build/summary.txt
 # CPU seconds (user + sys) one input takes in a target, measured alone
-cpu_s() { /usr/bin/time -f '%U %S' -o "$2.cpu" build-fuzz/fuzz_$1 "$2" >/dev/null 2>&1 || true
+cpu_s() { /usr/bin/time -f '%U %S' -o "$2.cpu" $build/fuzz_$1 "$2" >/dev/null 2>&1 || true
           awk '{ printf "%.2f", $1 + $2 }' "$2.cpu"; rm -f "$2.cpu"; }
 for t in "${targets[@]}"; do
-  corpus=build-fuzz/corpus/$t crashes=build-fuzz/crashes/$t loaded=build-fuzz/load-timeouts/$t
+  corpus=$build/corpus/$t crashes=$build/crashes/$t loaded=$build/load-timeouts/$t
   mkdir -p "$corpus" "$crashes" "$loaded"
   echo "== fuzz_$t: $seconds s ($(cat /proc/loadavg))"
   # libFuzzer's -timeout is wall-clock time: on a loaded machine (this one is
@@ -71,17 +75,17 @@ for t in "${targets[@]}"; do
   # only one over 1 s counts (the others go to load-timeouts/, and the run
   # goes on for the time left). A crash or a sanitizer report ends the target.
   end=$(($(date +%s) + seconds)) execs=0 runs=0 rc=0 real=0
-  : > "build-fuzz/$t.log"
+  : > "$build/$t.log"
   while [ "$(date +%s)" -lt "$end" ]; do
-    log=build-fuzz/$t.run$runs.log
+    log=$build/$t.run$runs.log
     set +e
-    build-fuzz/fuzz_$t "$corpus" $(seeds $t) tests/fuzz/regress/$t \
+    $build/fuzz_$t "$corpus" $(seeds $t) tests/fuzz/regress/$t \
       -max_total_time=$((end - $(date +%s))) -timeout="${FUZZ_TIMEOUT:-10}" \
       -rss_limit_mb=256 -malloc_limit_mb=256 -max_len="$(max_len $t)" \
       -print_final_stats=1 -artifact_prefix="$crashes/" -close_fd_mask=1 >"$log" 2>&1
     rc=$?
     set -e
-    cat "$log" >> "build-fuzz/$t.log"
+    cat "$log" >> "$build/$t.log"
     runs=$((runs + 1))
     n=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
     execs=$((execs + ${n:-0}))
@@ -114,7 +118,7 @@ for t in "${targets[@]}"; do
       echo "  $(basename "$a"): $c s of CPU alone: a real slow input"
     fi
   done
-  log=build-fuzz/$t.log
+  log=$build/$t.log
   last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(echo "$last" | grep -o 'cov: [0-9]*' || true)
   ft=$(echo "$last" | grep -o 'ft: [0-9]*' || true)
@@ -122,7 +126,7 @@ for t in "${targets[@]}"; do
   rss=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "$log" | grep -o '[0-9]*$' | sort -n | tail -1 || true)
   found=$(ls "$crashes" | grep -v -E '\.(min|log)$' | wc -l || true)
   line="fuzz_$t: exit $rc, $execs executions in $runs runs, $cov, $ft, corpus $(ls "$corpus" | wc -l) inputs, slowest ${slow:-?} s wall, peak RSS ${rss:-?} MB, $found crash/timeout/oom inputs, $(ls "$loaded" | wc -l) load timeouts set aside"
-  echo "$line" | tee -a build-fuzz/summary.txt
+  echo "$line" | tee -a $build/summary.txt
   [ $real -eq 0 ] || grep -m3 -E 'ERROR|SUMMARY|out-of-memory' "$log" || true
   # each crash, timeout or out-of-memory input minimised (crash-X.min),
   # ready for tests/fuzz/regress/$t once the bug is fixed
@@ -130,10 +134,10 @@ for t in "${targets[@]}"; do
     [ -f "$a" ] || continue
     case $a in *.min|*.log) continue ;; esac
     [ -f "$a.min" ] && continue
-    build-fuzz/fuzz_$t "$a" -minimize_crash=1 -max_total_time=60 -timeout="${FUZZ_TIMEOUT:-10}" \
+    $build/fuzz_$t "$a" -minimize_crash=1 -max_total_time=60 -timeout="${FUZZ_TIMEOUT:-10}" \
       -rss_limit_mb=256 -malloc_limit_mb=256 -exact_artifact_path="$a.min" \
       >"$a.minimise.log" 2>&1 || true
     [ -f "$a.min" ] || cp "$a" "$a.min"
-    echo "  minimised: $a.min ($(stat -c %s "$a.min") bytes)" | tee -a build-fuzz/summary.txt
+    echo "  minimised: $a.min ($(stat -c %s "$a.min") bytes)" | tee -a $build/summary.txt
   done
 done

@@ -44,6 +44,7 @@ if(NOT DEFINED PROJECT_NAME OR PROJECT_NAME STREQUAL "dogbox_fuzz" OR
   pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
   pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
   pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+  pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle) # the fit cache's SHA-256 (sim/fitcache.c)
   find_package(OpenMP REQUIRED COMPONENTS C)
   if(DOGBOX_FUZZ_COVERAGE)
     set(SAN --coverage -O0 -g)
@@ -66,8 +67,23 @@ if(NOT DEFINED PROJECT_NAME OR PROJECT_NAME STREQUAL "dogbox_fuzz" OR
   foreach(d core parallel sim geartooth strength shiftdrum fea cad_out design io cli)
     target_include_directories(readers PUBLIC ${DOGBOX_ROOT}/${d})
   endforeach()
+  # sim/fitcache.c includes the code hash sim/CMakeLists.txt generates; the
+  # same script makes it here (the fuzz build never reads the cache's files,
+  # but the hash keeps its key apart from the main build's)
+  file(GLOB FIT_SOURCES ${DOGBOX_ROOT}/sim/*.c ${DOGBOX_ROOT}/sim/*.h
+       ${DOGBOX_ROOT}/core/*.c ${DOGBOX_ROOT}/core/*.h)
+  list(SORT FIT_SOURCES)
+  list(JOIN FIT_SOURCES "|" FIT_SOURCE_ARG)
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fitcache_build.h
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fitcache_build.h
+            "-DSOURCES=${FIT_SOURCE_ARG}" "-DBUILD=fuzz ${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${SAN}"
+            -P ${DOGBOX_ROOT}/sim/fitcache_build.cmake
+    DEPENDS ${FIT_SOURCES} ${DOGBOX_ROOT}/sim/fitcache_build.cmake VERBATIM)
+  target_sources(readers PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/fitcache_build.h)
+  target_include_directories(readers PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
   target_link_libraries(readers PUBLIC PkgConfig::GSL PkgConfig::IPOPT PkgConfig::YAML
-                        PkgConfig::JANSSON OpenMP::OpenMP_C m dl pthread)
+                        PkgConfig::JANSSON PkgConfig::NETTLE OpenMP::OpenMP_C m dl pthread)
   foreach(t ${DOGBOX_FUZZ_TARGETS})
     if(DOGBOX_FUZZ_COVERAGE)
       add_executable(${t} ${DOGBOX_FUZZ_DIR}/${t}.c ${DOGBOX_FUZZ_DIR}/replay_main.c)
