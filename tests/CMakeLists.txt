@@ -1,9 +1,14 @@
 # One test program per module (cmocka), plus end-to-end tests of the CLI.
 # Every test links the static libdogbox (the tests of a module may use its
 # internal headers: the modules' folders are on the include path).
+# Each test makes its scratch folders (unique: mkdtemp) in the build tree's
+# test-tmp, never in the shared /tmp (test_util.h: test_scratch_dir).
+set(DOGBOX_TEST_TMP ${CMAKE_BINARY_DIR}/test-tmp)
+file(MAKE_DIRECTORY ${DOGBOX_TEST_TMP})
 function(dogbox_test name)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE dogbox_static PkgConfig::CMOCKA ${ARGN})
+  target_compile_definitions(${name} PRIVATE DOGBOX_TEST_TMP_DIR="${DOGBOX_TEST_TMP}")
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
@@ -131,7 +136,10 @@ if(DOGBOX_SANITIZE)
 endif()
 
 # The eq. (147) fit cache of every test in the build tree, never in the
-# user's $XDG_CACHE_HOME (test_fitcache sets its own folder)
+# user's $XDG_CACHE_HOME (test_fitcache sets its own folder); the scratch
+# folders too: DOGBOX_TEST_TMP for the C and shell tests, TMPDIR for the
+# Python ones (tempfile) and mktemp
 get_property(DOGBOX_ALL_TESTS DIRECTORY PROPERTY TESTS)
 set_property(TEST ${DOGBOX_ALL_TESTS} APPEND PROPERTY ENVIRONMENT
-             "DOGBOX_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+             "DOGBOX_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache"
+             "DOGBOX_TEST_TMP=${DOGBOX_TEST_TMP}" "TMPDIR=${DOGBOX_TEST_TMP}")

@@ -10,25 +10,22 @@
 
 #include "test_util.h"
 
-static char tmp[64]; /* the scratch folder of this test program */
+static char tmp[100]; /* the scratch folder of this test program (test_scratch_dir) */
 
 static inline int setup(void **state) {
   (void)state;
-  snprintf(tmp, sizeof tmp, "/tmp/dogbox-cli-XXXXXX");
-  return mkdtemp(tmp) ? 0 : -1;
+  return test_scratch_dir(tmp, sizeof tmp, "cli");
 }
 
 static inline int teardown(void **state) {
   (void)state;
-  char cmd[128];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-  return system(cmd) == 0 ? 0 : -1;
+  return test_rm_rf(tmp);
 }
 
 /* Runs `dogbox PREFIX ARGS` (DOGBOX_BIN); returns the exit status; stdout
  * and stderr land in tmp/out and tmp/err. */
 static inline int dogbox_run(const char *prefix, const char *args) {
-  char cmd[4096];
+  char cmd[8192];
   snprintf(cmd, sizeof cmd, "%s %s%s >%s/out 2>%s/err </dev/null", DOGBOX_BIN, prefix, args, tmp, tmp);
   int st = system(cmd);
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
@@ -36,7 +33,7 @@ static inline int dogbox_run(const char *prefix, const char *args) {
 
 /* tmp/out or tmp/err as text (caller frees); "" if the file is missing. */
 static inline char *out_text(const char *which) {
-  char p[128];
+  char p[600];
   snprintf(p, sizeof p, "%s/%s", tmp, which);
   char *s = test_slurp(p);
   return s ? s : calloc(1, 1);
@@ -46,7 +43,7 @@ static inline char *out_text(const char *which) {
 /* tmp/out parsed as JSON (caller decrefs); fails the test if it is not.
  * Include jansson.h and cmocka.h before this header to have it. */
 static inline json_t *out_json(void) {
-  char p[128];
+  char p[600];
   snprintf(p, sizeof p, "%s/out", tmp);
   json_error_t e;
   json_t *j = json_load_file(p, 0, &e);

@@ -46,6 +46,13 @@ static const gear_case CASES[] = {
           {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 6, 30 * DEG, 4e-3}}},
 };
 
+/* this program's scratch folder (test_util.h), for the files it writes */
+static const char *scratch(void) {
+  const char *d = test_own_dir("cad_out");
+  assert_non_null(d);
+  return d;
+}
+
 static int run(const char *cmd, char *out, size_t len) {
   FILE *p = popen(cmd, "r");
   if (!p) return -1;
@@ -76,8 +83,8 @@ static void dxf_read_back_by_ezdxf_within_tolerance(void **state) {
     make_case(&CASES[k], &p, o);
     for (int i = 0; i < 2; ++i)
       for (int t = 0; t < 2; ++t) {
-        char path[64], cmd[1024], out[4096];
-        snprintf(path, sizeof path, "/tmp/dogbox-cad-%d-%zu-%d.dxf", (int)getpid(), k, i);
+        char path[640], cmd[1600], out[4096];
+        snprintf(path, sizeof path, "%s/%zu-%d.dxf", scratch(), k, i);
         cad_fit_stats st;
         dogbox_error ce;
         assert_int_equal(cad_dxf_write(path, &o[i], tols_um[t] * 1e-6, &st, &ce), 0);
@@ -181,8 +188,8 @@ static void stl_reimported_closed_with_the_right_volume(void **state) {
     for (int i = 0; i < 2; ++i)
       for (size_t f = 0; f < 4; ++f) {
         if (f > 0 && (k > 0 || i > 0)) continue; /* every format once, STL for all */
-        char path[80];
-        snprintf(path, sizeof path, "/tmp/dogbox-cad-%d-%zu-%d.%s", (int)getpid(), k, i, ext[f]);
+        char path[640];
+        snprintf(path, sizeof path, "%s/%zu-%d.%s", scratch(), k, i, ext[f]);
         cad_mesh_stats ms;
         dogbox_error ce;
         double w = 11e-3, tol = 1e-6;
@@ -210,13 +217,17 @@ static void stl_reimported_closed_with_the_right_volume(void **state) {
   geartooth_pair p;
   geartooth_outline o[2];
   make_case(&CASES[0], &p, o);
-  assert_int_equal(cad_mesh_write("/tmp/never.stl", "stlb", &o[0], -1e-3, 1e-6, &ms, &ce), DOGBOX_BAD_INPUT);
+  char never[3][640];
+  snprintf(never[0], sizeof never[0], "%s/never.stl", scratch());
+  snprintf(never[1], sizeof never[1], "%s/never.xyz", scratch());
+  snprintf(never[2], sizeof never[2], "%s/never.xyz.tmp", scratch());
+  assert_int_equal(cad_mesh_write(never[0], "stlb", &o[0], -1e-3, 1e-6, &ms, &ce), DOGBOX_BAD_INPUT);
   assert_non_null(strstr(ce.msg, "face width must be > 0"));
-  assert_int_equal(access("/tmp/never.stl", F_OK), -1);
-  assert_int_equal(cad_mesh_write("/tmp/never.xyz", "no-such-format", &o[0], 1e-3, 1e-6, &ms, &ce), DOGBOX_IO);
+  assert_int_equal(access(never[0], F_OK), -1);
+  assert_int_equal(cad_mesh_write(never[1], "no-such-format", &o[0], 1e-3, 1e-6, &ms, &ce), DOGBOX_IO);
   assert_non_null(strstr(ce.msg, "assimp could not export"));
-  assert_int_equal(access("/tmp/never.xyz", F_OK), -1);
-  assert_int_equal(access("/tmp/never.xyz.tmp", F_OK), -1);
+  assert_int_equal(access(never[1], F_OK), -1);
+  assert_int_equal(access(never[2], F_OK), -1);
   geartooth_outline_free(&o[0]);
   geartooth_outline_free(&o[1]);
 }
@@ -226,8 +237,8 @@ static void svg_is_well_formed(void **state) {
   geartooth_pair p;
   geartooth_outline o[2];
   make_case(&CASES[0], &p, o);
-  char path[64], cmd[512], out[256];
-  snprintf(path, sizeof path, "/tmp/dogbox-cad-%d.svg", (int)getpid());
+  char path[640], cmd[1200], out[256];
+  snprintf(path, sizeof path, "%s/pair.svg", scratch());
   dogbox_error ce;
   assert_int_equal(cad_svg_pair(path, &p, &o[0], &o[1], &ce), 0);
   snprintf(cmd, sizeof cmd,
@@ -247,5 +258,7 @@ int main(void) {
       cmocka_unit_test(stl_reimported_closed_with_the_right_volume),
       cmocka_unit_test(svg_is_well_formed),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  int rc = cmocka_run_group_tests(tests, NULL, NULL);
+  if (rc == 0 && test_own_dir("cad_out")) test_rm_rf(test_own_dir("cad_out"));
+  return rc;
 }

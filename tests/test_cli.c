@@ -444,7 +444,7 @@ static void failed_computation_exits_1(void **state) {
   char *err = out_text("err");
   assert_non_null(strstr(err, "U_max"));
   free(err);
-  char p[128];
+  char p[640];
   struct stat sb;
   snprintf(p, sizeof p, "%s/drag", tmp);
   assert_int_not_equal(stat(p, &sb), 0);

@@ -126,7 +126,7 @@ static void examples_parse(void **state) {
   /* output examples name files in a folder of this test's own */
   char cwd[1024];
   assert_non_null(getcwd(cwd, sizeof cwd));
-  char ex_dir[128];
+  char ex_dir[640];
   snprintf(ex_dir, sizeof ex_dir, "%s/examples", tmp);
   mkdir(ex_dir, 0777);
   assert_int_equal(chdir(ex_dir), 0);
@@ -411,7 +411,7 @@ static const struct {
 static void commands_print_what_they_wrote(void **state) {
   (void)state;
   for (size_t k = 0; k < sizeof WRITES / sizeof *WRITES; ++k) {
-    char dir[160], args[1024], cmd[512];
+    char dir[200], args[1024], cmd[1024];
     snprintf(dir, sizeof dir, "%s/writes%zu", tmp, k);
     snprintf(cmd, sizeof cmd, "mkdir -p %s && cd %s && mkdir -p cwd", dir, dir);
     assert_int_equal(system(cmd), 0);
@@ -478,7 +478,7 @@ static void config_template_round_trips(void **state) {
              tmp, DOGBOX_BIN, cars[k], k, DOGBOX_BIN, k, k, DOGBOX_BIN, as_read, k, k, k,
              DOGBOX_SOURCE_DIR, k, DOGBOX_SOURCE_DIR, k);
     if (system(cmd) != 0) {
-      char p[128];
+      char p[640];
       snprintf(p, sizeof p, "%s/c%zu.txt", tmp, k);
       char *why = test_slurp(p);
       fail_msg("config --template %s: not the same car, or incomplete: %s", cars[k],

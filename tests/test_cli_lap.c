@@ -109,7 +109,7 @@ static void lap_json_has_exactly_its_keys(void **state) {
   assert_int_equal(laps_seen, 4);
   assert_true(rows > 8000); /* 4 laps of ~22 s at 100 Hz */
   /* the sidecar says what the columns and wheels are */
-  char side[160];
+  char side[640];
   snprintf(side, sizeof side, "%s", tel);
   strcpy(strrchr(side, '.'), ".json");
   json_error_t je;
@@ -119,7 +119,7 @@ static void lap_json_has_exactly_its_keys(void **state) {
   assert_string_equal(json_string_value(json_object_get(json_object_get(sj, "wheels"), "1")),
                       "front right");
   json_decref(sj);
-  char tmpf[160];
+  char tmpf[640];
   snprintf(tmpf, sizeof tmpf, "%s.tmp", tel);
   assert_false(exists(tmpf));
 }

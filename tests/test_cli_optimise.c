@@ -41,7 +41,7 @@ static void optimise_json_has_exactly_its_keys(void **st) {
   assert_int_equal(json_array_size(json_object_get(json_object_get(j, "downshift_rpm"), "FSI")), 3);
   assert_int_equal(json_integer_value(json_object_get(j, "evaluations")), 12);
   assert_int_equal(json_integer_value(json_object_get(j, "seed")), 3);
-  char want[160];
+  char want[640];
   snprintf(want, sizeof want, "%s/h.csv", tmp);
   assert_string_equal(json_string_value(json_object_get(j, "history_csv")), want);
   /* the path it wrote is on stderr */
@@ -51,7 +51,7 @@ static void optimise_json_has_exactly_its_keys(void **st) {
   free(e);
   /* the history: a header and one row per evaluation, best non-increasing,
    * ending at the objective */
-  char p[128];
+  char p[640];
   snprintf(p, sizeof p, "%s/h.csv", tmp);
   char *csv = test_slurp(p);
   assert_non_null(csv);
@@ -80,7 +80,7 @@ static void no_history_without_the_option(void **st) {
   snprintf(args, sizeof args, "cd %s && mkdir -p cwd && cd cwd && %s ratios optimise --json --evals 2 "
            "--tracks FSI > ../nh.json 2>/dev/null && ls -A | wc -l > ../nh.count", tmp, DOGBOX_BIN);
   assert_int_equal(system(args), 0);
-  char p[160];
+  char p[640];
   snprintf(p, sizeof p, "%s/nh.count", tmp);
   char *count = test_slurp(p);
   assert_int_equal(atoi(count), 0);
@@ -198,7 +198,7 @@ static void bad_input_refused(void **st) {
  * steering allows) is reported with the track, exit 1, no history. */
 static void undrivable_track_reported(void **st) {
   (void)st;
-  char p[128], args[512];
+  char p[640], args[1024];
   snprintf(p, sizeof p, "%s/tiny.csv", tmp);
   FILE *f = fopen(p, "w");
   assert_non_null(f);

@@ -22,7 +22,7 @@
 static int dogbox(const char *args) { return dogbox_run("strength ", args); }
 
 static char *err_text(void) {
-  char p[128];
+  char p[640];
   snprintf(p, sizeof p, "%s/err", tmp);
   return test_slurp(p);
 }
@@ -70,7 +70,7 @@ static void json_has_the_issue_keys(void **state) {
 /* --life-h H at T, n equals a one-row spectrum file with n·60·H revolutions. */
 static void spectrum_file_equals_life_h(void **state) {
   (void)state;
-  char f[128], args[512];
+  char f[640], args[1024];
   snprintf(f, sizeof f, "%s/one.csv", tmp);
   FILE *fp = fopen(f, "w");
   assert_non_null(fp);
@@ -139,7 +139,7 @@ static void bad_inputs_exit_2(void **state) {
   expect_refused("--pair 1 --material unobtainium", "unknown material unobtainium");
   expect_refused("--pair 1 --set strength.hardness_policy=strict", "outside the ISO 6336-5");
   expect_refused("--pair 1 --life-h 10 --spectrum x.csv", "either --life-h or --spectrum");
-  char f[128], args[256];
+  char f[640], args[1024];
   snprintf(f, sizeof f, "%s/neg.csv", tmp);
   FILE *fp = fopen(f, "w");
   assert_non_null(fp);

@@ -25,7 +25,7 @@
  * temporary file; returns its path (static buffer) and the 1-based line of
  * the replacement in *line. */
 static const char *variant(const char *from, const char *to, int *line) {
-  static char path[64];
+  static char path[600];
   char *text = test_slurp(io_car_default_path());
   assert_non_null(text);
   char *at = strstr(text, from);
@@ -34,7 +34,9 @@ static const char *variant(const char *from, const char *to, int *line) {
     *line = 1;
     for (char *c = text; c < at; ++c) *line += *c == '\n';
   }
-  snprintf(path, sizeof path, "/tmp/dogbox-test-XXXXXX");
+  const char *dir = test_own_dir("config");
+  assert_non_null(dir);
+  snprintf(path, sizeof path, "%s/car-XXXXXX", dir);
   int fd = mkstemp(path);
   assert_true(fd >= 0);
   FILE *f = fdopen(fd, "w");
@@ -102,7 +104,9 @@ static void unreadable_yaml(void **state) {
 
 static void empty_and_wrong_root(void **state) {
   (void)state;
-  char path[] = "/tmp/dogbox-test-XXXXXX";
+  char path[600];
+  assert_non_null(test_own_dir("config"));
+  snprintf(path, sizeof path, "%s/empty-XXXXXX", test_own_dir("config"));
   int fd = mkstemp(path);
   close(fd);
   expect_error(path, NULL, 0, "the file is empty", NULL, NULL);
@@ -258,5 +262,7 @@ int main(void) {
       cmocka_unit_test(duplicate_key),      cmocka_unit_test(overrides),
       cmocka_unit_test(reference_is_current),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  int rc = cmocka_run_group_tests(tests, NULL, NULL);
+  if (rc == 0 && test_own_dir("config")) test_rm_rf(test_own_dir("config"));
+  return rc;
 }

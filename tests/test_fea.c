@@ -21,6 +21,7 @@
 
 #include "cad_out.h"
 #include "fea.h"
+#include "test_util.h"
 
 static const fea_material STEEL = {206e9, 0.3};
 
@@ -367,8 +368,8 @@ static void gear_body_against_calculix(void **state) {
   assert_true(fabs(gm.check_moment_z) < 1e-3 * 250.0);
   fea_result r;
   if (fea_solve(&gm.mesh, &gp.material, &gm.loads, &r, &err) != 0) fail_msg("%s", err.msg);
-  char dir[] = "/tmp/dogbox-ccx-XXXXXX", path[128], cmd[512];
-  assert_non_null(mkdtemp(dir));
+  char dir[512], path[640], cmd[1200];
+  assert_int_equal(test_scratch_dir(dir, sizeof dir, "ccx"), 0);
   snprintf(path, sizeof path, "%s/gear.inp", dir);
   dogbox_error ce;
   assert_int_equal(cad_ccx_write(path, &gm.mesh, &gp.material, &gm.loads, &ce), 0);

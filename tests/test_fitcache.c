@@ -32,13 +32,14 @@
 #include "car_fixture.h"
 #include "fitcache.h"
 #include "sim.h"
+#include "test_util.h"
 
 static const double RATIOS4[4] = {12.85, 10.29, 8.46, 7.13};
 /* the fitted radii, and radii between them and beyond (eq. 148 interpolates) */
 static const double PROBE[] = {8, 10, 15, 20, 30, 35, 50};
 
 typedef struct {
-  char dir[64];
+  char dir[256];
   sim_engine_params ep;
   sim_engine *e;
   sim_vehicle_params v;
@@ -49,8 +50,7 @@ typedef struct {
 static int setup(void **state) {
   dogbox_ctx_init(NULL);
   fixture *f = calloc(1, sizeof *f);
-  snprintf(f->dir, sizeof f->dir, "/tmp/dogbox-test-fitcache-XXXXXX");
-  if (!mkdtemp(f->dir)) return -1;
+  if (test_scratch_dir(f->dir, sizeof f->dir, "fitcache") != 0) return -1;
   setenv("DOGBOX_CACHE_DIR", f->dir, 1);
   f->ep = fixture_engine();
   f->v = fixture_lap_vehicle();
@@ -64,14 +64,14 @@ static int setup(void **state) {
 }
 
 static void clear(const char *dir) {
-  char p[256];
+  char p[320];
   snprintf(p, sizeof p, "%s/fit147", dir);
   DIR *d = opendir(p);
   if (!d) return;
   struct dirent *de;
   while ((de = readdir(d)))
     if (de->d_name[0] != '.') {
-      char q[512];
+      char q[640];
       snprintf(q, sizeof q, "%s/%s", p, de->d_name);
       unlink(q);
     }

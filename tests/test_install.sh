@@ -11,7 +11,9 @@
 set -euo pipefail
 build=$1 cmake=$2 bin=$3 san=${4:-}
 src=$(cd "$(dirname "$0")/install" && pwd)
-tmp=$(mktemp -d /tmp/dogbox-install-XXXXXX)
+# a scratch folder of its own in the build tree's test-tmp (DOGBOX_TEST_TMP)
+mkdir -p "${DOGBOX_TEST_TMP:-/tmp}"
+tmp=$(mktemp -d "${DOGBOX_TEST_TMP:-/tmp}/dogbox-install-XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
 "$cmake" --install "$build" --prefix "$prefix" > "$tmp/install.log"

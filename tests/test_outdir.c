@@ -29,8 +29,9 @@
 #include <cmocka.h>
 
 #include "io.h"
+#include "test_util.h"
 
-static char tmp[256];
+static char tmp[512];
 
 /* entries of tmp whose name starts with prefix */
 static int count(const char *prefix) {
@@ -65,9 +66,7 @@ static const char *text_of(const char *p) {
 }
 
 static void rm_rf(const char *p) {
-  char cmd[600];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", p);
-  if (system(cmd) != 0) fail_msg("%s failed", cmd);
+  if (test_rm_rf(p) != 0) fail_msg("cannot remove %s", p);
 }
 
 /* a fresh tmp/NAME holding results.json = "old" (a previous run's folder) */
@@ -357,8 +356,7 @@ static void concurrent_designs(void **state) {
 }
 
 int main(void) {
-  snprintf(tmp, sizeof tmp, "/tmp/dogbox-outdir-XXXXXX");
-  if (!mkdtemp(tmp)) return 1;
+  if (test_scratch_dir(tmp, sizeof tmp, "outdir") != 0) return 1;
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(commit_replaces_whole),
       cmocka_unit_test(failing_rename_keeps_the_old_folder),
@@ -369,6 +367,6 @@ int main(void) {
       cmocka_unit_test(concurrent_designs),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
-  if (rc == 0) rm_rf(tmp);
+  if (rc == 0) test_rm_rf(tmp);
   return rc;
 }

@@ -19,6 +19,7 @@
 
 #include "cad_out.h"
 #include "shiftdrum.h"
+#include "test_util.h"
 
 #define MM 1e-3
 #define DEG (3.14159265358979323846 / 180)
@@ -391,7 +392,9 @@ static void test_groove_length(void **state) {
 /* ------------------------------------------------------------ CAD files */
 
 static const char *tmp_path(char *buf, size_t len, const char *name) {
-  snprintf(buf, len, "/tmp/dogbox-drum-%d-%s", (int)getpid(), name);
+  const char *dir = test_own_dir("shiftdrum");
+  assert_non_null(dir);
+  snprintf(buf, len, "%s/%s", dir, name);
   return buf;
 }
 
@@ -570,5 +573,7 @@ int main(void) {
       cmocka_unit_test(test_stl_closed),
       cmocka_unit_test(test_dxf_csv),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  int rc = cmocka_run_group_tests(tests, NULL, NULL);
+  if (rc == 0 && test_own_dir("shiftdrum")) test_rm_rf(test_own_dir("shiftdrum"));
+  return rc;
 }

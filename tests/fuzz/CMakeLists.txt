@@ -112,7 +112,7 @@ foreach(t ${DOGBOX_FUZZ_TARGETS})
     list(APPEND dirs ${DOGBOX_FUZZ_DIR}/regress/${short})
   endif()
   add_test(NAME ${t}_replay COMMAND ${t}_replay ${dirs})
-  set_tests_properties(${t}_replay PROPERTIES ENVIRONMENT "DOGBOX_DATA_DIR=${DOGBOX_ROOT}/data;DOGBOX_CACHE_DIR=${CMAKE_BINARY_DIR}/tests/cache")
+  set_tests_properties(${t}_replay PROPERTIES ENVIRONMENT "DOGBOX_DATA_DIR=${DOGBOX_ROOT}/data;DOGBOX_CACHE_DIR=${CMAKE_BINARY_DIR}/tests/cache;DOGBOX_TEST_TMP=${DOGBOX_TEST_TMP};TMPDIR=${DOGBOX_TEST_TMP}")
 endforeach()
 
 # every reproducer of issue 18 through the command line (exit status,
@@ -120,4 +120,4 @@ endforeach()
 add_test(NAME test_reproducers
          COMMAND bash ${DOGBOX_FUZZ_DIR}/reproducers.sh $<TARGET_FILE:dogbox>)
 set_tests_properties(test_reproducers PROPERTIES
-                     ENVIRONMENT "DOGBOX_DATA_DIR=${DOGBOX_ROOT}/data;DOGBOX_CACHE_DIR=${CMAKE_BINARY_DIR}/tests/cache" TIMEOUT 1500)
+                     ENVIRONMENT "DOGBOX_DATA_DIR=${DOGBOX_ROOT}/data;DOGBOX_CACHE_DIR=${CMAKE_BINARY_DIR}/tests/cache;DOGBOX_TEST_TMP=${DOGBOX_TEST_TMP};TMPDIR=${DOGBOX_TEST_TMP}" TIMEOUT 1500)

@@ -16,7 +16,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 set -uo pipefail
 dogbox=$(readlink -f "$1")
-work=${2:-$(mktemp -d /tmp/dogbox-repro-XXXXXX)}
+# WORKDIR defaults to a new folder in $DOGBOX_TEST_TMP (the build tree's
+# test-tmp under CTest), or in /tmp
+work=${2:-$(mkdir -p "${DOGBOX_TEST_TMP:-/tmp}" && mktemp -d "${DOGBOX_TEST_TMP:-/tmp}/dogbox-repro-XXXXXX")}
 mkdir -p "$work"
 cd "$work" || exit 2
 limit=${REPRO_TIMEOUT:-120}
