@@ -67,14 +67,32 @@ static strength_family family_of(const char *s, int *ok) {
   return STRENGTH_FAMILY_V;
 }
 
-/* the next row of a table: blank and comment lines skipped, and the first
- * other line (the header) while *header is set */
-static char *next_row(io_lines *it, int *header) {
-  for (char *line; (line = io_lines_next(it));) {
+/* The rows of a table (ISO lines, materials): blank and comment lines
+ * skipped, and the first other line, the header. */
+typedef struct {
+  io_lines it;
+  int header;
+} table_rows;
+
+static void rows_init(table_rows *r, char *text, size_t len) {
+  io_lines_init(&r->it, text, len);
+  r->header = 1;
+}
+
+/* the next row, NULL at the end; NULL too, with *st the error, when the
+ * table already holds DESIGN_MAX_MATERIALS rows (`count`) of `what` */
+static char *rows_next(table_rows *r, int count, const char *what, const char *path,
+                       dogbox_status *st, dogbox_error *err) {
+  for (char *line; (line = io_lines_next(&r->it));) {
     if (blank_or_comment(line)) continue;
-    if (*header) {
-      *header = 0;
+    if (r->header) {
+      r->header = 0;
       continue;
+    }
+    if (count >= DESIGN_MAX_MATERIALS) {
+      *st = dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%d: more than %d %s (the limit)", path,
+                        r->it.line, DESIGN_MAX_MATERIALS, what);
+      return NULL;
     }
     return line;
   }
@@ -83,17 +101,13 @@ static char *next_row(io_lines *it, int *header) {
 
 static dogbox_status parse_iso_lines(design_material_db *db, const char *path, char *text,
                                      size_t len, dogbox_error *err) {
-  io_lines it;
-  io_lines_init(&it, text, len);
-  int header = 1;
-  dogbox_status st;
-  for (char *line; (line = next_row(&it, &header));) {
-    int ln = it.line;
+  table_rows r;
+  rows_init(&r, text, len);
+  dogbox_status st = DOGBOX_OK;
+  for (char *line; (line = rows_next(&r, db->n_lines, "lines", path, &st, err));) {
+    int ln = r.it.line;
     char *c[8];
     double A, B, lo, hi;
-    if (db->n_lines >= DESIGN_MAX_MATERIALS)
-      return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%d: more than %d lines (the limit)", path, ln,
-                         DESIGN_MAX_MATERIALS);
     if (split(line, c, 8) != 8 || (strcmp(c[2], "H") && strcmp(c[2], "F")))
       return dogbox_fail(err, DOGBOX_BAD_INPUT,
                          "%s:%d: expected class,quality,H|F,A,B,hv_min,hv_max,family", path, ln);
@@ -115,23 +129,19 @@ static dogbox_status parse_iso_lines(design_material_db *db, const char *path, c
                          path, ln, c[7]);
     db->n_lines++;
   }
-  return DOGBOX_OK;
+  return st;
 }
 
 static dogbox_status parse_materials(design_material_db *db, const char *path, char *text,
                                      size_t len, dogbox_error *err) {
-  io_lines it;
-  io_lines_init(&it, text, len);
-  int header = 1;
-  dogbox_status st;
-  for (char *line; (line = next_row(&it, &header));) {
-    int ln = it.line;
+  table_rows r;
+  rows_init(&r, text, len);
+  dogbox_status st = DOGBOX_OK;
+  for (char *line; (line = rows_next(&r, db->n_mats, "materials", path, &st, err));) {
+    int ln = r.it.line;
     char *c[12];
     double h, E, nu, y, pit, s;
     design_material_row *m = &db->mats[db->n_mats];
-    if (db->n_mats >= DESIGN_MAX_MATERIALS)
-      return dogbox_fail(err, DOGBOX_BAD_INPUT, "%s:%d: more than %d materials (the limit)", path,
-                         ln, DESIGN_MAX_MATERIALS);
     if (split(line, c, 12) < 11 || (strcmp(c[4], "HRC") && strcmp(c[4], "HV")))
       return dogbox_fail(err, DOGBOX_BAD_INPUT,
                          "%s:%d: expected name,class,quality,hardness,HRC|HV,E_GPa,nu,yield_MPa,"
@@ -160,7 +170,7 @@ static dogbox_status parse_materials(design_material_db *db, const char *path, c
     if (c[9][0]) m->sigma_Flim = s * 1e6;
     db->n_mats++;
   }
-  return DOGBOX_OK;
+  return st;
 }
 
 dogbox_status io_materials_parse(design_material_db *db, const char *iso_path, char *iso_text,
