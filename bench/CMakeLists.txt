@@ -20,5 +20,7 @@ add_dependencies(bench_threads dogbox)
 # one `dogbox lap` process, the eq. (147) fit cache cold and warm
 add_executable(bench_lapcmd bench_lapcmd.c load.c)
 target_link_libraries(bench_lapcmd PRIVATE dogbox_static)
-target_compile_definitions(bench_lapcmd PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>")
+target_compile_definitions(bench_lapcmd PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>"
+                           DOGBOX_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
+target_include_directories(bench_lapcmd PRIVATE ${CMAKE_SOURCE_DIR}/tests) # test_util.h
 add_dependencies(bench_lapcmd dogbox)

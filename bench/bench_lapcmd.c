@@ -10,7 +10,6 @@
  *   build/bench/bench_lapcmd [runs=N] [track=NAME] [laps=N]
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _GNU_SOURCE
-#include <dirent.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,22 +19,7 @@
 #include <unistd.h>
 
 #include "load.h"
-
-static void clear(const char *dir) {
-  char p[512];
-  snprintf(p, sizeof p, "%s/fit147", dir);
-  DIR *d = opendir(p);
-  if (!d) return;
-  struct dirent *de;
-  while ((de = readdir(d)))
-    if (de->d_name[0] != '.') {
-      char q[1024];
-      snprintf(q, sizeof q, "%s/%s", p, de->d_name);
-      unlink(q);
-    }
-  closedir(d);
-  rmdir(p);
-}
+#include "test_util.h" /* test_scratch_dir, test_clear_fit_cache */
 
 /* one run of the command, its output thrown away; 0 or -1 */
 static int run_once(const char *track, const char *laps, double *wall, double *cpu) {
@@ -75,8 +59,8 @@ int main(int argc, char **argv) {
     }
   }
   if (runs < 1 || runs > 100) runs = 7;
-  char dir[] = "/tmp/dogbox-bench-lapcmd-XXXXXX";
-  if (!mkdtemp(dir)) return perror("mkdtemp"), 1;
+  char dir[512]; /* the cache, in the build tree's test-tmp */
+  if (test_scratch_dir(dir, sizeof dir, "bench-lapcmd")) return perror("bench_lapcmd: scratch folder"), 1;
   setenv("DOGBOX_CACHE_DIR", dir, 1);
   printf("bench_lapcmd: `dogbox lap --track %s --laps %s`, %d runs per case, wall and CPU "
          "(user + sys) s\n",
@@ -90,11 +74,11 @@ int main(int argc, char **argv) {
     bench_loadavg(la0, sizeof la0);
     if (warm) { /* the folder holds the fits of one run */
       double w, c;
-      clear(dir);
+      test_clear_fit_cache(dir);
       if (run_once(track, laps, &w, &c)) rc = 1;
     }
     for (int k = 0; k < runs && !rc; ++k) {
-      if (!warm) clear(dir);
+      if (!warm) test_clear_fit_cache(dir);
       if (run_once(track, laps, &wall[k], &cpu[k])) rc = 1;
     }
     if (rc) break;
@@ -105,8 +89,7 @@ int main(int argc, char **argv) {
     printf(" %8.3f %8.3f %8.3f %8.3f  %s | %s\n", wall[runs / 2], wall[0], cpu[runs / 2], cpu[0],
            la0, la1);
   }
-  clear(dir);
-  rmdir(dir);
+  test_rm_rf(dir);
   if (rc) fprintf(stderr, "bench_lapcmd: %s lap --track %s failed\n", DOGBOX_EXE, track);
   return rc;
 }

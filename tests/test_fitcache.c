@@ -63,26 +63,11 @@ static int setup(void **state) {
   return 0;
 }
 
-static void clear(const char *dir) {
-  char p[320];
-  snprintf(p, sizeof p, "%s/fit147", dir);
-  DIR *d = opendir(p);
-  if (!d) return;
-  struct dirent *de;
-  while ((de = readdir(d)))
-    if (de->d_name[0] != '.') {
-      char q[640];
-      snprintf(q, sizeof q, "%s/%s", p, de->d_name);
-      unlink(q);
-    }
-  closedir(d);
-  rmdir(p);
-}
+static void clear(const char *dir) { assert_int_equal(test_clear_fit_cache(dir), 0); }
 
 static int teardown(void **state) {
   fixture *f = *state;
-  clear(f->dir);
-  rmdir(f->dir);
+  test_rm_rf(f->dir);
   sim_engine_free(&f->e);
   free(f);
   return 0;
