@@ -69,12 +69,18 @@ static void rm_rf(const char *p) {
   if (test_rm_rf(p) != 0) fail_msg("cannot remove %s", p);
 }
 
-/* a fresh tmp/NAME holding results.json = "old" (a previous run's folder) */
-static void old_folder(const char *name) {
+/* dir = tmp/NAME, absent (what a previous case left there removed) */
+static void no_folder(char *dir, size_t len, const char *name) {
+  path(dir, len, "%s", name);
+  rm_rf(dir);
+}
+
+/* dir = tmp/NAME, fresh, holding results.json = "old" (a previous run's
+ * folder) */
+static void old_folder(char *dir, size_t len, const char *name) {
   char p[512];
-  path(p, sizeof p, "%s", name);
-  rm_rf(p);
-  assert_int_equal(mkdir(p, 0777), 0);
+  no_folder(dir, len, name);
+  assert_int_equal(mkdir(dir, 0777), 0);
   path(p, sizeof p, "%s/results.json", name);
   assert_int_equal(io_write_file_atomic(p, "old", 3), 0);
 }
@@ -105,9 +111,8 @@ static int failing_rename(const char *from, const char *to) {
 static void failing_rename_keeps_the_old_folder(void **state) {
   (void)state;
   for (fail_at = 1; fail_at <= 2; ++fail_at) {
-    old_folder("r");
     char dir[512], f[512];
-    path(dir, sizeof dir, "r");
+    old_folder(dir, sizeof dir, "r");
     io_outdir o;
     dogbox_error e;
     assert_int_equal(io_outdir_begin(&o, dir, &e), DOGBOX_OK);
@@ -137,9 +142,8 @@ static void failing_rename_keeps_the_old_folder(void **state) {
 /* without a failure the new folder replaces the old one whole */
 static void commit_replaces_whole(void **state) {
   (void)state;
-  old_folder("w");
   char dir[512], f[1200];
-  path(dir, sizeof dir, "w");
+  old_folder(dir, sizeof dir, "w");
   io_outdir o;
   dogbox_error e;
   assert_int_equal(io_outdir_begin(&o, dir, &e), DOGBOX_OK);
@@ -156,8 +160,7 @@ static void commit_replaces_whole(void **state) {
 static void file_size_limit_writes_nothing(void **state) {
   (void)state;
   char dir[512];
-  path(dir, sizeof dir, "fs");
-  rm_rf(dir);
+  no_folder(dir, sizeof dir, "fs");
   pid_t pid = fork();
   assert_true(pid >= 0);
   if (pid == 0) {
@@ -197,8 +200,7 @@ static void file_size_limit_writes_nothing(void **state) {
 static void second_run_is_refused(void **state) {
   (void)state;
   char dir[512];
-  path(dir, sizeof dir, "c");
-  rm_rf(dir);
+  no_folder(dir, sizeof dir, "c");
   io_outdir a, b;
   dogbox_error e;
   assert_int_equal(io_outdir_begin(&a, dir, &e), DOGBOX_OK);
@@ -224,9 +226,8 @@ static int slow_rename(const char *from, const char *to) {
 
 static void sigkill_in_a_slow_commit(void **state) {
   (void)state;
-  old_folder("k");
   char dir[512], f[1200];
-  path(dir, sizeof dir, "k");
+  old_folder(dir, sizeof dir, "k");
   int pfd[2];
   assert_int_equal(pipe(pfd), 0);
   pid_t pid = fork();
