@@ -25,6 +25,8 @@ dogbox_test(test_engine)
 dogbox_test(test_analytic)
 dogbox_test(test_optimise)
 dogbox_test(test_config)
+# every refusal of the track, cone map, spectrum and material readers
+dogbox_test(test_readers)
 target_compile_definitions(test_config PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 dogbox_cli_test(test_cli)
 # the output folder under injected faults: renames, a file-size limit, signals, concurrent runs
