@@ -25,44 +25,38 @@
  * ratio_crit; re-evaluating the optimum's ratios (sim_analytic_evaluate)
  * gives its ΔT of eq. (21) and launch (1e-12); the launch gear is eq.
  * (208)'s. */
-static void analytic_optimum(void **state) {
-  (void)state;
-  for (int c = 0; c < N_CARS; ++c) {
-    design_car car;
-    dogbox_ctx ctx;
-    test_car(c, NULL, 0, &car, &ctx);
-    design_analytic_in in = {3, 5};
-    design_analytic_result a;
-    CHECK_OK(&ctx, design_analytic(&ctx, &car, &in, &a));
-    assert_int_equal(a.gears_min, 3);
-    assert_int_equal(a.gears_max, 5);
-    const sim_engine_params *ep = sim_engine_params_of(a.engine);
-    double i_last = ep->w_max * car.vehicle.tyre.rolling_radius / car.analytic.u_max;
-    for (int m = 3; m <= 5; ++m) {
-      const sim_analytic_eval *ev = &a.result[m].best;
-      assert_int_equal(ev->gears, m);
-      if (rel_diff(ev->ratio[m - 1], i_last) > 1e-9)
-        fail_msg("%s, %d gears: last ratio %.12g, eq. (30) %.12g", CAR_NAME[c], m,
-                 ev->ratio[m - 1], i_last);
-      for (int k = 1; k < m; ++k)
-        assert_true(ev->ratio[k - 1] / ev->ratio[k] >= car.gearbox.ratio_crit * (1 - 1e-9));
-      sim_analytic_eval again;
-      dogbox_error e;
-      assert_int_equal(sim_analytic_evaluate(a.engine, &car.vehicle, &a.params, m, ev->ratio,
-                                             &again, NULL, &e),
-                       DOGBOX_OK);
-      assert_true(rel_diff(again.delta_t, ev->delta_t) < 1e-12);
-      assert_true(rel_diff(again.launch_t, ev->launch_t) < 1e-12);
-    }
-    double i1;
+static void analytic_optimum(int c, design_car *car, dogbox_ctx *ctx) {
+  design_analytic_in in = {3, 5};
+  design_analytic_result a;
+  CHECK_OK(ctx, design_analytic(ctx, car, &in, &a));
+  assert_int_equal(a.gears_min, 3);
+  assert_int_equal(a.gears_max, 5);
+  const sim_engine_params *ep = sim_engine_params_of(a.engine);
+  double i_last = ep->w_max * car->vehicle.tyre.rolling_radius / car->analytic.u_max;
+  for (int m = 3; m <= 5; ++m) {
+    const sim_analytic_eval *ev = &a.result[m].best;
+    assert_int_equal(ev->gears, m);
+    if (rel_diff(ev->ratio[m - 1], i_last) > 1e-9)
+      fail_msg("%s, %d gears: last ratio %.12g, eq. (30) %.12g", CAR_NAME[c], m,
+               ev->ratio[m - 1], i_last);
+    for (int k = 1; k < m; ++k)
+      assert_true(ev->ratio[k - 1] / ev->ratio[k] >= car->gearbox.ratio_crit * (1 - 1e-9));
+    sim_analytic_eval again;
     dogbox_error e;
-    assert_int_equal(sim_launch_first_gear_ratio(a.engine, &car.vehicle, car.analytic.w_disengaged,
-                                                 car.analytic.torque_impulse, &i1, &e),
+    assert_int_equal(sim_analytic_evaluate(a.engine, &car->vehicle, &a.params, m, ev->ratio,
+                                           &again, NULL, &e),
                      DOGBOX_OK);
-    assert_true(rel_diff(i1, a.launch_first_gear_ratio) < 1e-15);
-    design_analytic_free(&a);
-    assert_null(a.engine);
+    assert_true(rel_diff(again.delta_t, ev->delta_t) < 1e-12);
+    assert_true(rel_diff(again.launch_t, ev->launch_t) < 1e-12);
   }
+  double i1;
+  dogbox_error e;
+  assert_int_equal(sim_launch_first_gear_ratio(a.engine, &car->vehicle, car->analytic.w_disengaged,
+                                               car->analytic.torque_impulse, &i1, &e),
+                   DOGBOX_OK);
+  assert_true(rel_diff(i1, a.launch_first_gear_ratio) < 1e-15);
+  design_analytic_free(&a);
+  assert_null(a.engine);
 }
 
 /* The gearbox sizes out of order: bad input, the place the car key. */
@@ -87,47 +81,42 @@ static void analytic_refuses_sizes(void **state) {
  * (§7.1), the modules 2a/(z1+z2) lie in the car's range. The rows for the
  * car carry the teeth and the file's other settings; adopting them gives
  * the car the gearbox (lap.ratios, pairs, final drive). */
-static void tooth_counts(void **state) {
-  (void)state;
-  for (int c = 0; c < N_CARS; ++c) {
-    design_car car;
-    dogbox_ctx ctx;
-    test_car(c, NULL, 0, &car, &ctx);
-    design_teeth_in in = {car.lap_ratios, (int)car.lap_ratios_len, 0, 0, 1};
-    design_teeth_result t;
-    CHECK_OK(&ctx, design_teeth(&ctx, &car, &in, &t));
-    const geartooth_teeth_result *r = &t.result;
-    assert_int_equal(r->gears, (int)car.lap_ratios_len);
-    double ip = car.vehicle.primary_ratio, sum = 0;
-    for (int k = 0; k < r->gears; ++k) {
-      double i = ip * r->z[k][1] / r->z[k][0] * r->z_rear / r->z_front;
-      assert_true(rel_diff(r->ratio[k], i) < 1e-12);
-      assert_true(fabs(r->error[k] - (r->ratio[k] - t.target[k])) < 1e-12);
-      double m = 2 * car.gearbox.centre_distance / (r->z[k][0] + r->z[k][1]);
-      assert_true(m >= car.gearbox.module_min * (1 - 1e-12));
-      assert_true(m <= car.gearbox.module_max * (1 + 1e-12));
-      sum += fabs(r->error[k]);
-    }
-    assert_true(fabs(sum - r->sum_abs_error) < 1e-12);
-    assert_int_equal(r->z[0][0], car.gearbox.first_pair_teeth[0]);
-    assert_int_equal(r->z[0][1], car.gearbox.first_pair_teeth[1]);
-    CHECK_OK(&ctx, design_teeth_rows(&ctx, &car, &t));
-    assert_true(t.have_rows);
-    design_car adopted = car;
-    design_teeth_adopt(&t, &adopted);
-    assert_int_equal((int)adopted.gears.n_pairs, r->gears);
-    assert_int_equal((int)adopted.lap_ratios_len, r->gears);
-    for (int k = 0; k < r->gears; ++k) {
-      assert_int_equal(adopted.gears.pairs[k].teeth[0], r->z[k][0]);
-      assert_int_equal(adopted.gears.pairs[k].teeth[1], r->z[k][1]);
-      assert_true(adopted.lap_ratios[k] == r->ratio[k]);
-      /* the file's face width row by row */
-      assert_true(adopted.gears.pairs[k].face_width == car.gears.pairs[k].face_width);
-    }
-    assert_int_equal(adopted.strength.final_drive_teeth[0], r->z_front);
-    assert_int_equal(adopted.strength.final_drive_teeth[1], r->z_rear);
-    assert_int_equal((int)adopted.strength.usage_share_len, 0);
+static void tooth_counts(int c, design_car *car, dogbox_ctx *ctx) {
+  (void)c;
+  design_teeth_in in = {car->lap_ratios, (int)car->lap_ratios_len, 0, 0, 1};
+  design_teeth_result t;
+  CHECK_OK(ctx, design_teeth(ctx, car, &in, &t));
+  const geartooth_teeth_result *r = &t.result;
+  assert_int_equal(r->gears, (int)car->lap_ratios_len);
+  double ip = car->vehicle.primary_ratio, sum = 0;
+  for (int k = 0; k < r->gears; ++k) {
+    double i = ip * r->z[k][1] / r->z[k][0] * r->z_rear / r->z_front;
+    assert_true(rel_diff(r->ratio[k], i) < 1e-12);
+    assert_true(fabs(r->error[k] - (r->ratio[k] - t.target[k])) < 1e-12);
+    double m = 2 * car->gearbox.centre_distance / (r->z[k][0] + r->z[k][1]);
+    assert_true(m >= car->gearbox.module_min * (1 - 1e-12));
+    assert_true(m <= car->gearbox.module_max * (1 + 1e-12));
+    sum += fabs(r->error[k]);
   }
+  assert_true(fabs(sum - r->sum_abs_error) < 1e-12);
+  assert_int_equal(r->z[0][0], car->gearbox.first_pair_teeth[0]);
+  assert_int_equal(r->z[0][1], car->gearbox.first_pair_teeth[1]);
+  CHECK_OK(ctx, design_teeth_rows(ctx, car, &t));
+  assert_true(t.have_rows);
+  design_car adopted = *car;
+  design_teeth_adopt(&t, &adopted);
+  assert_int_equal((int)adopted.gears.n_pairs, r->gears);
+  assert_int_equal((int)adopted.lap_ratios_len, r->gears);
+  for (int k = 0; k < r->gears; ++k) {
+    assert_int_equal(adopted.gears.pairs[k].teeth[0], r->z[k][0]);
+    assert_int_equal(adopted.gears.pairs[k].teeth[1], r->z[k][1]);
+    assert_true(adopted.lap_ratios[k] == r->ratio[k]);
+    /* the file's face width row by row */
+    assert_true(adopted.gears.pairs[k].face_width == car->gears.pairs[k].face_width);
+  }
+  assert_int_equal(adopted.strength.final_drive_teeth[0], r->z_front);
+  assert_int_equal(adopted.strength.final_drive_teeth[1], r->z_rear);
+  assert_int_equal((int)adopted.strength.usage_share_len, 0);
 }
 
 /* Refusals with their status: ratios that do not decrease (bad input), a
@@ -173,46 +162,51 @@ static void material(dogbox_ctx *ctx, const design_car *car, design_material *m)
   free(db);
 }
 
-/* the pairs step on the car (strength_x1: an auto x1 chosen for strength),
- * the result allocated */
-static design_pairs_result *designed_pairs(dogbox_ctx *ctx, const design_car *car,
-                                           const design_material *mat, int strength_x1) {
-  design_pairs_in in = {mat, NULL, strength_x1};
+/* The car's pairs, allocated (free_pairs): built from the car file's rows
+ * (PAIRS_FROM_CAR, design_pair_from_car), or made by the pairs step
+ * (PAIRS_STEP; PAIRS_STEP_STRENGTH: an auto x1 chosen for strength). */
+enum { PAIRS_FROM_CAR, PAIRS_STEP, PAIRS_STEP_STRENGTH };
+static design_pairs_result *pairs_of(dogbox_ctx *ctx, const design_car *car,
+                                     const design_material *mat, int how) {
   design_pairs_result *p = calloc(1, sizeof *p);
   assert_non_null(p);
-  CHECK_OK(ctx, design_pairs(ctx, car, &in, p));
+  if (how == PAIRS_FROM_CAR) {
+    for (size_t k = 0; k < car->gears.n_pairs; ++k, ++p->n)
+      CHECK_OK(ctx, design_pair_from_car(&ctx->error, car, (int)k, &p->pair[k]));
+  } else {
+    design_pairs_in in = {mat, NULL, how == PAIRS_STEP_STRENGTH};
+    CHECK_OK(ctx, design_pairs(ctx, car, &in, p));
+  }
   return p;
+}
+
+static void free_pairs(design_pairs_result *p) {
+  design_pairs_free(p);
+  free(p);
 }
 
 /* Thesis eq. (211)–(212) for every pair of both cars: m = 2a/(z1+z2) and
  * x2 = −x1 (1e-12); an auto x1 chosen for strength is at least as safe as
  * the undercut rule's (it is the best of a set that holds the rule's
  * x1), and every pair passes its checks and has both outlines. */
-static void pairs_and_profile_shift(void **state) {
-  (void)state;
-  for (int c = 0; c < N_CARS; ++c) {
-    design_car car;
-    dogbox_ctx ctx;
-    test_car(c, NULL, 0, &car, &ctx);
-    design_material mat;
-    material(&ctx, &car, &mat);
-    design_pairs_result *p = designed_pairs(&ctx, &car, &mat, 1);
-    assert_int_equal(p->n, car.gears.n_pairs);
-    for (size_t k = 0; k < p->n; ++k) {
-      const geartooth_pair *g = &p->pair[k].pair;
-      double m = 2 * car.gearbox.centre_distance / (g->g[0].z + g->g[1].z);
-      assert_true(rel_diff(g->p.m, m) < 1e-12);
-      assert_true(fabs(g->g[0].x + g->g[1].x) < 1e-12);
-      assert_true(p->pair[k].have_outline);
-      const design_profile_shift *s = &p->shift[k];
-      assert_true(fabs(s->x1 - g->g[0].x) < 1e-12);
-      if (!strcmp(s->source, "strength")) assert_true(s->safety >= s->safety_rule - 1e-12);
-      else assert_string_equal(s->source, "undercut rule");
-      if (!g->all_pass) fail_msg("%s, pair %zu fails a check", CAR_NAME[c], k + 1);
-    }
-    design_pairs_free(p);
-    free(p);
+static void pairs_and_profile_shift(int c, design_car *car, dogbox_ctx *ctx) {
+  design_material mat;
+  material(ctx, car, &mat);
+  design_pairs_result *p = pairs_of(ctx, car, &mat, PAIRS_STEP_STRENGTH);
+  assert_int_equal(p->n, car->gears.n_pairs);
+  for (size_t k = 0; k < p->n; ++k) {
+    const geartooth_pair *g = &p->pair[k].pair;
+    double m = 2 * car->gearbox.centre_distance / (g->g[0].z + g->g[1].z);
+    assert_true(rel_diff(g->p.m, m) < 1e-12);
+    assert_true(fabs(g->g[0].x + g->g[1].x) < 1e-12);
+    assert_true(p->pair[k].have_outline);
+    const design_profile_shift *s = &p->shift[k];
+    assert_true(fabs(s->x1 - g->g[0].x) < 1e-12);
+    if (!strcmp(s->source, "strength")) assert_true(s->safety >= s->safety_rule - 1e-12);
+    else assert_string_equal(s->source, "undercut rule");
+    if (!g->all_pass) fail_msg("%s, pair %zu fails a check", CAR_NAME[c], k + 1);
   }
+  free_pairs(p);
 }
 
 /* A pair the geometry refuses names its row of gears.pairs. */
@@ -240,80 +234,60 @@ static void pair_refusal_names_the_row(void **state) {
  * the width is bisected to 1 µm); one pair under the same single load level
  * through design_strength gives the same safeties as the design's rating at
  * the car's width (1e-12). */
-static void rating(void **state) {
-  (void)state;
-  for (int c = 0; c < N_CARS; ++c) {
-    design_car car;
-    dogbox_ctx ctx;
-    test_car(c, NULL, 0, &car, &ctx);
-    design_material mat;
-    material(&ctx, &car, &mat);
-    design_pairs_result *p = designed_pairs(&ctx, &car, &mat, 0);
-    design_rating_result *r = calloc(1, sizeof *r);
-    assert_non_null(r);
-    design_rating_in in = {p, &mat, NULL};
-    CHECK_OK(&ctx, design_rating(&ctx, &car, &in, r));
-    assert_int_equal(r->n, p->n);
-    double T, w;
-    CHECK_OK(&ctx, design_max_load(&car, &T, &w, &ctx.error));
-    assert_true(r->torque == T && r->speed == w);
-    for (size_t k = 0; k < r->n; ++k) {
-      const design_rating_pair *q = &r->pair[k];
-      double s = fmin(fmin(q->life.S_H[0], q->life.S_H[1]) / car.strength.S_Hmin,
-                      fmin(q->life.S_F[0], q->life.S_F[1]) / car.strength.S_Fmin);
-      if (q->sized && s < 1 - 1e-3)
-        fail_msg("%s, pair %zu: sized to %.3f mm but S/S_min = %.4f", CAR_NAME[c], k + 1,
-                 q->width * 1e3, s);
-      assert_int_equal((int)q->spectrum_bins, 0);
-      strength_bin bin = {T, w, design_required_revs(&car, (int)k, &p->pair[k].pair)};
-      design_strength_in si = {&p->pair[k], p->pair[k].face_width, &mat, &bin, 1};
-      design_strength_result one;
-      CHECK_OK(&ctx, design_strength(&ctx, &car, &si, &one));
-      for (int i = 0; i < 2; ++i) {
-        assert_true(rel_diff(one.life.S_H[i], q->life_car.S_H[i]) < 1e-12);
-        assert_true(rel_diff(one.life.S_F[i], q->life_car.S_F[i]) < 1e-12);
-      }
+static void rating(int c, design_car *car, dogbox_ctx *ctx) {
+  design_material mat;
+  material(ctx, car, &mat);
+  design_pairs_result *p = pairs_of(ctx, car, &mat, PAIRS_STEP);
+  design_rating_result *r = calloc(1, sizeof *r);
+  assert_non_null(r);
+  design_rating_in in = {p, &mat, NULL};
+  CHECK_OK(ctx, design_rating(ctx, car, &in, r));
+  assert_int_equal(r->n, p->n);
+  double T, w;
+  CHECK_OK(ctx, design_max_load(car, &T, &w, &ctx->error));
+  assert_true(r->torque == T && r->speed == w);
+  for (size_t k = 0; k < r->n; ++k) {
+    const design_rating_pair *q = &r->pair[k];
+    double s = fmin(fmin(q->life.S_H[0], q->life.S_H[1]) / car->strength.S_Hmin,
+                    fmin(q->life.S_F[0], q->life.S_F[1]) / car->strength.S_Fmin);
+    if (q->sized && s < 1 - 1e-3)
+      fail_msg("%s, pair %zu: sized to %.3f mm but S/S_min = %.4f", CAR_NAME[c], k + 1,
+               q->width * 1e3, s);
+    assert_int_equal((int)q->spectrum_bins, 0);
+    strength_bin bin = {T, w, design_required_revs(car, (int)k, &p->pair[k].pair)};
+    design_strength_in si = {&p->pair[k], p->pair[k].face_width, &mat, &bin, 1};
+    design_strength_result one;
+    CHECK_OK(ctx, design_strength(ctx, car, &si, &one));
+    for (int i = 0; i < 2; ++i) {
+      assert_true(rel_diff(one.life.S_H[i], q->life_car.S_H[i]) < 1e-12);
+      assert_true(rel_diff(one.life.S_F[i], q->life_car.S_F[i]) < 1e-12);
     }
-    design_pairs_free(p);
-    free(p), free(r);
   }
+  free_pairs(p);
+  free(r);
 }
 
 /* ------------------------------------------------------------ the drum */
 
-static design_pairs_result *built_pairs(dogbox_ctx *ctx, const design_car *car) {
-  design_pairs_result *p = calloc(1, sizeof *p);
-  assert_non_null(p);
-  for (size_t k = 0; k < car->gears.n_pairs; ++k, ++p->n)
-    CHECK_OK(ctx, design_pair_from_car(&ctx->error, car, (int)k, &p->pair[k]));
-  return p;
-}
-
 /* Thesis §7.2 on both cars: one fork per slider; every fork stands at its
  * neutral at N (offset 0) and its travel is eq. (209), dog length + initial
  * clearance − final clearance (1e-12 m). */
-static void drum(void **state) {
-  (void)state;
-  for (int c = 0; c < N_CARS; ++c) {
-    design_car car;
-    dogbox_ctx ctx;
-    test_car(c, NULL, 0, &car, &ctx);
-    design_pairs_result *p = built_pairs(&ctx, &car);
-    design_drum_in in = {p};
-    design_drum_result d;
-    CHECK_OK(&ctx, design_drum(&ctx, &car, &in, &d));
-    assert_int_equal(d.d.n_forks, (int)car.shiftdrum.n_sliders);
-    double dx = car.shiftdrum.dog_length + car.shiftdrum.initial_clearance -
-                car.shiftdrum.final_clearance;
-    for (int f = 0; f < d.d.n_forks; ++f) {
-      assert_true(fabs(d.d.fork[f].offset[0]) < 1e-12);
-      double travel = 0;
-      for (int j = 0; j < d.d.n_positions; ++j) travel = fmax(travel, fabs(d.d.fork[f].offset[j]));
-      assert_true(fabs(travel - dx) < 1e-12);
-    }
-    design_pairs_free(p);
-    free(p);
+static void drum(int c, design_car *car, dogbox_ctx *ctx) {
+  (void)c;
+  design_pairs_result *p = pairs_of(ctx, car, NULL, PAIRS_FROM_CAR);
+  design_drum_in in = {p};
+  design_drum_result d;
+  CHECK_OK(ctx, design_drum(ctx, car, &in, &d));
+  assert_int_equal(d.d.n_forks, (int)car->shiftdrum.n_sliders);
+  double dx = car->shiftdrum.dog_length + car->shiftdrum.initial_clearance -
+              car->shiftdrum.final_clearance;
+  for (int f = 0; f < d.d.n_forks; ++f) {
+    assert_true(fabs(d.d.fork[f].offset[0]) < 1e-12);
+    double travel = 0;
+    for (int j = 0; j < d.d.n_positions; ++j) travel = fmax(travel, fabs(d.d.fork[f].offset[j]));
+    assert_true(fabs(travel - dx) < 1e-12);
   }
+  free_pairs(p);
 }
 
 /* A slider the arrangement refuses: bad input, the place its key
@@ -330,7 +304,7 @@ static void drum_refusal_names_the_slider(void **state) {
   if (io_car_load(NULL, ov, 1, &car, &where, &errs)) fail_msg("%s", errs.lines[0]);
   dogbox_ctx ctx;
   dogbox_ctx_init(&ctx);
-  design_pairs_result *p = built_pairs(&ctx, &car);
+  design_pairs_result *p = pairs_of(&ctx, &car, NULL, PAIRS_FROM_CAR);
   design_drum_in in = {p};
   design_drum_result d;
   /* gear 3 is then engaged by no slider: a rule about the arrangement */
@@ -353,11 +327,14 @@ static void drum_refusal_names_the_slider(void **state) {
   assert_int_equal(ctx.error.index, 1);
   io_car_error_text(&where, &ctx.error, t, sizeof t);
   assert_non_null(strstr(t, ": shiftdrum.sliders[1]: shiftdrum: "));
-  design_pairs_free(p);
-  free(p);
+  free_pairs(p);
 }
 
 /* ------------------------------------------------------------ the bodies */
+
+/* the overrides each car of the next test is loaded with (PER_CAR in main) */
+static const io_override coarse[] = {{"fea.mesh_size_mm=10"}, {"fea.root_size_mm=4"},
+                                     {"fea.layers=2"}};
 
 /* The FE of one gear body per drive, coarse (mesh 10 mm, root 4 mm): the
  * drive follows the car's body (pockets, dogs, none → bore) and its name is
@@ -365,47 +342,42 @@ static void drum_refusal_names_the_slider(void **state) {
  * body (inside the root circle) is no more loaded than the whole; the 2D
  * picture data never exceed the largest stress; the torque of a wheel is
  * the pinion's × z2/z1 (1e-12). */
-static void bodies(void **state) {
-  (void)state;
-  static const io_override coarse[] = {{"fea.mesh_size_mm=10"}, {"fea.root_size_mm=4"},
-                                       {"fea.layers=2"}};
+static void bodies(int c, design_car *car, dogbox_ctx *ctx) {
+  (void)c;
   static const struct {
     int pair, gear;
     fea_drive drive;
     const char *name;
   } T[] = {{0, 1, FEA_DRIVE_POCKETS, "pockets"}, {3, 1, FEA_DRIVE_DOGS, "dogs"},
            {1, 0, FEA_DRIVE_BORE, "bore"}};
-  for (int c = 0; c < N_CARS; ++c) {
-    design_car car;
-    dogbox_ctx ctx;
-    test_car(c, coarse, 3, &car, &ctx);
-    design_material mat;
-    material(&ctx, &car, &mat);
-    design_pairs_result *p = built_pairs(&ctx, &car);
-    double T0, w0;
-    CHECK_OK(&ctx, design_max_load(&car, &T0, &w0, &ctx.error));
-    for (size_t k = 0; k < sizeof T / sizeof *T; ++k) {
-      design_body_model b;
-      CHECK_OK(&ctx, design_body(&ctx, &car, &p->pair[T[k].pair], &mat, T[k].pair, T[k].gear, &b));
-      assert_int_equal(b.drive, T[k].drive);
-      assert_string_equal(fea_drive_name(b.drive), T[k].name);
-      const geartooth_pair *g = &p->pair[T[k].pair].pair;
-      double torque = T[k].gear ? T0 * g->g[1].z / g->g[0].z : T0;
-      assert_true(rel_diff(b.torque, torque) < 1e-12);
-      assert_true(rel_diff(b.safety_factor, mat.mat.yield / b.result.max_von_mises) < 1e-12);
-      assert_true(b.body_max <= b.result.max_von_mises);
-      design_body_summary s;
-      CHECK_OK(&ctx, design_body_summary_of(&b, g->g[T[k].gear].z, &s, &ctx.error));
-      for (size_t v = 0; v < s.plane.n_vertices; ++v)
-        assert_true(s.von_mises_2d[v] <= s.max_von_mises);
-      assert_int_equal((int)s.dofs, (int)b.result.dofs);
-      design_body_summary_free(&s);
-      design_body_free(&b);
-    }
-    design_pairs_free(p);
-    free(p);
+  design_material mat;
+  material(ctx, car, &mat);
+  design_pairs_result *p = pairs_of(ctx, car, NULL, PAIRS_FROM_CAR);
+  double T0, w0;
+  CHECK_OK(ctx, design_max_load(car, &T0, &w0, &ctx->error));
+  for (size_t k = 0; k < sizeof T / sizeof *T; ++k) {
+    design_body_model b;
+    CHECK_OK(ctx, design_body(ctx, car, &p->pair[T[k].pair], &mat, T[k].pair, T[k].gear, &b));
+    assert_int_equal(b.drive, T[k].drive);
+    assert_string_equal(fea_drive_name(b.drive), T[k].name);
+    const geartooth_pair *g = &p->pair[T[k].pair].pair;
+    double torque = T[k].gear ? T0 * g->g[1].z / g->g[0].z : T0;
+    assert_true(rel_diff(b.torque, torque) < 1e-12);
+    assert_true(rel_diff(b.safety_factor, mat.mat.yield / b.result.max_von_mises) < 1e-12);
+    assert_true(b.body_max <= b.result.max_von_mises);
+    design_body_summary s;
+    CHECK_OK(ctx, design_body_summary_of(&b, g->g[T[k].gear].z, &s, &ctx->error));
+    for (size_t v = 0; v < s.plane.n_vertices; ++v)
+      assert_true(s.von_mises_2d[v] <= s.max_von_mises);
+    assert_int_equal((int)s.dofs, (int)b.result.dofs);
+    design_body_summary_free(&s);
+    design_body_free(&b);
   }
+  free_pairs(p);
 }
+
+/* the overrides each car of the next test is loaded with (PER_CAR in main) */
+static const io_override pcg[] = {{"fea.solver=pcg"}};
 
 /* The context's threads size the FE of a body (core.h): one gear body at
  * the default mesh (more nodes than fea/internal.h's FEA_PAR_MIN_ROWS, so
@@ -413,42 +385,55 @@ static void bodies(void **state) {
  * (OpenMP's default, omp_get_max_threads()): the result says it ran on that
  * many threads, and the displacements are the same to the bit (fea.h's
  * promise for PCG). Both cars. */
-static void bodies_on_the_context_threads(void **state) {
-  (void)state;
-  static const io_override pcg[] = {{"fea.solver=pcg"}};
+static void bodies_on_the_context_threads(int c, design_car *car, dogbox_ctx *ctx) {
+  (void)c;
   const int want[4] = {1, 2, 3, 0};
+  design_material mat;
+  material(ctx, car, &mat);
+  design_pairs_result *p = pairs_of(ctx, car, NULL, PAIRS_FROM_CAR);
+  design_body_model b[4];
+  for (int k = 0; k < 4; ++k) {
+    ctx->threads = want[k];
+    CHECK_OK(ctx, design_body(ctx, car, &p->pair[0], &mat, 0, 1, &b[k]));
+    assert_true(b[k].model.mesh.n_nodes >= 2048);
+    assert_int_equal(b[k].result.solver, FEA_SOLVER_PCG);
+    assert_int_equal(b[k].result.threads, want[k] ? want[k] : omp_get_max_threads());
+    assert_memory_equal(b[k].result.u, b[0].result.u,
+                        3 * b[0].model.mesh.n_nodes * sizeof(double));
+  }
+  for (int k = 0; k < 4; ++k) design_body_free(&b[k]);
+  free_pairs(p);
+}
+
+/* A check of every car of design_cars.h: the test's state (PER_CAR in
+ * main) names it and the overrides each car is loaded with; each car in a
+ * fresh context. */
+typedef struct {
+  void (*check)(int c, design_car *car, dogbox_ctx *ctx);
+  const io_override *ov;
+  int n_ov;
+} per_car;
+
+static void each_car(void **state) {
+  const per_car *t = *state;
   for (int c = 0; c < N_CARS; ++c) {
     design_car car;
     dogbox_ctx ctx;
-    test_car(c, pcg, 1, &car, &ctx);
-    design_material mat;
-    material(&ctx, &car, &mat);
-    design_pairs_result *p = built_pairs(&ctx, &car);
-    design_body_model b[4];
-    for (int k = 0; k < 4; ++k) {
-      ctx.threads = want[k];
-      CHECK_OK(&ctx, design_body(&ctx, &car, &p->pair[0], &mat, 0, 1, &b[k]));
-      assert_true(b[k].model.mesh.n_nodes >= 2048);
-      assert_int_equal(b[k].result.solver, FEA_SOLVER_PCG);
-      assert_int_equal(b[k].result.threads, want[k] ? want[k] : omp_get_max_threads());
-      assert_memory_equal(b[k].result.u, b[0].result.u,
-                          3 * b[0].model.mesh.n_nodes * sizeof(double));
-    }
-    for (int k = 0; k < 4; ++k) design_body_free(&b[k]);
-    design_pairs_free(p);
-    free(p);
+    test_car(c, t->ov, t->n_ov, &car, &ctx);
+    t->check(c, &car, &ctx);
   }
 }
+#define PER_CAR(f, ov, n) {#f, each_car, NULL, NULL, &(per_car){f, ov, n}}
 
 int main(void) {
   dogbox_ctx_init(NULL);
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(analytic_optimum),      cmocka_unit_test(analytic_refuses_sizes),
-      cmocka_unit_test(tooth_counts),          cmocka_unit_test(tooth_count_refusals),
-      cmocka_unit_test(pairs_and_profile_shift), cmocka_unit_test(pair_refusal_names_the_row),
-      cmocka_unit_test(rating),                cmocka_unit_test(drum),
-      cmocka_unit_test(drum_refusal_names_the_slider), cmocka_unit_test(bodies),
-      cmocka_unit_test(bodies_on_the_context_threads),
+      PER_CAR(analytic_optimum, NULL, 0),      cmocka_unit_test(analytic_refuses_sizes),
+      PER_CAR(tooth_counts, NULL, 0),          cmocka_unit_test(tooth_count_refusals),
+      PER_CAR(pairs_and_profile_shift, NULL, 0), cmocka_unit_test(pair_refusal_names_the_row),
+      PER_CAR(rating, NULL, 0),                PER_CAR(drum, NULL, 0),
+      cmocka_unit_test(drum_refusal_names_the_slider), PER_CAR(bodies, coarse, 3),
+      PER_CAR(bodies_on_the_context_threads, pcg, 1),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
