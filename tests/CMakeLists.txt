@@ -68,6 +68,9 @@ add_subdirectory(fuzz)
 if(DOGBOX_SANITIZE)
   set(DOGBOX_CONSUMER_FLAGS "-fsanitize=address,undefined -fno-omit-frame-pointer")
 endif()
+if(CMAKE_C_FLAGS MATCHES "--coverage") # scripts/coverage.sh: the library needs gcov's runtime
+  string(APPEND DOGBOX_CONSUMER_FLAGS " --coverage")
+endif()
 add_test(NAME test_install
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_COMMAND} $<TARGET_FILE:dogbox> "${DOGBOX_CONSUMER_FLAGS}")

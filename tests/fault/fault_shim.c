@@ -67,7 +67,14 @@ static int buffered_output(FILE *f) {
   struct stat st;
   if (!f || f == stdout || f == stderr || !__fwritable(f) || __fpending(f) == 0) return 0;
   int fd = fileno(f);
-  return fd > 2 && fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_nlink > 0;
+  if (fd <= 2 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_nlink == 0) return 0;
+  /* nor gcov's counters, which a --coverage build writes at exit
+   * (scripts/coverage.sh) */
+  char link[64], name[4096];
+  snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+  ssize_t n = readlink(link, name, sizeof name - 1);
+  if (n > 0) name[n] = '\0';
+  return !(n > 5 && !strcmp(name + n - 5, ".gcda"));
 }
 
 ssize_t write(int fd, const void *buf, size_t n) {
