@@ -237,6 +237,71 @@ static void overrides(void **state) {
   expect_error(NULL, neg, 1, "aero.drag_area_m2 must be >= 0 and <= 10 m² (got -1)", NULL, NULL);
 }
 
+/* Every refusal of a --set value and of the car's cross-key checks that
+ * the cases above leave out (issue 18: cover every error path of the
+ * reader), one row each: the overrides on the default car and the words
+ * the error line must hold. The messages are the schema's own
+ * (io/car.c: the key, its type and range). */
+static void override_refusals(void **state) {
+  (void)state;
+  static const struct {
+    const char *ov[3];
+    const char *n1, *n2;
+  } CASES[] = {
+      {{"shiftdrum.order=5"}, "shiftdrum.order must be", "like [1, 2] (got 5)"},
+      {{"shiftdrum.order={a: 1}"}, "shiftdrum.order must be", "(got a mapping)"},
+      {{"shiftdrum.order=[]"}, "shiftdrum.order must have 1 to", "(got 0)"},
+      {{"shiftdrum.order=[1.5, 2, 3, 4]"}, "shiftdrum.order[0] must be", "(got 1.5)"},
+      {{"lap.ratios=[3, x, 1]"}, "lap.ratios[1] must be", "(got x)"},
+      {{"gears.pairs=5"}, "gears.pairs must be a list of mappings, one per row", NULL},
+      {{"gears.pairs=[]"}, "gears.pairs must have 1 to", "(got 0)"},
+      {{"gears.pairs=[5]"}, "gears.pairs[0] must be a mapping of teeth", NULL},
+      {{"gears.pairs=[{teeth: [14, 36], colour: red, x1: 0, face_width_mm: 12, body1: none, "
+        "body2: none}]"},
+       "unknown key gears.pairs[0].colour", "(a row takes"},
+      {{"gears.pairs=[{teeth: [14, 36]}]"}, "missing key gears.pairs[0].", NULL},
+      /* the override's walk through the file's tree: a section the value
+       * made a scalar, a key the section lacks, a section the file lacks */
+      {{"engine.torque_table=5", "engine.torque_table.rpm=[3000, 9500]"},
+       "--set engine.torque_table.rpm=[3000, 9500]: torque_table is not a section", NULL},
+      {{"vehicle={}", "vehicle.mass_kg=250"}, "missing key vehicle.", NULL},
+      {{"engine={}", "engine.torque_table.rpm=[3000, 9500]"}, "missing key engine.", NULL},
+      {{"vehicle.mass_kg=[1"}, "--set vehicle.mass_kg=[1: the value is not valid YAML", NULL},
+      {{"no_such_section.key=1"}, "unknown key no_such_section.key", NULL},
+      {{"gears.pressure_angle_min_deg=22"},
+       "gears.pressure_angle_min_deg <= gears.pressure_angle_deg <= ", NULL},
+      {{"analytic.launch_disengaged_rpm=2900"},
+       "analytic.launch_disengaged_rpm must be above engine.idle_rpm", NULL},
+      {{"engine.torque_source=table", "engine.torque_table.rpm=[2000, 5000, 9500]",
+        "engine.torque_table.torque_Nm=[20, 40, 30]"},
+       "engine.torque_table.rpm must start above n_min_rpm", NULL},
+  };
+  for (size_t k = 0; k < sizeof CASES / sizeof *CASES; ++k) {
+    io_override ov[3];
+    int n = 0;
+    for (; n < 3 && CASES[k].ov[n]; ++n) ov[n].assignment = CASES[k].ov[n];
+    expect_error(NULL, ov, n, CASES[k].n1, CASES[k].n2, NULL);
+  }
+  /* a polynomial engine without its fit range, in the file */
+  const char *p = variant("  torque_polynomial_from_rpm: 3000", "", NULL);
+  expect_error(p, NULL, 0, "missing key engine.torque_polynomial_from_rpm",
+               "(needed because engine.torque_source is polynomial)", NULL);
+  unlink(p);
+  /* a text over the size limit, through the text entry (the file reader
+   * refuses it before: core/file.c) */
+  size_t len = (size_t)IO_CAR_MAX_BYTES + 1;
+  char *big = malloc(len + 1);
+  assert_non_null(big);
+  memset(big, ' ', len);
+  big[len] = '\0';
+  design_car car;
+  io_car_errors errs;
+  assert_int_equal(io_car_load_text("big.yaml", big, len, NULL, 0, &car, NULL, &errs), DOGBOX_BAD_INPUT);
+  assert_true(errs.count > 0);
+  assert_non_null(strstr(errs.lines[0], "big.yaml: the car file is larger than the limit of 1048576 bytes"));
+  free(big);
+}
+
 static void reference_is_current(void **state) {
   (void)state;
   char *doc = test_slurp(DOGBOX_SOURCE_DIR "/docs/config.md");
@@ -259,7 +324,7 @@ int main(void) {
       cmocka_unit_test(empty_and_wrong_root), cmocka_unit_test(missing_key),
       cmocka_unit_test(unknown_key),        cmocka_unit_test(wrong_type),
       cmocka_unit_test(out_of_range),       cmocka_unit_test(torque_table_checks),
-      cmocka_unit_test(duplicate_key),      cmocka_unit_test(overrides),
+      cmocka_unit_test(duplicate_key),      cmocka_unit_test(overrides), cmocka_unit_test(override_refusals),
       cmocka_unit_test(reference_is_current),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
