@@ -37,18 +37,6 @@ static inline const char *test_tmp_root(void) {
   return DOGBOX_TEST_TMP_DIR;
 #else
   return "/tmp";
-/* Empties the eq. (147) fit cache in folder dir (DOGBOX_CACHE_DIR): removes
- * dir/fit147 and the fits in it; 0 or -1. */
-static inline int test_clear_fit_cache(const char *dir) {
-  size_t n = strlen(dir) + sizeof "/fit147";
-  char *p = malloc(n);
-  if (!p) return -1;
-  snprintf(p, n, "%s/fit147", dir);
-  int rc = test_rm_rf(p);
-  free(p);
-  return rc;
-}
-
 #endif
 }
 
