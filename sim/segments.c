@@ -7,6 +7,11 @@
  * segments. Every node keeps the box of its segments; a query skips a node
  * whose box is farther than the best answer (nearest) or does not overlap
  * the segment's box (crossings).
+ *
+ * Hand-written because CGAL 5.5 (Debian 12) has its AABB tree in 3-D only
+ * (AABB_traits_2 came with CGAL 6.0), GSL has no spatial index, and the
+ * callers need ties broken by the smaller index, as the scan of every
+ * segment that this replaced broke them (the same tracks, to the bit).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdint.h>
@@ -16,6 +21,9 @@
 #include "sim_track.h"
 
 #define LEAF 4
+/* fmin/fmax without the libm call (the coordinates are finite, never NaN) */
+#define MIN(a, b) ((a) < (b) ? (a) : (b))
+#define MAX(a, b) ((a) > (b) ? (a) : (b))
 
 typedef struct {
   double x0, x1, y0, y1; /* box */
@@ -74,10 +82,10 @@ static size_t build(sim_segments *s, size_t lo, size_t hi, uint64_t *rng) {
     double ax, ay, bx, by;
     size_t k = s->idx[q];
     seg_ends(s, k, &ax, &ay, &bx, &by);
-    nd->x0 = fmin(nd->x0, fmin(ax, bx)), nd->x1 = fmax(nd->x1, fmax(ax, bx));
-    nd->y0 = fmin(nd->y0, fmin(ay, by)), nd->y1 = fmax(nd->y1, fmax(ay, by));
-    c0x = fmin(c0x, s->cx[k]), c1x = fmax(c1x, s->cx[k]);
-    c0y = fmin(c0y, s->cy[k]), c1y = fmax(c1y, s->cy[k]);
+    nd->x0 = MIN(nd->x0, MIN(ax, bx)), nd->x1 = MAX(nd->x1, MAX(ax, bx));
+    nd->y0 = MIN(nd->y0, MIN(ay, by)), nd->y1 = MAX(nd->y1, MAX(ay, by));
+    c0x = MIN(c0x, s->cx[k]), c1x = MAX(c1x, s->cx[k]);
+    c0y = MIN(c0y, s->cy[k]), c1y = MAX(c1y, s->cy[k]);
   }
   nd->lo = lo, nd->hi = hi, nd->left = nd->right = 0;
   if (hi - lo <= LEAF) return me;
@@ -127,24 +135,36 @@ dogbox_status sim_segments_create(const double *x, const double *y, size_t n,
   return DOGBOX_OK;
 }
 
-/* the distance of a point to segment k, as io/track.c's scan computed it */
-static double seg_distance(const sim_segments *s, size_t k, double px, double py) {
+/* the point's offset from its nearest point on segment k (the distance is
+ * hypot of it, as io/track.c's scan computed it) */
+static void seg_offset(const sim_segments *s, size_t k, double px, double py, double *ex,
+                       double *ey) {
   double ax, ay, bx, by;
   seg_ends(s, k, &ax, &ay, &bx, &by);
   double dx = bx - ax, dy = by - ay;
   double l2 = dx * dx + dy * dy, t = l2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0;
   if (t < 0) t = 0;
   if (t > 1) t = 1;
-  return hypot(px - ax - t * dx, py - ay - t * dy);
+  *ex = px - ax - t * dx, *ey = py - ay - t * dy;
 }
 
-static double box_distance(const bnode *b, double px, double py) {
-  double dx = fmax(fmax(b->x0 - px, px - b->x1), 0), dy = fmax(fmax(b->y0 - py, py - b->y1), 0);
-  return hypot(dx, dy);
+/* the squared distance of a point to a box (coordinates are finite: no NaN,
+ * so the comparisons stand for fmax, which libm does not inline) */
+static double box_distance2(const bnode *b, double px, double py) {
+  double dx = b->x0 - px > px - b->x1 ? b->x0 - px : px - b->x1;
+  double dy = b->y0 - py > py - b->y1 ? b->y0 - py : py - b->y1;
+  dx = dx > 0 ? dx : 0, dy = dy > 0 ? dy : 0;
+  return dx * dx + dy * dy;
 }
 
+/* The answer is the least (hypot distance, index) over every segment. The
+ * search prunes on squared distances, with a margin (1e-8 relative) far
+ * wider than their rounding (a few 1e-16), so that it skips only what cannot
+ * reach the best: hypot, which is slow, runs only on the few near segments,
+ * and the answer is the one the scan of every segment gives. */
 double sim_segments_nearest(const sim_segments *s, double px, double py, size_t *index) {
-  double best = HUGE_VAL;
+  const double margin = 1 + 1e-8;
+  double best = HUGE_VAL, best2 = HUGE_VAL;
   size_t bi = SIZE_MAX;
   if (s->segs) {
     size_t stack[128];
@@ -154,18 +174,21 @@ double sim_segments_nearest(const sim_segments *s, double px, double py, size_t 
       const bnode *b = &s->node[stack[--top]];
       /* a box at the best distance may hold a segment of a smaller index at
        * that same distance: only a box clearly farther is skipped */
-      if (box_distance(b, px, py) > best * (1 + 1e-9)) continue;
+      if (box_distance2(b, px, py) > best2 * margin) continue;
       if (!b->left) {
         for (size_t q = b->lo; q < b->hi; ++q) {
           size_t k = s->idx[q];
-          double d = seg_distance(s, k, px, py);
-          if (d < best || (d == best && k < bi)) best = d, bi = k;
+          double ex, ey;
+          seg_offset(s, k, px, py, &ex, &ey);
+          if (ex * ex + ey * ey > best2 * margin) continue;
+          double d = hypot(ex, ey);
+          if (d < best || (d == best && k < bi)) best = d, best2 = d * d, bi = k;
         }
         continue;
       }
       /* the nearer child last, so that it is searched first */
-      double dl = box_distance(&s->node[b->left], px, py);
-      double dr = box_distance(&s->node[b->right], px, py);
+      double dl = box_distance2(&s->node[b->left], px, py);
+      double dr = box_distance2(&s->node[b->right], px, py);
       if (top + 2 > (int)(sizeof stack / sizeof stack[0])) continue; /* deeper than 2^64 */
       stack[top++] = dl <= dr ? b->right : b->left;
       stack[top++] = dl <= dr ? b->left : b->right;
@@ -191,7 +214,7 @@ int sim_segments_first_crossing(const sim_segments *s, size_t *out_i, size_t *ou
   for (size_t i = 0; i < s->segs; ++i) {
     double ax, ay, bx, by;
     seg_ends(s, i, &ax, &ay, &bx, &by);
-    double x0 = fmin(ax, bx), x1 = fmax(ax, bx), y0 = fmin(ay, by), y1 = fmax(ay, by);
+    double x0 = MIN(ax, bx), x1 = MAX(ax, bx), y0 = MIN(ay, by), y1 = MAX(ay, by);
     size_t best = SIZE_MAX, stack[128];
     int top = 0;
     stack[top++] = 0;
