@@ -16,6 +16,12 @@
 // offset of the curve by the follower radius on the surface, as §7.2 says
 // ("the resulting surface is then being offset evenly to both directions").
 // Lengths are mm inside OpenCASCADE (the STEP unit), m at the API.
+//
+// This file is built into the module dogbox-occt.so, which cad_out loads
+// (occt_module.c) only when a drum is built or a STEP file read: the
+// OpenCASCADE libraries are 3/4 of the dynamic loader's work at the start
+// of every process (145 M of 194 M instructions), and most commands never
+// touch them. The module exports one symbol, dogbox_occt_module.
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
@@ -59,6 +65,7 @@
 #include <unistd.h>
 
 #include "cad_out.h"
+#include "occt_module.h"
 
 struct cad_drum {
   TopoDS_Shape shape;
@@ -121,6 +128,13 @@ TopoDS_Shape groove_tool(const shiftdrum_design *d, int f, const Handle(Geom_Cyl
   return pipe.Shape();
 }
 
+// cad_trimesh_free's work (mesh.c is not in this module)
+void trimesh_release(cad_trimesh *m) {
+  std::free(m->xyz);
+  std::free(m->tri);
+  std::memset(m, 0, sizeof *m);
+}
+
 int count(const TopoDS_Shape &s, TopAbs_ShapeEnum t) {
   int n = 0;
   for (TopExp_Explorer e(s, t); e.More(); e.Next()) ++n;
@@ -129,7 +143,7 @@ int count(const TopoDS_Shape &s, TopAbs_ShapeEnum t) {
 
 }  // namespace
 
-extern "C" dogbox_status cad_drum_build(const shiftdrum_design *d, cad_drum **out,
+static dogbox_status occt_drum_build(const shiftdrum_design *d, cad_drum **out,
                                         dogbox_error *err) {
   *out = nullptr;
   try {
@@ -167,13 +181,13 @@ extern "C" dogbox_status cad_drum_build(const shiftdrum_design *d, cad_drum **ou
   }
 }
 
-extern "C" void cad_drum_free(cad_drum **d) {
+static void occt_drum_free(cad_drum **d) {
   if (!d) return;
   delete *d;
   *d = nullptr;
 }
 
-extern "C" double cad_drum_volume(const cad_drum *d) {
+static double occt_drum_volume(const cad_drum *d) {
   try {
     GProp_GProps g;
     // adaptive Gauss integration to 1e-7 per face: the default fixed rule is
@@ -196,7 +210,7 @@ static bool step_whole(const char *p) {
   return ok && std::strstr(tail, "END-ISO-10303-21;") != nullptr;
 }
 
-extern "C" dogbox_status cad_drum_write_step(const cad_drum *d, const char *path,
+static dogbox_status occt_drum_write_step(const cad_drum *d, const char *path,
                                              dogbox_error *err) {
   std::string tmp = std::string(path) + ".tmp";
   try {
@@ -228,7 +242,7 @@ extern "C" dogbox_status cad_drum_write_step(const cad_drum *d, const char *path
   }
 }
 
-extern "C" dogbox_status cad_drum_triangulate(const cad_drum *d, double deflection,
+static dogbox_status occt_drum_triangulate(const cad_drum *d, double deflection,
                                               cad_trimesh *out, dogbox_error *err) {
   std::memset(out, 0, sizeof *out);
   try {
@@ -293,7 +307,7 @@ extern "C" dogbox_status cad_drum_triangulate(const cad_drum *d, double deflecti
     out->xyz = static_cast<double *>(std::malloc(xyz.size() * sizeof(double)));
     out->tri = static_cast<unsigned *>(std::malloc(tri.size() * sizeof(unsigned)));
     if (!out->xyz || !out->tri) {
-      cad_trimesh_free(out);
+      trimesh_release(out);
       return fail(err, DOGBOX_NO_MEMORY, "drum: out of memory");
     }
     std::memcpy(out->xyz, xyz.data(), xyz.size() * sizeof(double));
@@ -301,12 +315,12 @@ extern "C" dogbox_status cad_drum_triangulate(const cad_drum *d, double deflecti
     out->n_vertices = xyz.size() / 3, out->n_triangles = tri.size() / 3;
     return DOGBOX_OK;
   } catch (...) {
-    cad_trimesh_free(out);
+    trimesh_release(out);
     return fail(err, DOGBOX_NUMERICAL, "drum: OpenCASCADE failed triangulating the solid");
   }
 }
 
-extern "C" dogbox_status cad_step_read_info(const char *path, cad_step_info *info,
+static dogbox_status occt_step_read_info(const char *path, cad_step_info *info,
                                             dogbox_error *err) {
   std::memset(info, 0, sizeof *info);
   try {
@@ -329,4 +343,11 @@ extern "C" dogbox_status cad_step_read_info(const char *path, cad_step_info *inf
   } catch (...) {
     return fail(err, DOGBOX_IO, std::string("OpenCASCADE failed reading ") + path);
   }
+}
+
+extern "C" __attribute__((visibility("default"))) const cad_occt_api *dogbox_occt_module(void) {
+  static const cad_occt_api api = {CAD_OCCT_ABI,          sizeof(cad_occt_api), occt_drum_build,
+                                   occt_drum_free,        occt_drum_volume,     occt_drum_write_step,
+                                   occt_drum_triangulate, occt_step_read_info};
+  return &api;
 }

@@ -22,10 +22,14 @@ set_property(TARGET dogbox_shared APPEND PROPERTY LINK_DEPENDS
 target_include_directories(dogbox_shared INTERFACE
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dogbox>)
 
+# both load cad_out's OpenCASCADE module at run time: build it with them
+add_dependencies(dogbox_shared dogbox_occt)
+
 # the build tree's programs (the CLI, tests, benchmarks) link the static one
 add_library(dogbox_static STATIC)
 target_link_libraries(dogbox_static PUBLIC ${DOGBOX_MODULES})
 set_target_properties(dogbox_static PROPERTIES OUTPUT_NAME dogbox LINKER_LANGUAGE CXX)
+add_dependencies(dogbox_static dogbox_occt)
 
 # the public headers: one per module (and the topic headers of sim, design, io)
 set(DOGBOX_HEADERS
@@ -69,11 +73,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dogboxConfig.cmake
 # pkg-config: `pkg-config --libs dogbox` links the shared library; with
 # --static, what the static one needs
 set(DOGBOX_PC_REQUIRES_PRIVATE "gsl ipopt yaml-0.1 jansson plplot assimp nettle libcmark-gfm")
+# (OpenCASCADE is not among them: the module LIBDIR/dogbox/dogbox-occt.so has
+# it, loaded when a drum is built, cad_out/occt_module.c)
 set(DOGBOX_PC_LIBS_PRIVATE "-lcmark-gfm-extensions -lcholmod -lgmp -lmpfr")
-foreach(tk TKSTEP TKXSBase TKShHealing TKMesh TKOffset TKBool TKBO TKPrim TKTopAlgo TKGeomAlgo
-           TKBRep TKGeomBase TKG3d TKG2d TKMath TKernel)
-  string(APPEND DOGBOX_PC_LIBS_PRIVATE " -l${tk}")
-endforeach()
 string(APPEND DOGBOX_PC_LIBS_PRIVATE " -fopenmp -lstdc++ -lpthread -ldl -lm")
 file(RELATIVE_PATH DOGBOX_PC_PREFIX_FROM_PCDIR "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig"
      "${CMAKE_INSTALL_PREFIX}")

@@ -82,4 +82,15 @@ import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])
 sys.exit(0 if a == b else "python result differs from the command")' "$tmp/expected.json" "$tmp/py.json"
 fi
-echo "install: CMake, pkg-config (shared, static) and Python consumers agree with dogbox ratios analytic"
+# 5. OpenCASCADE is a module loaded when a drum is built (cad_out/occt_module.c):
+# neither the library nor the command links it, and the installed command
+# loads the installed module, beside the prefix's library folder
+test -f "$lib/dogbox/dogbox-occt.so"
+if readelf -d "$lib/libdogbox.so.0" "$prefix/bin/dogbox" | grep -q 'NEEDED.*libTK'; then
+  echo "libdogbox.so.0 or bin/dogbox links OpenCASCADE (it is the module's)" >&2; exit 1
+fi
+LD_DEBUG=files "$prefix/bin/dogbox" drum --step "$tmp/drum.step" 2> "$tmp/drum.log" > /dev/null
+grep -q "file=$lib/dogbox/dogbox-occt.so .*dynamically loaded" "$tmp/drum.log" ||
+  { echo "the installed dogbox did not load $lib/dogbox/dogbox-occt.so" >&2; exit 1; }
+grep -q "END-ISO-10303-21;" "$tmp/drum.step"
+echo "install: CMake, pkg-config (shared, static) and Python consumers agree with dogbox ratios analytic; the installed OpenCASCADE module writes the drum's STEP"

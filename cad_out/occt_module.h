@@ -1,0 +1,42 @@
+/* occt_module.h — the interface between cad_out and its OpenCASCADE module
+ * (dogbox-occt.so, built from drum_occt.cpp): one table of the drum's entry
+ * points of cad_out.h, which occt_module.c loads on first use. Internal: not
+ * installed, the module and the library are built together (the ABI number
+ * and the table's size are checked all the same, as an old module may sit
+ * in an installed prefix).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef DOGBOX_CAD_OCCT_MODULE_H
+#define DOGBOX_CAD_OCCT_MODULE_H
+
+#include <stddef.h>
+
+#include "cad_out.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define CAD_OCCT_ABI 1
+#define CAD_OCCT_MODULE_FILE "dogbox-occt.so"
+#define CAD_OCCT_MODULE_SYMBOL "dogbox_occt_module"
+
+typedef struct {
+  int abi;     /* CAD_OCCT_ABI */
+  size_t size; /* sizeof(cad_occt_api) */
+  dogbox_status (*drum_build)(const shiftdrum_design *d, cad_drum **out, dogbox_error *err);
+  void (*drum_free)(cad_drum **d);
+  double (*drum_volume)(const cad_drum *d);
+  dogbox_status (*drum_write_step)(const cad_drum *d, const char *path, dogbox_error *err);
+  dogbox_status (*drum_triangulate)(const cad_drum *d, double deflection, cad_trimesh *out,
+                                    dogbox_error *err);
+  dogbox_status (*step_read_info)(const char *path, cad_step_info *info, dogbox_error *err);
+} cad_occt_api;
+
+/* the module's one exported function */
+typedef const cad_occt_api *(*cad_occt_module_fn)(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
