@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "load.h"
+
 #include "io.h"
 
 static double now_s(void) {
@@ -45,8 +47,10 @@ int main(int argc, char **argv) {
     if (r + 1 < reps) design_analytic_free(&s);
   }
   qsort(t, (size_t)reps, sizeof *t, cmp);
-  printf("analytic optimum, 3-6 gears, default car: best %.1f ms, median %.1f ms over %d runs\n",
-         1e3 * t[0], 1e3 * t[reps / 2], reps);
+  char la[64];
+  printf("analytic optimum, 3-6 gears, default car: best %.1f ms, median %.1f ms over %d runs "
+         "[load %s]\n",
+         1e3 * t[0], 1e3 * t[reps / 2], reps, bench_loadavg(la, sizeof la));
   for (int m = 3; m <= 6; ++m)
     printf("  %d gears: %3d Ipopt iterations, %4d evaluations of eq. (21), delta_T %.6f s\n", m,
            s.result[m].iterations, s.result[m].evaluations, s.result[m].best.delta_t);

@@ -8,6 +8,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "load.h"
+
 #include "cad_out.h"
 #include "io.h"
 
@@ -62,12 +64,14 @@ int main(int argc, char **argv) {
     cad_drum_free(&drum);
     t_design += t1 - t0, t_build += t2 - t1, t_step += t3 - t2, t_mesh += t4 - t3, t_dxf += t5 - t4;
   }
-  printf("shift drum, default car, mean of %d runs:\n", reps);
+  char la[64];
+  printf("shift drum, default car, mean of %d runs [load %s]:\n", reps, bench_loadavg(la, sizeof la));
   printf("  groove design (shiftdrum)        %8.4f s\n", t_design / reps);
   printf("  OpenCASCADE solid (sweep + cut)  %8.4f s\n", t_build / reps);
   printf("  STEP AP214 write                 %8.4f s\n", t_step / reps);
   printf("  triangulation + STL (%zu tris)  %8.4f s\n", tris, t_mesh / reps);
   printf("  DXF R2000 write                  %8.4f s\n", t_dxf / reps);
+  printf("  [load after: %s]\n", bench_loadavg(la, sizeof la));
   unlink(step), unlink(stl), unlink(dxf);
   design_pairs_free(gp);
   free(gp);

@@ -8,6 +8,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "load.h"
+
 #include "io.h"
 
 static double now_s(void) {
@@ -43,8 +45,11 @@ int main(int argc, char **argv) {
       if (t2 - t1 < best_f) best_f = t2 - t1;
       design_pair_free(&sp);
     }
-    printf("pair %zu (%d:%d): geometry+checks+outlines %.1f ms, DXF+SVG+STL files %.1f ms (best of %d)\n",
-           k + 1, car.gears.pairs[k].teeth[0], car.gears.pairs[k].teeth[1], 1e3 * best_g, 1e3 * best_f, reps);
+    char la[64];
+    printf("pair %zu (%d:%d): geometry+checks+outlines %.1f ms, DXF+SVG+STL files %.1f ms (best of %d) "
+           "[load %s]\n",
+           k + 1, car.gears.pairs[k].teeth[0], car.gears.pairs[k].teeth[1], 1e3 * best_g, 1e3 * best_f, reps,
+           bench_loadavg(la, sizeof la));
   }
   for (int i = 0; i < 2; ++i) unlink(d[i]), unlink(s[i]);
   unlink(v);

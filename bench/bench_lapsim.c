@@ -13,6 +13,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "load.h"
+
 #include "io.h"
 
 static double now(clockid_t c) {
@@ -50,8 +52,9 @@ int main(int argc, char **argv) {
     fprintf(stderr, "%s\n", err.msg);
     return 1;
   }
-  printf("workspace and constant-radius fits (eq. 147): %.3f s CPU (once per workspace)\n",
-         now(CLOCK_PROCESS_CPUTIME_ID) - c0);
+  char la[64];
+  printf("workspace and constant-radius fits (eq. 147): %.3f s CPU (once per workspace) [load %s]\n",
+         now(CLOCK_PROCESS_CPUTIME_ID) - c0, bench_loadavg(la, sizeof la));
   printf("%-16s %8s %9s %9s %9s %10s %8s\n", "track", "km", "wall_s", "cpu_s", "sim_s",
          "km/cpu_s", "result");
   char path[1024], msg[1300];
@@ -84,9 +87,9 @@ int main(int argc, char **argv) {
     if (rc)
       printf("%-16s %s\n", LABEL[k], err.msg);
     else
-      printf("%-16s %8.3f %9.4f %9.4f %9.2f %10.1f %.3f s, %.1f km/h, gear %d\n",
+      printf("%-16s %8.3f %9.4f %9.4f %9.2f %10.1f %.3f s, %.1f km/h, gear %d [load %s]\n",
              LABEL[k], r.distance / 1e3, wall, cpu, r.time, r.distance / 1e3 / cpu,
-             r.lap_time[0], r.top_speed * 3.6, r.final_gear);
+             r.lap_time[0], r.top_speed * 3.6, r.final_gear, bench_loadavg(la, sizeof la));
     sim_track_free(&t);
   }
   if (sim_lap_set_gears(w, (int)car.lap_ratios_len, car.lap_ratios, &err)) {
@@ -121,9 +124,10 @@ int main(int argc, char **argv) {
       printf("%-16s %8.3f %9.4f %9.4f %9s %10s %s\n", name, 4 * sim_track_length(t) / 1e3, wall,
              cpu, "-", "-", err.msg);
     } else {
-      printf("%-16s %8.3f %9.4f %9.4f %9.2f %10.1f laps 2-4 %.3f s (lap 1 %.3f), %d brake corrections\n",
+      printf("%-16s %8.3f %9.4f %9.4f %9.2f %10.1f laps 2-4 %.3f s (lap 1 %.3f), %d brake "
+             "corrections [load %s]\n",
              name, r.distance / 1e3, wall, cpu, r.time, r.distance / 1e3 / cpu, r.objective,
-             r.lap_time[0], r.brake_retries);
+             r.lap_time[0], r.brake_retries, bench_loadavg(la, sizeof la));
       tot_km += r.distance / 1e3, tot_cpu += cpu;
       if (!strncmp(name, "FS", 2)) fs_km += r.distance / 1e3, fs_cpu += cpu;
     }
@@ -131,14 +135,14 @@ int main(int argc, char **argv) {
   }
   if (tot_cpu > 0)
     printf("all finished runs: %.1f km in %.2f s CPU = %.1f km per CPU second; 4 laps of a 1 km "
-           "track take %.3f s\n",
-           tot_km, tot_cpu, tot_km / tot_cpu, 4.0 / (tot_km / tot_cpu));
+           "track take %.3f s [load %s]\n",
+           tot_km, tot_cpu, tot_km / tot_cpu, 4.0 / (tot_km / tot_cpu), bench_loadavg(la, sizeof la));
   /* Formula Student layouts are slower (more braking, more corrections)
    * than the circuits, so their rate is the honest one for the optimiser */
   if (fs_cpu > 0)
     printf("Formula Student layouts: %.1f km in %.2f s CPU = %.1f km per CPU second; 4 laps of a "
-           "1 km FS track take %.3f s\n",
-           fs_km, fs_cpu, fs_km / fs_cpu, 4.0 / (fs_km / fs_cpu));
+           "1 km FS track take %.3f s [load %s]\n",
+           fs_km, fs_cpu, fs_km / fs_cpu, 4.0 / (fs_km / fs_cpu), bench_loadavg(la, sizeof la));
   sim_lap_free(&w);
   sim_engine_free(&e);
   return 0;

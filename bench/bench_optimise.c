@@ -13,6 +13,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "load.h"
+
 #include "io.h"
 
 static double now(clockid_t c) {
@@ -60,8 +62,10 @@ int main(int argc, char **argv) {
   printf("), %d laps each, seed %d, batch %d, threads %d\n", car.lap_laps, car.optimiser.seed,
          car.optimiser.batch, car.optimiser.threads);
   printf("evaluations %d (rough %d, failed %d)\n", r.evaluations, r.rough_evaluations, r.failed);
-  printf("wall %.1f s, CPU %.1f s, %.3f s wall per evaluation (%.3f s per lap run)\n", wall, cpu,
-         wall / r.evaluations, cpu / (r.evaluations * (double)nt));
+  char la[64];
+  printf("wall %.1f s, CPU %.1f s, %.3f s wall per evaluation (%.3f s per lap run) [load %s]\n",
+         wall, cpu, wall / r.evaluations, cpu / (r.evaluations * (double)nt),
+         bench_loadavg(la, sizeof la));
   printf("objective %.4f s -> %.4f s; ratios", r.start_objective, r.objective);
   for (int k = 0; k < m; ++k) printf(" %.3f", r.ratios[k]);
   printf("\n");
