@@ -35,6 +35,23 @@ typedef struct {
   const design_material_db *materials;
 } design_run_in;
 
+/* What a stage of design_run took: wall-clock and CPU time (user + system of
+ * every thread of the process, getrusage), s. */
+#define DESIGN_MAX_STAGE_TIMES 12
+typedef struct {
+  const char *stage; /* "analytic", "optimiser", "teeth", "usage", ..., "laps" */
+  double wall_s, cpu_s;
+} design_stage_time;
+
+/* A stage's clocks at its start (design_stage_start), and what it took
+ * since (design_stage_since): for the stages of design_run and the callers'
+ * own (io_design_write's "write"). */
+typedef struct {
+  double wall, cpu;
+} design_stage_clock;
+design_stage_clock design_stage_start(void);
+design_stage_time design_stage_since(const char *stage, design_stage_clock c);
+
 typedef struct {
   design_car car; /* the car as designed: the gearbox the optimiser chose is in it */
   int optimised;  /* optimiser.in_design: the optimiser, teeth and usage ran */
@@ -50,6 +67,8 @@ typedef struct {
   int have_bodies; /* fea.in_design */
   design_bodies_result bodies;
   design_laps_result laps;
+  int n_times; /* the stages that ran, in order, and what each took */
+  design_stage_time times[DESIGN_MAX_STAGE_TIMES];
 } design_result;
 
 /* Every step on the car. The result is large: allocate it (calloc) and free

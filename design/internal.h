@@ -14,6 +14,9 @@ static inline double design_now(void) {
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* records what a stage took since c (design_stage_start) in r->times */
+void design_stage_end(design_result *r, const char *stage, design_stage_clock c);
+
 /* The steps' common start: DOGBOX_CANCELLED (in ctx->error) when ctx is set
  * to cancel, else DOGBOX_OK. */
 dogbox_status design_check_cancel(dogbox_ctx *ctx, const char *stage);

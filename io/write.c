@@ -151,6 +151,16 @@ json_t *io_results_json(const design_result *d, const io_design_info *info,
   int ns = io_design_stages(d, names, texts);
   for (int k = 0; k < ns; ++k) json_array_append_new(stages, json_string(names[k]));
   json_object_set_new(meta, "stages", stages);
+  /* what each stage took (wall-clock and CPU s; compare-results.py skips them) */
+  json_t *times = json_array();
+  for (int k = 0; k < d->n_times; ++k) {
+    json_t *t = json_object();
+    json_object_set_new(t, "stage", json_string(d->times[k].stage));
+    json_object_set_new(t, "wall_s", json_real(d->times[k].wall_s));
+    json_object_set_new(t, "cpu_s", json_real(d->times[k].cpu_s));
+    json_array_append_new(times, t);
+  }
+  json_object_set_new(meta, "stage_times", times);
   json_object_set_new(root, "meta", meta);
   /* as read; the gearbox the design chose is under optimiser and gears */
   json_object_set_new(root, "car", io_car_json(info->car_in));
@@ -211,6 +221,7 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
   const design_car *car = &d->car;
   dogbox_status st;
   char p[6][1400];
+  design_stage_clock clock0 = design_stage_start();
   if (d->optimised) {
     if ((st = io_history_csv(&d->optimiser.search, d->optimiser.gears,
                              file(od, p[0], "optimiser_history.csv"), err)))
@@ -257,6 +268,13 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
                                info->report_track_path, err)))
     return st;
   json_t *root = io_results_json(d, info, &w);
+  /* the files so far (shop files, plots, telemetry) as the stage "write" */
+  design_stage_time wr = design_stage_since("write", clock0);
+  json_t *wt = json_object();
+  json_object_set_new(wt, "stage", json_string(wr.stage));
+  json_object_set_new(wt, "wall_s", json_real(wr.wall_s));
+  json_object_set_new(wt, "cpu_s", json_real(wr.cpu_s));
+  json_array_append_new(json_object_get(json_object_get(root, "meta"), "stage_times"), wt);
   if ((st = io_json_check(root, err))) { /* no NaN is written as a result */
     json_decref(root);
     return dogbox_error_within(err, "results.json");

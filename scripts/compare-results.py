@@ -7,7 +7,8 @@ import json
 import sys
 
 # wall-clock figures, which differ from run to run
-TIMING_KEYS = {"solve_s", "mesh_s", "assemble_s", "build_s", "seconds", "wall_s", "cpu_s"}
+TIMING_KEYS = {"solve_s", "mesh_s", "assemble_s", "build_s", "seconds", "wall_s", "cpu_s",
+               "stage_times"}
 
 
 def walk(a, b, path, out):
