@@ -5,6 +5,8 @@
  * itself is sim_opt_run (sim/). See design_ratios.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <omp.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,7 +28,20 @@ struct design_env {
   int threads;
   /* [thread][rule]: rule 0 = Δt_shift, 1 = 2·Δt_shift in eq. (123) */
   sim_lap *ws[MAX_THREADS][2];
+  /* the laps already driven (lap_objective): a gearbox judged after the
+   * search is the search's best, whose laps are not driven twice */
+  pthread_mutex_t memo_lock;
+  size_t n_memo, cap_memo;
+  struct lap_memo *memo;
 };
+
+/* one track's laps of one gearbox (the same ratios to the bit give the same
+ * laps: sim_lap_run keeps nothing from one run to the next) */
+typedef struct lap_memo {
+  int track, gears, rule;
+  double ratios[SIM_MAX_GEARS];
+  double lap, first;
+} lap_memo;
 
 dogbox_status design_check_cancel(dogbox_ctx *ctx, const char *stage) {
   if (!dogbox_ctx_cancelled(ctx)) return DOGBOX_OK;
@@ -39,6 +54,8 @@ void design_env_free(design_env **envp) {
   for (int t = 0; t < MAX_THREADS; ++t)
     for (int r = 0; r < 2; ++r) sim_lap_free(&env->ws[t][r]);
   sim_engine_free(&env->engine);
+  pthread_mutex_destroy(&env->memo_lock);
+  free(env->memo);
   free(env);
   *envp = NULL;
 }
@@ -55,6 +72,7 @@ dogbox_status design_env_create(dogbox_ctx *ctx, const design_car *car, const de
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "the acceleration event needs its straight");
   design_env *env = calloc(1, sizeof *env);
   if (!env) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+  pthread_mutex_init(&env->memo_lock, NULL);
   env->car = car;
   env->n_tracks = t->n;
   env->accel = t->accel;
@@ -101,9 +119,43 @@ static void rules(const design_env *env, int *r0, int *r1) {
   else *r0 = *r1 = env->car->lap_downshift_times == 2;
 }
 
+/* the laps of track j with these ratios if they were driven: 1 and the figures */
+static int memo_find(design_env *env, int j, int gears, const double *ratios, lap_memo *out) {
+  int hit = 0;
+  pthread_mutex_lock(&env->memo_lock);
+  for (size_t q = env->n_memo; q-- > 0 && !hit;) {
+    const lap_memo *m = &env->memo[q];
+    if (m->track == j && m->gears == gears &&
+        !memcmp(m->ratios, ratios, (size_t)gears * sizeof *ratios))
+      *out = *m, hit = 1;
+  }
+  pthread_mutex_unlock(&env->memo_lock);
+  return hit;
+}
+
+/* keeps the laps just driven (nothing when out of memory: they are driven again) */
+static void memo_add(design_env *env, const lap_memo *m) {
+  pthread_mutex_lock(&env->memo_lock);
+  if (env->n_memo == env->cap_memo) {
+    size_t cap = env->cap_memo ? 2 * env->cap_memo : 256;
+    lap_memo *p = realloc(env->memo, cap * sizeof *p);
+    if (p) env->memo = p, env->cap_memo = cap;
+  }
+  if (env->n_memo < env->cap_memo) env->memo[env->n_memo++] = *m;
+  pthread_mutex_unlock(&env->memo_lock);
+}
+
 /* Mean of laps 2..N on track j with the better of the allowed rules. */
 static int lap_objective(design_env *env, int thread, int j, int gears, const double *ratios,
                          double *lap, double *first, int *rule_used, dogbox_error *err) {
+  lap_memo m = {j, gears, 0, {0}, INFINITY, NAN};
+  if (memo_find(env, j, gears, ratios, &m)) {
+    *lap = m.lap;
+    if (first) *first = m.first;
+    if (rule_used) *rule_used = m.rule;
+    return 0;
+  }
+  memcpy(m.ratios, ratios, (size_t)gears * sizeof *ratios);
   int r0, r1;
   rules(env, &r0, &r1);
   *lap = INFINITY;
@@ -116,7 +168,8 @@ static int lap_objective(design_env *env, int thread, int j, int gears, const do
         sim_lap_run(ws, env->tracks[j], env->car->lap_laps, &res, NULL, NULL, &last))
       continue;
     if (res.objective < *lap) {
-      *lap = res.objective;
+      *lap = m.lap = res.objective;
+      m.first = res.lap_time[0], m.rule = r;
       if (first) *first = res.lap_time[0];
       if (rule_used) *rule_used = r;
     }
@@ -126,6 +179,7 @@ static int lap_objective(design_env *env, int thread, int j, int gears, const do
     dogbox_error_copy(err, &last);
     return dogbox_error_within(err, "track %s", env->names[j]);
   }
+  memo_add(env, &m);
   return 0;
 }
 
@@ -170,24 +224,52 @@ static int evaluate(void *ctx, int thread, int gears, const double *ratios, doub
   return 0;
 }
 
+/* One gearbox on every event (Table 16). The acceleration run and the
+ * tracks are independent: they share the optimiser's team (task 0 the
+ * straight, task 1 + j track j), each on its thread's workspaces; the
+ * figures are gathered in the tracks' order after the loop. */
 static dogbox_status judge(design_env *env, int gears, const double *ratios,
                            design_judgement *jd, dogbox_error *err) {
   memset(jd, 0, sizeof *jd);
-  dogbox_status st = accel_time(env, 0, gears, ratios, &jd->accel_s, &jd->accel_top_kmh, err);
-  if (st) return st;
+  const int tasks = 1 + env->n_tracks;
+  dogbox_status st_of[1 + DESIGN_MAX_TRACKS];
+  dogbox_error err_of[1 + DESIGN_MAX_TRACKS];
+  int rule_of[DESIGN_MAX_TRACKS];
+  double dn_of[DESIGN_MAX_TRACKS][SIM_MAX_GEARS];
+  int nt = par_threads(env->threads, tasks);
+  if (nt > env->threads) nt = env->threads; /* one set of workspaces per thread */
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
+  for (int t = 0; t < tasks; ++t) {
+    int th = omp_get_thread_num();
+    dogbox_error *e = &err_of[t];
+    dogbox_error_clear(e);
+    if (t == 0) {
+      st_of[0] = accel_time(env, th, gears, ratios, &jd->accel_s, &jd->accel_top_kmh, e);
+      continue;
+    }
+    int j = t - 1, rule = 0;
+    dogbox_status st = lap_objective(env, th, j, gears, ratios, &jd->lap_s[j], &jd->first_lap_s[j],
+                                     &rule, e);
+    rule_of[j] = rule;
+    /* the downshift speeds of the rule used (eq. 123) */
+    sim_lap *ws = env->ws[th][rule];
+    if (!st) st = sim_lap_set_gears(ws, gears, ratios, e);
+    if (!st) {
+      double up[SIM_MAX_GEARS], w0;
+      sim_lap_shift_speeds(ws, up, dn_of[j], &w0);
+    }
+    st_of[t] = st;
+  }
+  for (int t = 0; t < tasks; ++t)
+    if (st_of[t]) {
+      dogbox_error_copy(err, &err_of[t]);
+      return st_of[t];
+    }
   jd->points_accel = sim_points_acceleration(jd->accel_s, env->car->optimiser.accel_reference);
   double s = 0;
   for (int j = 0; j < env->n_tracks; ++j) {
-    int rule = 0;
-    st = lap_objective(env, 0, j, gears, ratios, &jd->lap_s[j], &jd->first_lap_s[j], &rule, err);
-    if (st) return st;
-    jd->double_shift[j] = rule;
-    /* the downshift speeds of the rule used (eq. 123) */
-    sim_lap *ws = env->ws[0][rule];
-    if ((st = sim_lap_set_gears(ws, gears, ratios, err))) return st;
-    double up[SIM_MAX_GEARS], dn[SIM_MAX_GEARS], w0;
-    sim_lap_shift_speeds(ws, up, dn, &w0);
-    for (int k = 1; k < gears; ++k) jd->downshift_rpm[j][k] = dn[k] / RPM;
+    jd->double_shift[j] = rule_of[j];
+    for (int k = 1; k < gears; ++k) jd->downshift_rpm[j][k] = dn_of[j][k] / RPM;
     s += log(jd->lap_s[j]);
     if (isfinite(env->reference[j])) {
       /* autocross: one lap from a standing start; endurance: the laps 2..N */
@@ -281,18 +363,24 @@ static dogbox_status finish(dogbox_ctx *ctx, design_env *env, const design_car *
     search_params(car, m, out->search.ratios, &p);
     p.threads = env->threads;
     eval_ctx c = {env, out->target};
+    double t0 = design_now();
     st = sim_opt_sensitivity(&p, evaluate, &c, out->search.ratios, out->search.objective,
                              car->optimiser.sensitivity_loss, out->lo, out->hi,
                              &out->sensitivity_evaluations, err);
     if (st) return dogbox_error_within(err, "sensitivity");
     out->have_sensitivity = 1;
+    dogbox_progress(ctx, "search", 0, 0, "sensitivity: %d evaluations, %.1f s",
+                    out->sensitivity_evaluations, design_now() - t0);
   }
   if (judged) {
+    double t0 = design_now();
     st = judge(env, m, out->search.ratios, &out->optimum, err);
     if (!st)
       st = judge(env, (int)car->baseline_ratios_len, car->baseline_ratios, &out->baseline, err);
     if (st) return dogbox_error_within(err, "judging the gearboxes on every event");
     out->have_judgement = 1;
+    dogbox_progress(ctx, "search", 0, 0, "the optimum and the baseline on every event: %.1f s",
+                    design_now() - t0);
   }
   return DOGBOX_OK;
 }

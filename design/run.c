@@ -35,7 +35,14 @@ static dogbox_status optimum(dogbox_ctx *ctx, const design_run_in *in, design_re
   dogbox_status st;
   r->failed = "optimiser";
   design_stage_clock c = design_stage_start();
-  design_optimise_in oi = {in->tracks, DESIGN_TARGET_ALL, car->optimiser.gears, NULL, 1, 1};
+  /* the search starts at the analytic optimum of its size, which the
+   * analytic stage has just found (the same solve with the same inputs:
+   * design_optimise would repeat it) */
+  int m = car->optimiser.gears;
+  const double *start = m >= r->analytic.gears_min && m <= r->analytic.gears_max
+                            ? r->analytic.result[m].best.ratio
+                            : NULL;
+  design_optimise_in oi = {in->tracks, DESIGN_TARGET_ALL, m, start, 1, 1};
   if ((st = design_optimise(ctx, car, &oi, &r->optimiser)))
     return dogbox_error_within(err, "optimiser");
   design_stage_end(r, "optimiser", c);
