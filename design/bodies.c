@@ -3,12 +3,15 @@
  * E, ν and yield strength, the model of fea.h; see design_parts.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <omp.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
+#include "parallel.h"
 
 dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_pair *sp,
                           const design_material *material, int pair, int gear,
@@ -110,34 +113,87 @@ dogbox_status design_body_summary_of(const design_body_model *g, int z, design_b
   return DOGBOX_OK;
 }
 
+/* one body's model, solve and summary on its own context (its error) */
+static dogbox_status one_body(dogbox_ctx *bctx, const design_car *car, const design_bodies_in *in,
+                              size_t b, design_body_summary *s) {
+  size_t k = b / 2;
+  int i = (int)(b % 2);
+  design_body_model g;
+  dogbox_status st = design_body(bctx, car, &in->pairs->pair[k], in->material, (int)k, i, &g);
+  if (!st) {
+    st = design_body_summary_of(&g, in->pairs->pair[k].pair.g[i].z, s, &bctx->error);
+    design_body_free(&g);
+  }
+  return st;
+}
+
+static void body_done(dogbox_ctx *ctx, const design_bodies_result *out, size_t b, size_t total) {
+  const design_body_summary *s = &out->body[b];
+  dogbox_progress(ctx, "bodies", (long)(b + 1), (long)total,
+                  "gear body %zu of %zu (pair %zu, gear %d): %zu dofs, %.0f MPa, %.2f s", b + 1,
+                  total, b / 2 + 1, (int)(b % 2) + 1, s->dofs, s->max_von_mises / 1e6,
+                  s->mesh_s + s->assemble_s + s->solve_s);
+}
+
+/* The bodies are independent. With the PCG solver (whose answer is the same
+ * for any thread count, fea.h) and more than one thread, they are solved
+ * side by side, one thread each: the meshing and the set-up, which run on
+ * one thread, overlap too, and no barrier of a solve waits for a thread the
+ * other body holds. The direct solver's answer depends on its BLAS threads
+ * (to round-off): its bodies run one after the other on every thread, as
+ * before. Progress goes out from the calling thread (thread 0 of the team),
+ * in the bodies' order; the first failure in that order is the error. */
 dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design_bodies_in *in,
                             design_bodies_result *out) {
   memset(out, 0, sizeof *out);
-  dogbox_error *err = &ctx->error;
-  size_t np = in->pairs->n, total = 2 * np;
-  for (size_t k = 0; k < np; ++k)
-    for (int i = 0; i < 2; ++i) {
+  size_t total = 2 * in->pairs->n;
+  int nt = car->fea.solver_pcg ? par_threads(ctx->threads, (long)total) : 1;
+  if (nt <= 1) {
+    for (size_t b = 0; b < total; ++b) {
       dogbox_status st = design_check_cancel(ctx, "a gear body");
+      if (!st) st = one_body(ctx, car, in, b, &out->body[b]);
       if (st) {
         design_bodies_free(out);
         return st;
       }
-      design_body_model g;
-      st = design_body(ctx, car, &in->pairs->pair[k], in->material, (int)k, i, &g);
-      if (!st) {
-        st = design_body_summary_of(&g, in->pairs->pair[k].pair.g[i].z, &out->body[out->n], err);
-        design_body_free(&g);
-      }
-      if (st) {
-        design_bodies_free(out);
-        return st;
-      }
-      const design_body_summary *s = &out->body[out->n++];
-      dogbox_progress(ctx, "bodies", (long)out->n, (long)total,
-                      "gear body %zu of %zu (pair %zu, gear %d): %zu dofs, %.0f MPa, %.2f s",
-                      out->n, total, k + 1, i + 1, s->dofs, s->max_von_mises / 1e6,
-                      s->mesh_s + s->assemble_s + s->solve_s);
+      out->n = b + 1;
+      body_done(ctx, out, b, total);
     }
+    return DOGBOX_OK;
+  }
+  dogbox_status st_of[2 * DESIGN_MAX_PAIRS];
+  dogbox_error err_of[2 * DESIGN_MAX_PAIRS];
+  atomic_int done[2 * DESIGN_MAX_PAIRS];
+  for (size_t b = 0; b < total; ++b) atomic_init(&done[b], 0);
+  size_t reported = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+  for (size_t b = 0; b < total; ++b) {
+    dogbox_ctx bctx; /* one thread, quiet: the steps of a body */
+    dogbox_ctx_init(&bctx);
+    bctx.threads = 1;
+    st_of[b] = design_check_cancel(ctx, "a gear body");
+    if (!st_of[b]) st_of[b] = one_body(&bctx, car, in, b, &out->body[b]);
+    if (st_of[b] && st_of[b] != DOGBOX_CANCELLED) dogbox_error_copy(&err_of[b], &bctx.error);
+    else if (st_of[b]) dogbox_error_copy(&err_of[b], &ctx->error);
+    atomic_store(&done[b], 1); /* after st_of[b] and the summary: they are published */
+    if (omp_get_thread_num() == 0) { /* the calling thread: the bodies done so far, in order */
+      for (;;) {
+        if (!atomic_load(&done[reported]) || st_of[reported]) break;
+        body_done(ctx, out, reported, total);
+        if (++reported == total) break;
+      }
+    }
+  }
+  for (size_t b = 0; b < total; ++b)
+    if (st_of[b]) {
+      dogbox_error_copy(&ctx->error, &err_of[b]);
+      for (size_t q = 0; q < total; ++q)
+        if (!st_of[q]) design_body_summary_free(&out->body[q]);
+      memset(out, 0, sizeof *out);
+      return st_of[b];
+    }
+  for (; reported < total; ++reported) body_done(ctx, out, reported, total);
+  out->n = total;
   return DOGBOX_OK;
 }
 

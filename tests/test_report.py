@@ -138,6 +138,16 @@ def main():
     for s in stages:
         check(keys.get(s) in r, 'results.json has the key of stage %s' % s)
     check('lap' in stages and 'objective_s' in r.get('lap', {}), 'results.json lap.objective_s')
+    # what each stage took (design_stage_time): design_run's stages in their
+    # order, the optimiser's three only when it ran, then the files ("write")
+    times = r['meta'].get('stage_times', [])
+    names = [t.get('stage') for t in times]
+    want = (['analytic'] + (['optimiser', 'teeth', 'usage'] if 'optimiser' in stages else []) +
+            ['material', 'pairs', 'rating', 'drum'] + (['bodies'] if 'fea' in stages else []) +
+            ['laps', 'write'])
+    check(names == want, 'meta.stage_times lists %s (got %s)' % (want, names))
+    check(all(isinstance(t.get(k), float) and t[k] >= 0 for t in times for k in ('wall_s', 'cpu_s')),
+          'meta.stage_times: wall_s and cpu_s are seconds >= 0')
 
     # gear usage: the rows of the final gearbox
     if 'usage' in r:
