@@ -363,24 +363,18 @@ static dogbox_status finish(dogbox_ctx *ctx, design_env *env, const design_car *
     search_params(car, m, out->search.ratios, &p);
     p.threads = env->threads;
     eval_ctx c = {env, out->target};
-    double t0 = design_now();
     st = sim_opt_sensitivity(&p, evaluate, &c, out->search.ratios, out->search.objective,
                              car->optimiser.sensitivity_loss, out->lo, out->hi,
                              &out->sensitivity_evaluations, err);
     if (st) return dogbox_error_within(err, "sensitivity");
     out->have_sensitivity = 1;
-    dogbox_progress(ctx, "search", 0, 0, "sensitivity: %d evaluations, %.1f s",
-                    out->sensitivity_evaluations, design_now() - t0);
   }
   if (judged) {
-    double t0 = design_now();
     st = judge(env, m, out->search.ratios, &out->optimum, err);
     if (!st)
       st = judge(env, (int)car->baseline_ratios_len, car->baseline_ratios, &out->baseline, err);
     if (st) return dogbox_error_within(err, "judging the gearboxes on every event");
     out->have_judgement = 1;
-    dogbox_progress(ctx, "search", 0, 0, "the optimum and the baseline on every event: %.1f s",
-                    design_now() - t0);
   }
   return DOGBOX_OK;
 }
