@@ -145,6 +145,88 @@ double geartooth_thickness_at(const geartooth_gear *g, double dy);
 double geartooth_x_sum_from_a(double m, int z1, int z2, double alpha, double a);
 double geartooth_a_from_x_sum(double m, int z1, int z2, double alpha, double x_sum);
 
+/* ---------------------------------------------- tolerances and inspection */
+
+/* Tooth thickness allowances of DIN 3967:1978: a designation is a deviation
+ * series (a, ab, b, bc, c, cd, d, e, f, g, h: the upper allowance A_sne) and a
+ * tolerance series (21..30: T_sn, so A_sni = A_sne − T_sn), both tabulated
+ * over the reference diameter (Tables 1 and 2). Designation k (0 ..
+ * GEARTOOTH_DIN3967_N − 1) is named "a21" .. "h30" (KISSsoft's spelling,
+ * "cd25"); geartooth_din3967_parse also takes DIN's "25cd" and returns the
+ * index or −1. geartooth_din3967 gives the normal allowances (m, <= 0) at
+ * reference diameter d (m); it refuses k outside and d beyond 10 m. */
+#define GEARTOOTH_DIN3967_N 110
+const char *geartooth_din3967_name(int k);
+int geartooth_din3967_parse(const char *designation);
+dogbox_status geartooth_din3967(int k, double d, double *upper, double *lower, dogbox_error *err);
+
+/* The ISO 1328-1:1995 tolerances of accuracy grade Q (1..12) for a gear of
+ * reference diameter d, module m and face width b (m): the standard's
+ * formulas at the geometric mean of the table range each value falls in,
+ * times 2^((Q−5)/2), rounded as its tables are. All in m. */
+typedef struct {
+  int grade;
+  double f_pt;     /* single pitch deviation */
+  double F_p;      /* total cumulative pitch deviation */
+  double F_alpha;  /* total profile deviation */
+  double f_falpha; /* profile form deviation */
+  double f_Halpha; /* profile slope deviation */
+  double F_beta;   /* total helix deviation */
+  double f_Hbeta;  /* helix slope deviation */
+} geartooth_iso1328_tolerances;
+void geartooth_iso1328(double d, double m, double b, int Q, geartooth_iso1328_tolerances *t);
+
+/* One gear as the inspection formulas need it (helix allowed, so that the
+ * published helical reports can be checked; dogbox's gears are spur):
+ * normal module, normal pressure angle, helix angle at d (rad), teeth,
+ * profile shift of the nominal tooth. */
+typedef struct {
+  double m_n, alpha_n, beta;
+  int z;
+  double x;
+} geartooth_measure_gear;
+/* Gear `gear` of a pair in those terms. */
+geartooth_measure_gear geartooth_measure_of(const geartooth_pair *p, int gear);
+
+/* Span measurement (base tangent length, DIN 3960 / ISO 21771): the number
+ * of teeth k spanned so that the anvils touch near d + 2 x m_n, and W_k over
+ * k teeth with the normal thickness allowance A_sn (m, 0: the nominal tooth;
+ * W_k moves by A_sn cos α_n). NAN / 0 on a gear out of range. */
+int geartooth_span_teeth(const geartooth_measure_gear *g);
+double geartooth_span(const geartooth_measure_gear *g, int k, double A_sn);
+
+/* Dimension over two balls M_dK (ISO 21771; for spur gears the same over
+ * two pins): the ball of diameter D_M in two spaces opposite (half a pitch
+ * off for an odd count), with the normal allowance A_sn; contact_diameter
+ * (may be NULL) receives the diameter the ball touches the flanks on. The
+ * theoretical ball touches on d + 2 x m_n (geartooth_ball_diameter); a
+ * shop takes the next ball it has. NAN on a gear out of range. */
+double geartooth_ball_diameter(const geartooth_measure_gear *g);
+double geartooth_over_balls(const geartooth_measure_gear *g, double D_M, double A_sn,
+                            double *contact_diameter);
+
+/* Backlash on the operating pitch circle from the allowances (DIN 3967):
+ * A_sn[gear][0] upper, [1] lower (normal, m, <= 0); A_a[0] upper, [1] lower
+ * centre-distance allowance (m). jt: circumferential (transverse) backlash,
+ * jn = jt cos α_n cos β the normal backlash, each [0] least (the thickest
+ * teeth at the shortest centre distance) and [1] most. */
+typedef struct {
+  double jt[2], jn[2];
+} geartooth_backlash;
+void geartooth_backlash_of(double alpha_n, double beta, double alpha_t, double alpha_wt,
+                           const double A_sn[2][2], const double A_a[2], geartooth_backlash *out);
+/* The same for a spur pair of geartooth. */
+void geartooth_pair_backlash(const geartooth_pair *p, const double A_sn[2][2], const double A_a[2],
+                             geartooth_backlash *out);
+
+/* The pair as it is cut with normal thickness allowances A_sn[gear] (<= 0):
+ * each tooth generated at x_E = x + A_sn / (2 m tan α), so thinner by
+ * |A_sn| at d with its root and fillet deeper, its tip circle unchanged; the
+ * checks and operating data stay the nominal pair's (ISO 6336 rates the
+ * nominal tooth). Profiles and outlines made from it are the cut gear. */
+dogbox_status geartooth_pair_thinned(const geartooth_pair *nominal, const double A_sn[2],
+                                     geartooth_pair *cut, dogbox_error *err);
+
 /* ---------------------------------------------------------- tooth profile */
 
 /* The half profile of one tooth in polar form around its centre line:

@@ -15,7 +15,7 @@
  *  - Tolerances: ISO 1328-1:1995 (single pitch f_pt, profile form f_fα, helix
  *    slope f_Hβ) as its tables give them: the formulas evaluated at the
  *    geometric mean of the d, m and b range the gear falls in, times
- *    2^((Q−5)/2), rounded by the standard's rule (range_mean, iso1328_round);
+ *    2^((Q−5)/2), rounded by the standard's rule (geartooth_iso1328, geartooth/tolerance.c);
  *    f_pb = f_pt cos α_t. KISSsoft's ISO 6336:2006 report for the NREL 5 MW
  *    stage 3 prints exactly these (f_pt 14/17, f_fα 18/22, f_Hβ 18/19 µm).
  *  - Y_F, Y_S: method B (6336-3 6.2) with the G/H/ϑ iteration for a rack
@@ -99,41 +99,22 @@ static dogbox_status geometry(const strength_input *in, geo *g, dogbox_error *er
 
 /* ------------------------------------------------------ ISO 1328 tolerances */
 
-static double grade_factor(int Q) { return pow(2.0, 0.5 * (Q - 5)); }
-
-/* The ISO 1328-1:1995 tables are the formulas evaluated at the geometric
- * mean of the range limits of d, m and b (a value on a limit belongs to the
- * lower range); beyond the first and last limit the value itself is used
- * (the standard does not cover it). Range limits in mm. */
-static const double D_LIMITS[] = {5, 20, 50, 125, 280, 560, 1000, 1600, 2500, 4000, 6000, 8000, 10000};
-static const double M_LIMITS[] = {0.5, 2, 3.5, 6, 10, 16, 25, 40, 70};
-static const double B_LIMITS[] = {4, 10, 20, 40, 80, 160, 250, 400, 650, 1000};
-static double range_mean(double v, const double *lim, size_t n) {
-  if (v <= lim[0] || v > lim[n - 1]) return v;
-  for (size_t k = 1; k < n; ++k)
-    if (v <= lim[k]) return sqrt(lim[k - 1] * lim[k]);
-  return v;
-}
-#define RANGE(v, L) range_mean((v), (L), sizeof(L) / sizeof *(L))
-/* ISO 1328-1:1995 rounding of a tolerance (clause not verified): above
- * 10 µm to the whole µm, 5..10 µm to 0.5 µm, below 5 µm to 0.1 µm. */
-static double iso1328_round(double t) {
-  if (t > 10.0) return floor(t + 0.5);
-  if (t >= 5.0) return 0.5 * floor(2.0 * t + 0.5);
-  return 0.1 * floor(10.0 * t + 0.5);
-}
-/* ISO 1328-1:1995 tolerance formulas (clause not verified), µm with d, m, b in mm */
+/* geartooth's ISO 1328-1:1995 tolerances (the same the gear data sheet
+ * prints), in µm with d, m, b in mm as the formulas below use them */
 static double tol_fpt(double d, double m, int Q) {
-  d = RANGE(d, D_LIMITS), m = RANGE(m, M_LIMITS);
-  return iso1328_round((0.3 * (m + 0.4 * sqrt(d)) + 4.0) * grade_factor(Q));
+  geartooth_iso1328_tolerances t;
+  geartooth_iso1328(d * 1e-3, m * 1e-3, 1e-3, Q, &t);
+  return t.f_pt * 1e6;
 }
 static double tol_ffa(double d, double m, int Q) {
-  d = RANGE(d, D_LIMITS), m = RANGE(m, M_LIMITS);
-  return iso1328_round((2.5 * sqrt(m) + 0.17 * sqrt(d) + 0.5) * grade_factor(Q));
+  geartooth_iso1328_tolerances t;
+  geartooth_iso1328(d * 1e-3, m * 1e-3, 1e-3, Q, &t);
+  return t.f_falpha * 1e6;
 }
 static double tol_fHb(double d, double b, int Q) {
-  d = RANGE(d, D_LIMITS), b = RANGE(b, B_LIMITS);
-  return iso1328_round((0.07 * sqrt(d) + 0.45 * sqrt(b) + 3.0) * grade_factor(Q));
+  geartooth_iso1328_tolerances t;
+  geartooth_iso1328(d * 1e-3, 1e-3, b * 1e-3, Q, &t);
+  return t.f_Hbeta * 1e6;
 }
 
 /* ------------------------------------------------------------ running-in */

@@ -294,6 +294,202 @@ static void free_module_design_procedure(void **state) {
   assert_non_null(strstr(ch, "no pressure angle"));
 }
 
+
+/* ------------------------------------------------ tolerances, inspection
+ * KISSsoft 03/2017 reports of the NREL 5 MW gearbox (gfsReboucas/Drivetrain
+ * at commit 2a41bf1c, @NREL_5MW/stage_01.rtf .. stage_03.rtf, section 6
+ * "Measurements for tooth thickness" and 7 "Gear accuracy"); the profile
+ * shifts to all their digits from the projects beside them (stage_0N.Z01x,
+ * ZR[i].x.nul), as the reports print four. Stage 1 and 2 are the spur
+ * sun-planet meshes, stage 3 the helical parallel stage (β 10°). Every value
+ * is checked to its printed digit: |got − printed| <= half a unit of the
+ * last digit. */
+
+static void printed(const char *what, int stage, int gear, double got, double value,
+                    int decimals) {
+  double half = 0.5 * pow(10.0, -decimals);
+  if (!(fabs(got - value) <= half * (1 + 1e-9)))
+    fail_msg("stage %d gear %d %s: got %.*f, KISSsoft prints %.*f", stage, gear, what,
+             decimals + 3, got, decimals, value);
+}
+
+typedef struct {
+  int stage, gear;
+  double m_n, beta_deg;
+  int z;
+  double x, d_mm, b_mm;
+  const char *din;                 /* the report's tooth thickness deviation */
+  double A_e, A_i;                 /* mm, printed */
+  int k;
+  double W, We, Wi;                /* mm */
+  double DM_theory, DM;            /* mm: theoretical and effective ball */
+  double M, Me, Mi;                /* mm */
+  double fpt, Fa, Fb, Fp, ffa, fHa, fHb; /* µm */
+} kiss_gear;
+
+static const kiss_gear KISS[] = {
+    {1, 1, 45, 0, 19, 0.617, 855.0, 491, "cd25", -0.175, -0.255, 3, 363.082, 362.917, 362.842,
+     94.950, 95, 1050.690, 1050.390, 1050.253, 33, 42, 30, 81, 33, 27, 21},
+    {1, 2, 45, 0, 17, 0.8021342559, 765.0, 491, "cd25", -0.175, -0.255, 3, 367.520, 367.356,
+     367.281, 106.193, 110, 1008.755, 1008.484, 1008.360, 33, 42, 30, 81, 33, 27, 21},
+    {2, 1, 21, 0, 18, 0.389, 378.0, 550, "cd25", -0.130, -0.190, 3, 165.869, 165.747, 165.690,
+     41.072, 45, 466.306, 466.079, 465.974, 18, 27, 29, 54, 21, 17, 21},
+    {2, 2, 21, 0, 36, 0.5038693136, 756.0, 550, "cd25", -0.175, -0.255, 5, 296.803, 296.638,
+     296.563, 38.726, 40, 836.492, 836.128, 835.961, 19, 30, 30, 67, 23, 19, 21},
+    {3, 1, 14, 10, 24, 0.48, 341.183, 360, "cd25", -0.130, -0.190, 4, 154.167, 154.045, 153.989,
+     NAN, 28, 397.284, 397.035, 396.921, 14, 23, 25, 50, 18, 15, 18},
+    {3, 2, 14, 10, 95, 0.6690873067, 1350.517, 360, "cd25", -0.240, -0.340, 13, 542.490, 542.264,
+     542.171, NAN, 25, 1404.574, 1403.997, 1403.756, 17, 28, 27, 78, 22, 18, 19},
+};
+
+static void din3967_allowances(void **state) {
+  (void)state;
+  dogbox_error err;
+  for (size_t c = 0; c < sizeof KISS / sizeof *KISS; ++c) {
+    const kiss_gear *g = &KISS[c];
+    int k = geartooth_din3967_parse(g->din);
+    assert_true(k >= 0);
+    assert_string_equal(geartooth_din3967_name(k), g->din);
+    double up, lo;
+    assert_int_equal(geartooth_din3967(k, g->d_mm * 1e-3, &up, &lo, &err), DOGBOX_OK);
+    printed("A_sne", g->stage, g->gear, up * 1e3, g->A_e, 3);
+    printed("A_sni", g->stage, g->gear, lo * 1e3, g->A_i, 3);
+  }
+  /* the ring gears of stages 1 and 2 (d 2520 and 1953 mm), also cd25 */
+  double up, lo;
+  int cd25 = geartooth_din3967_parse("25cd");
+  assert_int_equal(cd25, geartooth_din3967_parse("cd25"));
+  assert_int_equal(geartooth_din3967(cd25, 2.520, &up, &lo, &err), DOGBOX_OK);
+  printed("A_sne (ring)", 1, 3, up * 1e3, -0.430, 3);
+  printed("A_sni (ring)", 1, 3, lo * 1e3, -0.590, 3);
+  assert_int_equal(geartooth_din3967(cd25, 1.953, &up, &lo, &err), DOGBOX_OK);
+  printed("A_sne (ring)", 2, 3, up * 1e3, -0.320, 3);
+  printed("A_sni (ring)", 2, 3, lo * 1e3, -0.450, 3);
+  /* DIN 3967 3.4's own example: 27cd at d = 100 mm is −70 / −170 µm */
+  assert_int_equal(geartooth_din3967(geartooth_din3967_parse("27cd"), 0.1, &up, &lo, &err), 0);
+  assert_true(fabs(up + 70e-6) < 1e-12 && fabs(lo + 170e-6) < 1e-12);
+  /* a diameter on a range limit belongs to the lower range (50 mm: cd −54) */
+  assert_int_equal(geartooth_din3967(cd25, 0.050, &up, &lo, &err), 0);
+  assert_true(fabs(up + 54e-6) < 1e-12 && fabs(lo + 84e-6) < 1e-12);
+  /* refusals */
+  assert_int_equal(geartooth_din3967_parse("cd31"), -1);
+  assert_int_equal(geartooth_din3967_parse("k25"), -1);
+  assert_int_equal(geartooth_din3967_parse("cd2"), -1);
+  assert_int_equal(geartooth_din3967(cd25, 11.0, &up, &lo, &err), DOGBOX_BAD_INPUT);
+  assert_int_equal(geartooth_din3967(GEARTOOTH_DIN3967_N, 0.1, &up, &lo, &err), DOGBOX_BAD_INPUT);
+}
+
+static void span_and_balls_against_kisssoft(void **state) {
+  (void)state;
+  for (size_t c = 0; c < sizeof KISS / sizeof *KISS; ++c) {
+    const kiss_gear *g = &KISS[c];
+    geartooth_measure_gear mg = {g->m_n * 1e-3, 20 * DEG, g->beta_deg * DEG, g->z, g->x};
+    int k = geartooth_span_teeth(&mg);
+    if (k != g->k) fail_msg("stage %d gear %d: k = %d, KISSsoft %d", g->stage, g->gear, k, g->k);
+    printed("W_k", g->stage, g->gear, geartooth_span(&mg, k, 0) * 1e3, g->W, 3);
+    printed("W_k.e", g->stage, g->gear, geartooth_span(&mg, k, g->A_e * 1e-3) * 1e3, g->We, 3);
+    printed("W_k.i", g->stage, g->gear, geartooth_span(&mg, k, g->A_i * 1e-3) * 1e3, g->Wi, 3);
+    if (!isnan(g->DM_theory)) /* spur: the ball touching on d + 2 x m */
+      printed("D_M theoretical", g->stage, g->gear, geartooth_ball_diameter(&mg) * 1e3,
+              g->DM_theory, 3);
+    double D = g->DM * 1e-3, dc;
+    printed("M_dK", g->stage, g->gear, geartooth_over_balls(&mg, D, 0, &dc) * 1e3, g->M, 3);
+    printed("M_dK.e", g->stage, g->gear, geartooth_over_balls(&mg, D, g->A_e * 1e-3, NULL) * 1e3,
+            g->Me, 3);
+    printed("M_dK.i", g->stage, g->gear, geartooth_over_balls(&mg, D, g->A_i * 1e-3, NULL) * 1e3,
+            g->Mi, 3);
+    /* the theoretical ball touches where it was made to touch */
+    if (!isnan(g->DM_theory)) {
+      double dy = (g->z * g->m_n + 2 * g->x * g->m_n) * 1e-3, dct;
+      geartooth_over_balls(&mg, geartooth_ball_diameter(&mg), 0, &dct);
+      assert_true(fabs(dct - dy) < 1e-9 * dy);
+    }
+  }
+}
+
+static void iso1328_against_kisssoft(void **state) {
+  (void)state;
+  for (size_t c = 0; c < sizeof KISS / sizeof *KISS; ++c) {
+    const kiss_gear *g = &KISS[c];
+    geartooth_iso1328_tolerances t;
+    geartooth_iso1328(g->d_mm * 1e-3, g->m_n * 1e-3, g->b_mm * 1e-3, 6, &t);
+    printed("f_pt", g->stage, g->gear, t.f_pt * 1e6, g->fpt, 0);
+    printed("F_alpha", g->stage, g->gear, t.F_alpha * 1e6, g->Fa, 0);
+    printed("F_beta", g->stage, g->gear, t.F_beta * 1e6, g->Fb, 0);
+    printed("F_p", g->stage, g->gear, t.F_p * 1e6, g->Fp, 0);
+    printed("f_falpha", g->stage, g->gear, t.f_falpha * 1e6, g->ffa, 0);
+    printed("f_Halpha", g->stage, g->gear, t.f_Halpha * 1e6, g->fHa, 0);
+    printed("f_Hbeta", g->stage, g->gear, t.f_Hbeta * 1e6, g->fHb, 0);
+  }
+}
+
+/* Backlash from the allowances and the centre-distance allowance, by hand
+ * (the formula with the numbers) and against the three printed meshes. */
+static void backlash_from_allowances(void **state) {
+  (void)state;
+  const struct {
+    int stage;
+    double m, beta, a; /* mm, deg, mm (the projects' ZP[0].a) */
+    int z1, z2;
+    double A[2][2], Aa;  /* mm: [gear][upper, lower]; ± Aa (ISO 286 js) */
+    double jt[2], jn[2]; /* printed: most, least */
+  } M[] = {
+      {1, 45, 0, 863, 19, 17, {{-0.175, -0.255}, {-0.175, -0.255}}, 0.045, {0.591, 0.325}, {0.556, 0.305}},
+      {2, 21, 0, 584, 18, 36, {{-0.130, -0.190}, {-0.175, -0.255}}, 0.035, {0.490, 0.283}, {0.460, 0.266}},
+      {3, 14, 10, 861, 24, 95, {{-0.130, -0.190}, {-0.240, -0.340}}, 0.028, {0.571, 0.359}, {0.529, 0.332}},
+  };
+  for (size_t c = 0; c < sizeof M / sizeof *M; ++c) {
+    double an = 20 * DEG, b = M[c].beta * DEG, at = atan(tan(an) / cos(b));
+    double ad = M[c].m / cos(b) * (M[c].z1 + M[c].z2) / 2, awt = acos(ad * cos(at) / M[c].a);
+    double A[2][2], Aa[2] = {M[c].Aa * 1e-3, -M[c].Aa * 1e-3};
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) A[i][j] = M[c].A[i][j] * 1e-3;
+    geartooth_backlash bl;
+    geartooth_backlash_of(an, b, at, awt, A, Aa, &bl);
+    printed("j_t max", M[c].stage, 0, bl.jt[1] * 1e3, M[c].jt[0], 3);
+    printed("j_t min", M[c].stage, 0, bl.jt[0] * 1e3, M[c].jt[1], 3);
+    printed("j_n max", M[c].stage, 0, bl.jn[1] * 1e3, M[c].jn[0], 3);
+    printed("j_n min", M[c].stage, 0, bl.jn[0] * 1e3, M[c].jn[1], 3);
+  }
+  /* by hand, the default car's stock pair: m 2.5, 14:36, a = 62.5 (α_wt = 20°),
+   * cd25 on both (d 35 and 90 mm: −54/−84 and −70/−110 µm), ±15 µm: the least
+   * backlash is the thickest teeth at the shortest distance */
+  geartooth_pair p = make(2.5e-3, 14, 36, 0.25, -0.25, 0, &ISO53A);
+  double A[2][2] = {{-54e-6, -84e-6}, {-70e-6, -110e-6}}, Aa[2] = {15e-6, -15e-6};
+  geartooth_backlash bl;
+  geartooth_pair_backlash(&p, A, Aa, &bl);
+  double t20 = tan(20 * DEG);
+  assert_true(fabs(bl.jt[0] - (124e-6 - 2 * 15e-6 * t20)) < 1e-12);
+  assert_true(fabs(bl.jt[1] - (194e-6 + 2 * 15e-6 * t20)) < 1e-12);
+  assert_true(fabs(bl.jn[0] - bl.jt[0] * cos(20 * DEG)) < 1e-15);
+}
+
+/* The cut tooth: thinner by |A_sn| on the reference circle, generated deeper
+ * (x_E), the tip kept; its W_k and M_dK are the nominal ones with the
+ * allowance. */
+static void thinned_tooth(void **state) {
+  (void)state;
+  geartooth_pair p = make(2.5e-3, 14, 36, 0.25, -0.25, 0, &ISO53A), c;
+  double A[2] = {-69e-6, -90e-6};
+  dogbox_error err;
+  assert_int_equal(geartooth_pair_thinned(&p, A, &c, &err), DOGBOX_OK);
+  for (int i = 0; i < 2; ++i) {
+    assert_true(fabs(c.g[i].s - (p.g[i].s + A[i])) < 1e-12);
+    assert_true(fabs(c.g[i].da - p.g[i].da) < 1e-15);
+    assert_true(c.g[i].df < p.g[i].df);
+    assert_true(fabs((p.g[i].df - c.g[i].df) - (-A[i]) / tan(20 * DEG)) < 1e-12);
+    /* the space width of the cut gear is the nominal space + |A_sn| */
+    geartooth_measure_gear nm = geartooth_measure_of(&p, i), cm = geartooth_measure_of(&c, i);
+    int k = geartooth_span_teeth(&nm);
+    assert_true(fabs(geartooth_span(&cm, k, 0) - geartooth_span(&nm, k, A[i])) < 1e-12);
+    double D = geartooth_ball_diameter(&nm);
+    assert_true(fabs(geartooth_over_balls(&cm, D, 0, NULL) - geartooth_over_balls(&nm, D, A[i], NULL)) <
+                1e-12);
+  }
+  double bad[2] = {10e-6, 0};
+  assert_int_equal(geartooth_pair_thinned(&p, bad, &c, &err), DOGBOX_BAD_INPUT);
+}
+
 int main(void) {
   dogbox_ctx_init(NULL); /* turns GSL's abort handler off */
   const struct CMUnitTest tests[] = {
@@ -306,6 +502,11 @@ int main(void) {
       cmocka_unit_test(bad_inputs),
       cmocka_unit_test(free_module),
       cmocka_unit_test(free_module_design_procedure),
+      cmocka_unit_test(din3967_allowances),
+      cmocka_unit_test(span_and_balls_against_kisssoft),
+      cmocka_unit_test(iso1328_against_kisssoft),
+      cmocka_unit_test(backlash_from_allowances),
+      cmocka_unit_test(thinned_tooth),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
