@@ -42,10 +42,17 @@ dogbox_status cad_fit_arcs(const geartooth_contour *c, double tol, cad_arcpath *
 void cad_arcpath_free(cad_arcpath *p);
 
 /* DXF R12 ASCII for wire EDM: $INSUNITS = 4 (mm), one closed POLYLINE with
- * bulges per contour, on the contour's layer (TEETH, BORE, POCKETS, DOGS).
+ * bulges per contour, on the contour's layer (TEETH, BORE, POCKETS, DOGS;
+ * DATA holds the data sheet when one is given).
  * tol is the chordal tolerance of the arc fit (1 µm by default). */
 dogbox_status cad_dxf_write(const char *path, const geartooth_outline *o, double tol,
                             cad_fit_stats *st, dogbox_error *err);
+/* The same with the gear's data sheet: n_lines lines of text (printable
+ * ASCII; others become '?') as TEXT entities beside the gear on the layer
+ * DATA. */
+dogbox_status cad_dxf_write_sheet(const char *path, const geartooth_outline *o, double tol,
+                                  const char *const *lines, size_t n_lines, cad_fit_stats *st,
+                                  dogbox_error *err);
 
 /* SVG drawing of the pair in mesh: gear 1 at the origin, gear 2 at the
  * centre distance, turned so that the teeth engage on the line of centres;

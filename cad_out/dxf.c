@@ -11,7 +11,7 @@
 static const struct {
   const char *name;
   int colour;
-} LAYERS[] = {{"TEETH", 7}, {"BORE", 1}, {"POCKETS", 3}, {"DOGS", 5}};
+} LAYERS[] = {{"TEETH", 7}, {"BORE", 1}, {"POCKETS", 3}, {"DOGS", 5}, {"DATA", 2}};
 #define N_LAYERS (sizeof LAYERS / sizeof LAYERS[0])
 
 static void pair_s(FILE *f, int code, const char *v) { fprintf(f, "%3d\n%s\n", code, v); }
@@ -21,6 +21,12 @@ static void pair_d(FILE *f, int code, double v) { fprintf(f, "%3d\n%.10f\n", cod
 
 dogbox_status cad_dxf_write(const char *path, const geartooth_outline *o, double tol,
                             cad_fit_stats *st, dogbox_error *err) {
+  return cad_dxf_write_sheet(path, o, tol, NULL, 0, st, err);
+}
+
+dogbox_status cad_dxf_write_sheet(const char *path, const geartooth_outline *o, double tol,
+                                  const char *const *lines, size_t n_lines, cad_fit_stats *st,
+                                  dogbox_error *err) {
   memset(st, 0, sizeof *st);
   char tmp[1200];
   FILE *f = cad_open_tmp(path, tmp, sizeof tmp, err);
@@ -74,6 +80,21 @@ dogbox_status cad_dxf_write(const char *path, const geartooth_outline *o, double
     pair_s(f, 0, "SEQEND");
     pair_s(f, 8, c->layer);
     cad_arcpath_free(&ap);
+  }
+  /* the data sheet: one TEXT per line beside the gear, on its own layer (a
+   * CAM system that cuts TEETH, BORE and POCKETS ignores it) */
+  double h = fmax(0.02 * R, 1.0), x0 = R + 4 * h;
+  for (size_t i = 0; i < n_lines; ++i) {
+    char t[256];
+    size_t q = 0;
+    for (const char *c = lines[i]; *c && q + 1 < sizeof t; ++c) /* R12 text: printable ASCII */
+      t[q++] = (*c >= 32 && *c < 127) ? *c : '?';
+    t[q] = 0;
+    pair_s(f, 0, "TEXT");
+    pair_s(f, 8, "DATA");
+    pair_d(f, 10, x0), pair_d(f, 20, R - 1.6 * h * (double)(i + 1)), pair_d(f, 30, 0);
+    pair_d(f, 40, h);
+    pair_s(f, 1, t);
   }
   pair_s(f, 0, "ENDSEC");
   pair_s(f, 0, "EOF");

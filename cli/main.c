@@ -142,8 +142,8 @@ static int cmd_design(int argc, char **argv) {
   const char *out = a.out ? a.out : "out";
   dogbox_ctx ctx;
   cli_log log;
-  /* analytic, [optimiser], gears, strength, [FE], laps */
-  cli_ctx_init(&ctx, &log, 4 + car.optimiser.in_design + car.fea.in_design);
+  /* analytic, [optimiser], gears with their widths, [FE], laps */
+  cli_ctx_init(&ctx, &log, 3 + car.optimiser.in_design + car.fea.in_design);
   char text[DOGBOX_PLACE_MAX + DOGBOX_MSG_MAX + 700];
   io_outdir od; /* first, so that a bad folder fails before any computation */
   io_track_set tracks;

@@ -35,6 +35,8 @@ typedef struct {
   const design_material_db *materials;
 } design_run_in;
 
+#define DESIGN_WIDTH_ROUNDS 12
+
 typedef struct {
   design_car car; /* the car as designed: the gearbox the optimiser chose is in it */
   int optimised;  /* optimiser.in_design: the optimiser, teeth and usage ran */
@@ -45,7 +47,13 @@ typedef struct {
   design_usage_result usage;
   design_material material;
   design_pairs_result pairs;
+  design_arrangement_result arrangement;
   design_rating_result rating;
+  /* the width loop: every pair sized, rounded up to strength.width_step_mm,
+   * x1 chosen again at that width, until no width changes */
+  int width_rounds;                                     /* rounds it took */
+  double width_history[DESIGN_WIDTH_ROUNDS][DESIGN_MAX_PAIRS]; /* the widths each round started with, m */
+  int width_converged;                                  /* 0: stopped at the last round */
   design_drum_result drum;
   int have_bodies; /* fea.in_design */
   design_bodies_result bodies;

@@ -43,6 +43,15 @@ geartooth_body_params design_car_body(const design_car *car, int feature) {
   return b;
 }
 
+geartooth_body_params design_car_gear_body(const design_car *car, int k, int gear) {
+  const design_gear_pair *gp = &car->gears.pairs[k];
+  geartooth_body_params b = design_car_body(car, gp->body[gear]);
+  b.feature_r_in = gp->band[gear][0], b.feature_r_out = gp->band[gear][1];
+  /* pockets are wider than the dogs by the engagement window (§7.2) */
+  if (gp->body[gear] == GEARTOOTH_BODY_POCKETS) b.feature_angle += car->gear_body.engagement_window;
+  return b;
+}
+
 const char *design_material_name(int k) {
   static const char *const NAME[DESIGN_N_MATERIALS] = {"calmax", "42crmo4_qt", "18crnimo7_6"};
   return k >= 0 && k < DESIGN_N_MATERIALS ? NAME[k] : NULL;

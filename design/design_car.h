@@ -31,6 +31,16 @@ typedef struct {
   int body[2];                /* geartooth_feature of pinion and wheel */
   double tip_diameter_max[2]; /* m, 0: no limit */
   size_t tip_diameter_max_len;
+  /* tooth thickness allowances (normal, m): upper and lower of the pinion,
+   * then of the wheel; allowance_len 0: gears.thickness_tolerance */
+  double allowance[4];
+  size_t allowance_len;
+  int stock;                  /* 1: the stock pair (§7.1): rated, checked, not redrawn */
+  /* the radial band of each gear's pockets or dogs (r_in, r_out, m), set by
+   * the design's arrangement so that a ring and its mate share it; 0: from
+   * gear_body.hub_min_mm and rim_min_mm (not a car-file key) */
+  double band[2][2];
+  double x2;                  /* wheel profile shift; NAN: −x1 (eq. 212) */
 } design_gear_pair;
 
 /* One track of optimiser.tracks. */
@@ -41,10 +51,13 @@ typedef struct {
 
 /* One sliding gear of shiftdrum.sliders (thesis §7.2). */
 typedef struct {
-  int gear;       /* 1-based gear (row of gears.pairs) */
+  int gear;       /* 1-based gear (row of gears.pairs); 0 for a dog ring */
   int shaft;      /* 0 input, 1 output (shiftdrum_shaft_name) */
   int engages[2]; /* gears it engages */
   size_t engages_len;
+  int ring;       /* 1: a separate dog ring, not a gear */
+  int between[2]; /* a ring: the two gears, next to each other in the order, it sits between */
+  size_t between_len;
 } design_drum_slider;
 
 typedef struct {
@@ -77,6 +90,10 @@ typedef struct {
     double eps_alpha_min;
     double clearance_min_module;  /* c >= this × m */
     double wire_diameter, spark_gap, dxf_tolerance; /* m */
+    int thickness_tolerance;      /* DIN 3967 designation (geartooth_din3967_name) */
+    double cut_in_band;           /* where the files are cut: 0 upper allowance .. 1 lower */
+    double centre_allowance[2];   /* m: upper, lower; centre_allowance_len 0: ISO 286 js7 */
+    size_t centre_allowance_len;
     design_gear_pair pairs[DESIGN_MAX_PAIRS];
     size_t n_pairs;
   } gears;
@@ -85,6 +102,9 @@ typedef struct {
     int spline_teeth, feature_count;
     double feature_angle, corner_radius; /* rad, m */
     double dog_height;                   /* m, dogs proud of the face */
+    double engagement_window;            /* rad: pocket angle − dog angle */
+    double dog_backcut;                  /* rad: hook angle of the dogs' and pockets' drive flanks */
+    double dog_friction;                 /* friction coefficient on the dog flanks */
   } gear_body;
   /* the lap simulation (thesis §2.3, §3, §5.5) */
   sim_lap_settings lap;       /* fit_n, telemetry_dt and downshift_double_shift derived */
@@ -137,6 +157,7 @@ typedef struct {
     int final_drive_teeth[2];
     size_t final_drive_len;
     double width_min, width_max; /* m */
+    double width_step;           /* m: sized widths are rounded up to a multiple */
   } strength;
   /* the shift drum (thesis §7.2) */
   struct {
@@ -149,6 +170,8 @@ typedef struct {
     double drum_diameter, follower_diameter, groove_depth, groove_radius_min; /* m */
     double pressure_angle_max; /* rad */
     double wall_min, end_wall, stl_tolerance; /* m */
+    double turn_time;  /* s the drum takes for one shift angle; NAN: shifting.shift_time_s */
+    double ring_width; /* m: axial width of a dog ring's body (dogs stand on both faces) */
   } shiftdrum;
 } design_car;
 
@@ -162,6 +185,8 @@ void design_car_derive(design_car *car);
 geartooth_rack design_car_rack(const design_car *car);
 geartooth_limits design_car_limits(const design_car *car, double module);
 geartooth_body_params design_car_body(const design_car *car, int feature);
+/* The body of gear `gear` (0 pinion, 1 wheel) of pair k: its feature and band. */
+geartooth_body_params design_car_gear_body(const design_car *car, int k, int gear);
 
 /* The gear materials a car file may name (strength.material), in the order
  * of the enumeration: "calmax", "42crmo4_qt", "18crnimo7_6"; NULL outside.

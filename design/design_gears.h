@@ -56,12 +56,37 @@ dogbox_status design_material_resolve(dogbox_ctx *ctx, const design_car *car,
 
 /* ------------------------------------------------------------ gear pairs */
 
+/* The data sheet of one gear, the table its drawing carries: the nominal
+ * geometry is the pair's; here the accuracy grade's ISO 1328-1 tolerances,
+ * the tooth thickness allowances and the inspection dimensions with their
+ * limits. Lengths in m. */
 typedef struct {
-  geartooth_pair pair;
+  double A_sn[2];        /* upper, lower normal tooth thickness allowance (<= 0) */
+  double A_cut;          /* the allowance the files are cut at */
+  char source[48];       /* "DIN 3967 cd25" or "gears.pairs[k].thickness_allowance_um" */
+  geartooth_iso1328_tolerances iso1328;
+  int k;                 /* teeth spanned */
+  double W[3];           /* W_k: nominal, at the upper allowance (largest), at the lower */
+  double D_M_theory, D_M; /* ball touching on d + 2 x m, and the ball used (next 0.5 mm up) */
+  double M[3];           /* M_dK: nominal, upper, lower */
+  double d_contact;      /* where the ball touches the flanks (nominal tooth) */
+  int ball_ok;           /* the ball touches the involute (d_Ff..d_a) and stands above the tip */
+} design_gear_sheet;
+
+/* The ball diameters a shop is assumed to hold: multiples of this (m). */
+#define DESIGN_BALL_STEP 0.5e-3
+
+typedef struct {
+  geartooth_pair pair;        /* nominal: the checks and ISO 6336 rate it */
+  geartooth_pair cut;         /* as cut at gears.cut_in_band of the allowances: the outlines' */
   geartooth_outline outline[2];
   double face_width; /* m */
   int have_outline;
+  int stock;         /* the stock pair: not redrawn */
   char changes[400]; /* what the §7.3 design procedure adjusted, "" if nothing */
+  design_gear_sheet sheet[2];
+  double A_a[2];               /* centre distance allowances, upper and lower, m */
+  geartooth_backlash backlash; /* least and most, from the allowances */
 } design_pair;
 
 /* Pair k (0-based) of the car's gears.pairs at the car's centre distance,
@@ -74,6 +99,12 @@ dogbox_status design_pair_from_params(dogbox_error *err, const design_car *car,
                                       const geartooth_pair_params *p, double width,
                                       design_pair *out);
 void design_pair_free(design_pair *p);
+
+/* The centre distance allowances of the car: gears.centre_distance_allowance_um,
+ * else ISO 286 js7 of the centre distance (±IT7/2). */
+void design_centre_allowance(const design_car *car, double A_a[2]);
+/* ISO 286-1 standard tolerance IT5..IT9 of a size (m; up to 3150 mm), m; NAN outside. */
+double design_iso286_it(double size, int grade);
 
 /* Where a pair's profile shift came from (thesis §7.3 with x2 = −x1). */
 #define DESIGN_X1_NOTE 512

@@ -13,6 +13,51 @@
 
 DOGBOX_BEGIN_DECLS
 
+/* ------------------------------------------------------ the arrangement */
+
+/* Which gear is engaged by what (thesis §7.2). Every gear pair has one gear
+ * that turns free on its shaft and is engaged by dogs: those of a sliding
+ * gear next to it on that shaft (splined to it; its own pair's other gear
+ * then turns free) or of a separate dog ring in the gap beside it. The dogs
+ * (gear_body.feature_count of feature_angle_deg) and the pockets they enter
+ * (engagement_window_deg wider) share one radial band, which must lie
+ * between hub and rim (gear_body.hub_min_mm, rim_min_mm, corner_radius_mm)
+ * of the slider and of every gear it engages; a ring's band reaches from
+ * its spline to the other shaft less the least tip clearance and its rim.
+ * The stock pair's gears carry no new dogs, and its pinion (part of the
+ * shaft, §7.1) never turns free. */
+typedef struct {
+  const design_pairs_result *pairs; /* built: the cut teeth give the root circles */
+} design_arrangement_in;
+
+typedef struct {
+  int found;             /* every gear is engaged, every band fits, the drum can be made */
+  int from_car;          /* it is the car file's shiftdrum arrangement */
+  char car_refusal[700]; /* why the car file's was not taken ("" when it was) */
+  char none_reason[900]; /* found 0: why no arrangement exists */
+  long candidates;       /* arrangements examined by the search */
+  int order[DESIGN_MAX_PAIRS];
+  size_t order_len;
+  design_drum_slider sliders[DESIGN_MAX_PAIRS];
+  size_t n_sliders;
+  int feature[DESIGN_MAX_PAIRS][2];       /* geartooth_feature of each gear */
+  double band[DESIGN_MAX_PAIRS][2][2];    /* its pockets' or dogs' band, m */
+  double slider_band[DESIGN_MAX_PAIRS][2]; /* the band of each slider's dogs, m */
+  double ring_outer;                      /* outer radius of a dog ring, m */
+} design_arrangement_result;
+
+/* The car's arrangement when it engages every gear with rings that fit and
+ * its drum can be made; else the search's (fewest forks, then fewest dog
+ * rings, the car's gear order first). found 0 is not an error: the result
+ * says why no arrangement exists (a failing verdict). */
+dogbox_status design_arrangement(dogbox_ctx *ctx, const design_car *car,
+                                 const design_arrangement_in *in, design_arrangement_result *out);
+/* Writes the arrangement into the car: shiftdrum.order and sliders, and
+ * every gear's body feature and band. */
+void design_arrangement_adopt(const design_arrangement_result *a, design_car *car);
+/* One line: "order 2 5 3 4 1; dog ring (output shaft, between 2 and 5) engages 2, 5; ..." */
+void design_arrangement_describe(const design_arrangement_result *a, char *text, size_t len);
+
 /* ------------------------------------------------------------ the drum */
 
 typedef struct {

@@ -41,7 +41,10 @@ dogbox_status design_drum(dogbox_ctx *ctx, const design_car *car, const design_d
     p.slider[s].shaft = sl->shaft ? SHIFTDRUM_OUTPUT : SHIFTDRUM_INPUT;
     p.slider[s].engages[0] = sl->engages[0];
     p.slider[s].engages[1] = sl->engages_len > 1 ? sl->engages[1] : 0;
+    p.slider[s].ring = sl->ring;
+    p.slider[s].between[0] = sl->between[0], p.slider[s].between[1] = sl->between[1];
   }
+  p.ring_width = car->shiftdrum.ring_width;
   p.centre_distance = car->gearbox.centre_distance;
   /* the least tip/root clearance the gear step allows, at the smallest module */
   double m_min = HUGE_VAL;

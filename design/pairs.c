@@ -9,17 +9,110 @@
 
 #include "internal.h"
 
-static dogbox_status outlines(dogbox_error *err, const design_car *car, design_pair *s,
-                              const int feature[2]) {
+static dogbox_status outlines(dogbox_error *err, const design_car *car, int k, design_pair *s) {
   for (int i = 0; i < 2; ++i) {
-    geartooth_body_params b = design_car_body(car, feature[i]);
-    dogbox_status st = geartooth_outline_make(&s->pair, i, &b, &s->outline[i], err);
+    geartooth_body_params b =
+        k >= 0 ? design_car_gear_body(car, k, i) : design_car_body(car, GEARTOOTH_BODY_NONE);
+    dogbox_status st = geartooth_outline_make(&s->cut, i, &b, &s->outline[i], err);
     if (st) {
       if (i) geartooth_outline_free(&s->outline[0]);
       return st;
     }
   }
   s->have_outline = 1;
+  return DOGBOX_OK;
+}
+
+/* ISO 286-1 IT5..IT9 for sizes up to 3150 mm (its Table 1), µm */
+static const double IT_LIMITS[21] = {3,   6,   10,  18,  30,   50,   80,   120,  180,  250, 315,
+                                     400, 500, 630, 800, 1000, 1250, 1600, 2000, 2500, 3150};
+static const short IT_TABLE[5][21] = {
+    {4, 5, 6, 8, 9, 11, 13, 15, 18, 20, 23, 25, 27, 32, 36, 40, 47, 55, 65, 78, 96},
+    {6, 8, 9, 11, 13, 16, 19, 22, 25, 29, 32, 36, 40, 44, 50, 56, 66, 78, 92, 110, 135},
+    {10, 12, 15, 18, 21, 25, 30, 35, 40, 46, 52, 57, 63, 70, 80, 90, 105, 125, 150, 175, 210},
+    {14, 18, 22, 27, 33, 39, 46, 54, 63, 72, 81, 89, 97, 110, 125, 140, 165, 195, 230, 280, 330},
+    {25, 30, 36, 43, 52, 62, 74, 87, 100, 115, 130, 140, 155, 175, 200, 230, 260, 310, 370, 440, 540},
+};
+
+double design_iso286_it(double size, int grade) {
+  double mm = size * 1e3;
+  if (grade < 5 || grade > 9 || !(mm > 0) || mm > IT_LIMITS[20]) return NAN;
+  int r = 0;
+  while (mm > IT_LIMITS[r]) ++r; /* over the previous limit, up to this one */
+  return IT_TABLE[grade - 5][r] * 1e-6;
+}
+
+void design_centre_allowance(const design_car *car, double A_a[2]) {
+  if (car->gears.centre_allowance_len == 2) {
+    A_a[0] = car->gears.centre_allowance[0], A_a[1] = car->gears.centre_allowance[1];
+    return;
+  }
+  /* js7: symmetric, half of IT7 (KISSsoft's stage 1 and 2: ±45 µm at 863 mm, ±35 at 584) */
+  double it = design_iso286_it(car->gearbox.centre_distance, 7);
+  A_a[0] = 0.5 * it, A_a[1] = -0.5 * it;
+}
+
+/* The allowances of pair k's gears, the cut pair and every gear's data
+ * sheet and the pair's backlash. */
+static dogbox_status tolerances(dogbox_error *err, const design_car *car, int k, design_pair *s) {
+  const design_gear_pair *cp = k >= 0 && (size_t)k < car->gears.n_pairs ? &car->gears.pairs[k] : NULL;
+  double A_cut[2], A_sn[2][2];
+  for (int i = 0; i < 2; ++i) {
+    design_gear_sheet *g = &s->sheet[i];
+    const geartooth_gear *gg = &s->pair.g[i];
+    if (cp && cp->allowance_len == 4) {
+      g->A_sn[0] = cp->allowance[2 * i], g->A_sn[1] = cp->allowance[2 * i + 1];
+      snprintf(g->source, sizeof g->source, "gears.pairs[%d]", k);
+    } else {
+      dogbox_status st = geartooth_din3967(car->gears.thickness_tolerance, gg->d, &g->A_sn[0],
+                                           &g->A_sn[1], err);
+      if (st) return dogbox_error_within(err, "gears.thickness_tolerance");
+      snprintf(g->source, sizeof g->source, "DIN 3967 %s",
+               geartooth_din3967_name(car->gears.thickness_tolerance));
+    }
+    A_sn[i][0] = g->A_sn[0], A_sn[i][1] = g->A_sn[1];
+    g->A_cut = A_cut[i] = g->A_sn[0] + car->gears.cut_in_band * (g->A_sn[1] - g->A_sn[0]);
+    geartooth_iso1328(gg->d, s->pair.p.m, s->face_width, car->strength.accuracy_grade, &g->iso1328);
+    geartooth_measure_gear mg = geartooth_measure_of(&s->pair, i);
+    g->k = geartooth_span_teeth(&mg);
+    g->W[0] = geartooth_span(&mg, g->k, 0);
+    g->W[1] = geartooth_span(&mg, g->k, g->A_sn[0]);
+    g->W[2] = geartooth_span(&mg, g->k, g->A_sn[1]);
+    g->D_M_theory = geartooth_ball_diameter(&mg);
+    g->D_M = ceil(g->D_M_theory / DESIGN_BALL_STEP - 1e-9) * DESIGN_BALL_STEP;
+    g->M[0] = geartooth_over_balls(&mg, g->D_M, 0, &g->d_contact);
+    g->M[1] = geartooth_over_balls(&mg, g->D_M, g->A_sn[0], NULL);
+    g->M[2] = geartooth_over_balls(&mg, g->D_M, g->A_sn[1], NULL);
+    /* measurable: the ball touches the involute and stands above the tip circle */
+    g->ball_ok = isfinite(g->M[2]) && g->d_contact > gg->dFf && g->d_contact < gg->da &&
+                 g->M[2] > gg->da;
+  }
+  design_centre_allowance(car, s->A_a);
+  geartooth_pair_backlash(&s->pair, A_sn, s->A_a, &s->backlash);
+  dogbox_status st = geartooth_pair_thinned(&s->pair, A_cut, &s->cut, err);
+  if (st) return st;
+  return DOGBOX_OK;
+}
+
+/* The stock pair (§7.1): its own x1 and x2 at the free module; it must sit
+ * at the car's centre distance. */
+static dogbox_status stock_pair(dogbox_error *err, const design_car *car,
+                                const design_gear_pair *cp, geartooth_pair *out) {
+  geartooth_pair_params p;
+  memset(&p, 0, sizeof p);
+  double a = car->gearbox.centre_distance;
+  p.m = 2 * a / (cp->teeth[0] + cp->teeth[1]); /* eq. (211) */
+  p.z[0] = cp->teeth[0], p.z[1] = cp->teeth[1];
+  p.x[0] = cp->x1, p.x[1] = isnan(cp->x2) ? -cp->x1 : cp->x2;
+  p.rack = design_car_rack(car);
+  geartooth_limits lim = design_car_limits(car, p.m);
+  dogbox_status st = geartooth_pair_make(&p, &lim, out, err);
+  if (st) return st;
+  if (fabs(out->a - a) > 1e-7)
+    return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                       "the stock pair's x1 + x2 = %+.4f puts it at a centre distance of %.4f mm, "
+                       "not the shafts' %.4f mm (at the free module x1 + x2 must be 0)",
+                       p.x[0] + p.x[1], out->a * 1e3, a * 1e3);
   return DOGBOX_OK;
 }
 
@@ -30,19 +123,41 @@ dogbox_status design_pair_from_car(dogbox_error *err, const design_car *car, int
     return dogbox_fail(err, DOGBOX_BAD_INPUT,
                        "--pair must be 1 to %zu (the car file's gears.pairs)", car->gears.n_pairs);
   const design_gear_pair *cp = &car->gears.pairs[k];
-  geartooth_rack rk = design_car_rack(car);
-  double m = 2 * car->gearbox.centre_distance / (cp->teeth[0] + cp->teeth[1]);
-  geartooth_limits lim = design_car_limits(car, m);
-  geartooth_design_room room = {{0, 0}, car->gears.alpha_min, car->gears.alpha_max};
-  if (cp->tip_diameter_max_len == 2)
-    room.da_max[0] = cp->tip_diameter_max[0], room.da_max[1] = cp->tip_diameter_max[1];
-  dogbox_status st = geartooth_free_module_design(car->gearbox.centre_distance, cp->teeth[0],
-                                                  cp->teeth[1], cp->x1, &rk, &lim, &room,
-                                                  &s->pair, s->changes, sizeof s->changes, err);
+  dogbox_status st;
+  if (cp->stock) {
+    st = stock_pair(err, car, cp, &s->pair);
+    s->stock = 1;
+  } else if (!isnan(cp->x2) && !isnan(cp->x1) && fabs(cp->x1 + cp->x2) > 1e-9) {
+    st = dogbox_fail(err, DOGBOX_BAD_INPUT,
+                     "x2 = %+.4f is not −x1: at the free module of eq. (211) the wheel takes "
+                     "x2 = −x1 (eq. 212); only a stock pair states its own", cp->x2);
+  } else {
+    geartooth_rack rk = design_car_rack(car);
+    double m = 2 * car->gearbox.centre_distance / (cp->teeth[0] + cp->teeth[1]);
+    geartooth_limits lim = design_car_limits(car, m);
+    geartooth_design_room room = {{0, 0}, car->gears.alpha_min, car->gears.alpha_max};
+    if (cp->tip_diameter_max_len == 2)
+      room.da_max[0] = cp->tip_diameter_max[0], room.da_max[1] = cp->tip_diameter_max[1];
+    /* the undercut rule for the tooth as cut: its allowance generates it at
+     * x_E, so x1 is raised by the allowance it will be cut at */
+    double x1 = cp->x1;
+    if (isnan(x1)) {
+      double up, lo, A = 0;
+      if (cp->allowance_len == 4) up = cp->allowance[0], lo = cp->allowance[1];
+      else if (geartooth_din3967(car->gears.thickness_tolerance, m * cp->teeth[0], &up, &lo, err))
+        return dogbox_error_within(err, "gears.thickness_tolerance");
+      A = up + car->gears.cut_in_band * (lo - up);
+      x1 = geartooth_auto_x1(&rk, cp->teeth[0]) - A / (2 * m * tan(rk.alpha));
+    }
+    st = geartooth_free_module_design(car->gearbox.centre_distance, cp->teeth[0], cp->teeth[1],
+                                      x1, &rk, &lim, &room, &s->pair, s->changes,
+                                      sizeof s->changes, err);
+  }
   if (!st) {
     s->face_width = cp->face_width;
-    st = outlines(err, car, s, cp->body);
+    st = tolerances(err, car, k, s);
   }
+  if (!st) st = outlines(err, car, k, s);
   if (st) dogbox_error_within(err, "gears.pairs[%d]", k);
   return st;
 }
@@ -55,8 +170,8 @@ dogbox_status design_pair_from_params(dogbox_error *err, const design_car *car,
   dogbox_status st = geartooth_pair_make(p, &lim, &s->pair, err);
   if (st) return st;
   s->face_width = width;
-  const int none[2] = {GEARTOOTH_BODY_NONE, GEARTOOTH_BODY_NONE};
-  return outlines(err, car, s, none);
+  if ((st = tolerances(err, car, -1, s))) return st;
+  return outlines(err, car, -1, s);
 }
 
 void design_pair_free(design_pair *s) {
@@ -168,6 +283,9 @@ dogbox_status design_pairs(dogbox_ctx *ctx, const design_car *car_in, const desi
   if (!car) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
   *car = *car_in;
   size_t n = car->gears.n_pairs;
+  /* a shared band follows from the arrangement, which follows from these
+   * pairs: here every pocket or dog only has to fit its own gear's hub and rim */
+  for (size_t k = 0; k < n; ++k) memset(car->gears.pairs[k].band, 0, sizeof car->gears.pairs[k].band);
   st = profile_shifts(err, car, in, out->shift);
   for (size_t k = 0; k < n && !st; ++k) {
     st = design_pair_from_car(err, car, (int)k, &out->pair[k]);

@@ -1,6 +1,8 @@
 /* run.c — the whole design in the order of the flow; see design.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
@@ -33,6 +35,26 @@ static dogbox_status optimum(dogbox_ctx *ctx, const design_run_in *in, design_re
   return DOGBOX_OK;
 }
 
+/* The pairs again with the arrangement's pockets and dogs, at the x1 they
+ * were given (the car's rows keep `auto`, so the next round chooses again). */
+static dogbox_status reoutline(dogbox_ctx *ctx, const design_car *car, design_pairs_result *pr) {
+  design_car *c = malloc(sizeof *c);
+  if (!c) return dogbox_fail(&ctx->error, DOGBOX_NO_MEMORY, "out of memory");
+  *c = *car;
+  for (size_t k = 0; k < pr->n; ++k) c->gears.pairs[k].x1 = pr->shift[k].x1;
+  dogbox_status st = DOGBOX_OK;
+  for (size_t k = 0; k < pr->n && !st; ++k) {
+    design_pair_free(&pr->pair[k]);
+    st = design_pair_from_car(&ctx->error, c, (int)k, &pr->pair[k]);
+  }
+  if (st) {
+    for (size_t k = 0; k < pr->n; ++k) design_pair_free(&pr->pair[k]);
+    pr->n = 0;
+  }
+  free(c);
+  return st;
+}
+
 dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design_run_in *in,
                          design_result *r) {
   memset(r, 0, sizeof *r);
@@ -60,20 +82,81 @@ dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design
   }
   r->failed = "material";
   if ((st = design_material_resolve(ctx, car, in->materials, NULL, &r->material))) return st;
-  /* the ISO 6336 profile shift of every auto pair, on the load just found */
-  r->failed = "pairs";
-  dogbox_progress(ctx, "pairs", 0, 1, "%zu gear pairs: ISO 6336 profile shift, geometry, checks",
-                  car->gears.n_pairs);
+  /* Widths that meet the life (§7.3): the pairs (x1 for strength at their
+   * widths), the arrangement of dogs and pockets on them, the rating, every
+   * width sized and rounded up to the step; again until nothing changes. */
   t0 = design_now();
-  design_pairs_in pi = {&r->material, r->optimised ? &r->usage : NULL, 1};
-  if ((st = design_pairs(ctx, car, &pi, &r->pairs))) return st;
-  dogbox_progress(ctx, "pairs", 1, 1, "%.3f s", design_now() - t0);
-  r->failed = "rating";
-  dogbox_progress(ctx, "rating", 0, 1, "ISO 6336 strength, width and life per pair");
-  t0 = design_now();
-  design_rating_in ri = {&r->pairs, &r->material, r->optimised ? &r->usage : NULL};
-  if ((st = design_rating(ctx, car, &ri, &r->rating))) return st;
-  dogbox_progress(ctx, "rating", 1, 1, "%.3f s", design_now() - t0);
+  for (r->width_rounds = 0; r->width_rounds < DESIGN_WIDTH_ROUNDS; ++r->width_rounds) {
+    int round = r->width_rounds;
+    for (size_t k = 0; k < car->gears.n_pairs; ++k)
+      r->width_history[round][k] = car->gears.pairs[k].face_width;
+    design_pairs_free(&r->pairs);
+    r->failed = "pairs";
+    if (round == 0)
+      dogbox_progress(ctx, "pairs", 0, 1,
+                      "%zu gear pairs: ISO 6336 profile shift, arrangement, width for the life, "
+                      "until the widths settle", car->gears.n_pairs);
+    design_pairs_in pi = {&r->material, r->optimised ? &r->usage : NULL, 1};
+    if ((st = design_pairs(ctx, car, &pi, &r->pairs))) return st;
+    r->failed = "arrangement";
+    design_arrangement_in ain = {&r->pairs};
+    if ((st = design_arrangement(ctx, car, &ain, &r->arrangement))) return st;
+    design_arrangement_adopt(&r->arrangement, car);
+    if (round == 0) {
+      char t[1200];
+      design_arrangement_describe(&r->arrangement, t, sizeof t);
+      if (r->arrangement.car_refusal[0])
+        dogbox_progress(ctx, "arrangement", 0, 0, "the car file's arrangement is refused: %s",
+                        r->arrangement.car_refusal);
+      if (!r->arrangement.found)
+        dogbox_progress(ctx, "arrangement", 0, 0, "FAIL: %s", r->arrangement.none_reason);
+      else
+        dogbox_progress(ctx, "arrangement", 0, 0, "arrangement%s: %s",
+                        r->arrangement.from_car ? " (the car file's)" : " chosen", t);
+    }
+    if ((st = reoutline(ctx, car, &r->pairs))) return st;
+    r->failed = "rating";
+    design_rating_in ri = {&r->pairs, &r->material, r->optimised ? &r->usage : NULL};
+    if ((st = design_rating(ctx, car, &ri, &r->rating))) return st;
+    int changed = 0;
+    for (size_t k = 0; k < r->rating.n; ++k) {
+      design_gear_pair *cp = &car->gears.pairs[k];
+      if (cp->stock) continue; /* the stock pair keeps its width */
+      const design_rating_pair *rp = &r->rating.pair[k];
+      double step = car->strength.width_step;
+      double b = rp->sized ? fmax(rp->width, car->strength.width_min) : car->strength.width_max;
+      double w = fmin(ceil(b / step - 1e-9) * step, car->strength.width_max);
+      if (fabs(w - cp->face_width) > 1e-9) cp->face_width = w, changed = 1;
+    }
+    {
+      char t[400];
+      size_t q = 0;
+      for (size_t k = 0; k < car->gears.n_pairs && q < sizeof t; ++k)
+        q += (size_t)snprintf(t + q, sizeof t - q, "%s%.1f", k ? ", " : "",
+                              car->gears.pairs[k].face_width * 1e3);
+      dogbox_progress(ctx, "pairs", 0, 0, "round %d: widths %s mm%s", round + 1, t,
+                      changed ? "" : " (settled)");
+    }
+    if (!changed) {
+      r->width_converged = 1;
+      ++r->width_rounds;
+      break;
+    }
+  }
+  if (!r->width_converged) {
+    /* the last round's widths are the files': rate the pairs at them */
+    design_pairs_free(&r->pairs);
+    design_pairs_in pi = {&r->material, r->optimised ? &r->usage : NULL, 1};
+    if ((st = design_pairs(ctx, car, &pi, &r->pairs))) return st;
+    design_arrangement_in ain = {&r->pairs};
+    if ((st = design_arrangement(ctx, car, &ain, &r->arrangement))) return st;
+    design_arrangement_adopt(&r->arrangement, car);
+    if ((st = reoutline(ctx, car, &r->pairs))) return st;
+    design_rating_in ri = {&r->pairs, &r->material, r->optimised ? &r->usage : NULL};
+    if ((st = design_rating(ctx, car, &ri, &r->rating))) return st;
+  }
+  dogbox_progress(ctx, "pairs", 1, 1, "widths in %d round%s, %.3f s", r->width_rounds,
+                  r->width_rounds == 1 ? "" : "s", design_now() - t0);
   r->failed = "drum";
   dogbox_progress(ctx, "drum", 0, 1, "shift drum (§7.2): grooves");
   t0 = design_now();

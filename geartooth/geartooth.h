@@ -294,6 +294,9 @@ typedef struct {
   int feature_count;           /* pockets or dogs around the gear */
   double feature_angle;        /* angular width of one pocket/dog, rad */
   double corner_radius;        /* pocket/dog corner radius (>= 4 mm) */
+  /* the radial band of the pockets or dogs (a ring and its mate share one),
+   * m; 0: from hub_min and rim_min. It must lie within those. */
+  double feature_r_in, feature_r_out;
 } geartooth_body_params;
 
 typedef struct {
@@ -304,6 +307,14 @@ typedef struct {
   double feature_r_in, feature_r_out; /* radial extent of pockets or dogs, m */
   double rim, hub;                    /* as built, m */
 } geartooth_outline;
+
+/* The band between hub and rim that pockets or dogs of gear `gear` may use
+ * (m): r_in = bore or spline radius + hub_min, r_out = root radius − rim_min. */
+void geartooth_feature_band(const geartooth_pair *pair, int gear, const geartooth_body_params *b,
+                            double *r_in, double *r_out);
+/* 1 if n pockets or dogs of angular width beta with corner radius rc fit in
+ * the band r_in..r_out (the corners 2 rc radially, each side straight). */
+int geartooth_features_fit(double r_in, double r_out, int n, double beta, double rc);
 
 /* Builds the closed outlines of gear `gear` of the pair: the toothed
  * contour (counter-clockwise), the bore or spline and the pockets (clockwise

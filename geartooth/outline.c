@@ -395,6 +395,22 @@ const char *geartooth_feature_name(geartooth_feature f) {
   return (int)f >= 0 && (int)f < GEARTOOTH_N_FEATURES ? NAME[f] : NULL;
 }
 
+void geartooth_feature_band(const geartooth_pair *pair, int gear, const geartooth_body_params *b,
+                            double *r_in, double *r_out) {
+  double Rhub = b->spline_teeth > 0 ? b->spline_major_diameter / 2 : b->bore_diameter / 2;
+  *r_in = Rhub + b->hub_min;
+  *r_out = pair->g[gear].df / 2 - b->rim_min;
+}
+
+int geartooth_features_fit(double R1, double R2, int n, double beta, double rc) {
+  /* the corner circles need 2 rc radially, and each must fit in the sector
+   * at both arcs (sector() below: asin(rc / (R ± rc)) of the half angle) */
+  if (!(n > 0 && rc > 0 && R1 > 0)) return 0;
+  double pitch = 2 * M_PI / n;
+  return R2 - R1 > 2 * rc && beta < pitch && beta / 2 > asin(rc / (R1 + rc)) &&
+         (R2 - rc > rc) && beta / 2 > asin(fmin(1.0, rc / (R2 - rc)));
+}
+
 /* frees what was built and passes the status of the message on (set first:
  * its arguments may read the outline) */
 static dogbox_status fail(geartooth_outline *o, dogbox_status st) {
@@ -454,10 +470,18 @@ dogbox_status geartooth_outline_make(const geartooth_pair *pair, int gear,
   o->rim = pr->rf - Rhub;
   if (bp->feature != GEARTOOTH_BODY_NONE && bp->feature_count > 0) {
     double R1 = Rhub + bp->hub_min, R2 = pr->rf - bp->rim_min, rc = bp->corner_radius;
+    if (bp->feature_r_in > 0 || bp->feature_r_out > 0) { /* a band shared with the mate */
+      if (bp->feature_r_in < R1 * (1 - 1e-12) || bp->feature_r_out > R2 * (1 + 1e-12)) {
+        return fail(o, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                 "gear %d (z = %d): the %s band r %.2f..%.2f mm is not between the hub (r %.2f mm) "
+                 "and the rim (r %.2f mm)", gear + 1, g->z, geartooth_feature_name(bp->feature),
+                 bp->feature_r_in * 1e3, bp->feature_r_out * 1e3, R1 * 1e3, R2 * 1e3));
+      }
+      R1 = bp->feature_r_in, R2 = bp->feature_r_out;
+    }
     o->feature_r_in = R1, o->feature_r_out = R2;
     double beta = bp->feature_angle, pitch = 2 * M_PI / bp->feature_count;
-    int fits = R2 - R1 > 2 * rc && rc > 0 && beta < pitch && beta / 2 > asin(rc / (R1 + rc)) &&
-               beta / 2 > asin(rc / (R2 - rc));
+    int fits = geartooth_features_fit(R1, R2, bp->feature_count, beta, rc);
     if (!fits) {
       return fail(o, dogbox_fail(err, DOGBOX_BAD_INPUT,
                "gear %d (z = %d): %d %s of %.1f deg with %.1f mm corners do not fit between the "

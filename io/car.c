@@ -12,13 +12,18 @@
 
 /* ------------------------------------------------------------------ schema */
 
+/* The schema rows are positional initialisers; the last field (dflt) is
+ * written only by the rows that have a default, the others leave it 0. */
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
 typedef enum { T_NUM, T_NUM_AUTO, T_INT, T_ENUM, T_NUM_LIST, T_INT_LIST, T_TABLE, T_NAME } key_type;
 
 enum {
   F_OPTIONAL = 1,   /* may be absent (a cross-check says when it is needed) */
   F_MIN_EXCL = 2,   /* value must be > min, not >= */
   F_MAX_EXCL = 4,
-  F_INCREASING = 8  /* list must increase strictly */
+  F_INCREASING = 8, /* list must increase strictly */
+  F_DEFAULT = 16    /* may be absent: then `dflt` (file units; enums: the index) */
 };
 
 typedef struct key_def key_def;
@@ -38,6 +43,7 @@ struct key_def {
    * stored at off + i·item_size, the count at len_off (len_min..len_max items) */
   const key_def *sub;
   size_t n_sub, item_size;
+  double dflt; /* F_DEFAULT: the value when absent (NAN: auto) */
 };
 
 #define OFF(f) offsetof(design_car, f)
@@ -57,6 +63,7 @@ static const char *E_hardness(int k) {
 static const char *pick(int k, int n, const char *const *names) {
   return k >= 0 && k < n ? names[k] : NULL;
 }
+static const char *E_din3967(int k) { return geartooth_din3967_name(k); }
 static const char *E_noyes(int k) { return pick(k, 2, (const char *const[]){"no", "yes"}); }
 static const char *E_element(int k) { return pick(k, 2, (const char *const[]){"tet4", "tet10"}); }
 static const char *E_solver(int k) { return pick(k, 2, (const char *const[]){"direct", "pcg"}); }
@@ -75,6 +82,11 @@ static const char *enum_join(const char *(*name)(int), const char *sep, char *bu
 #define INF HUGE_VAL
 #define NUM(p, f, s, lo, hi, fl, u, d) {p, T_NUM, OFF(f), 0, s, lo, hi, fl, 0, 0, NULL, u, d, NULL, 0, 0}
 #define INT(p, f, lo, hi, u, d) {p, T_INT, OFF(f), 0, 1, lo, hi, 0, 0, 0, NULL, u, d, NULL, 0, 0}
+/* a number that may be absent (then dflt, in the file's unit) */
+#define NUMD(p, f, s, lo, hi, fl, u, dv, d)                                                       \
+  {p, T_NUM, OFF(f), 0, s, lo, hi, (fl) | F_DEFAULT, 0, 0, NULL, u, d, NULL, 0, 0, dv}
+/* the DIN 3967 designation cd25 (KISSsoft's, the NREL 5 MW reports' default) */
+#define DIN3967_CD25 (5 * 10 + (25 - 21))
 
 #define POFF(f) offsetof(design_gear_pair, f)
 static const key_def PAIR_COLUMNS[] = {
@@ -96,6 +108,19 @@ static const key_def PAIR_COLUMNS[] = {
      0, 1000, F_OPTIONAL, 2, 2, NULL, "mm",
      "Room for the tips of pinion and wheel (0: no limit); a tip that has no room is cut down "
      "(§7.3, addendum changed for spatial reasons).", NULL, 0, 0},
+    {"thickness_allowance_um", T_NUM_LIST, POFF(allowance), POFF(allowance_len), 1e-6, -2000, 0,
+     F_OPTIONAL, 4, 4, NULL, "µm",
+     "Tooth thickness allowances of this pair (normal, at d): upper and lower of the pinion, "
+     "upper and lower of the wheel, each <= 0, upper >= lower. Absent: "
+     "gears.thickness_tolerance.", NULL, 0, 0},
+    {"stock", T_ENUM, POFF(stock), 0, 1, 0, 0, F_DEFAULT, 0, 0, E_noyes, "",
+     "`yes`: the stock pair kept from the engine's gearbox (§7.1): its own x1 and x2 (no `auto`), "
+     "rated and checked, but not redrawn (no DXF, STL, STEP or FE model), marked stock. Default "
+     "`no`.", NULL, 0, 0, 0},
+    {"x2", T_NUM_AUTO, POFF(x2), 0, 1, -1.5, 1.5, F_DEFAULT, 0, 0, NULL, "1",
+     "Wheel profile shift; `auto` (the default) is −x1 (eq. 212). At the fixed centre "
+     "distance and the free module x1 + x2 must be 0, so a stock pair states its own.",
+     NULL, 0, 0, NAN},
 };
 
 #define TOFF(f) offsetof(design_opt_track, f)
@@ -110,12 +135,20 @@ static const key_def TRACK_COLUMNS[] = {
 
 #define SOFF(f) offsetof(design_drum_slider, f)
 static const key_def SLIDER_COLUMNS[] = {
-    {"gear", T_INT, SOFF(gear), 0, 1, 1, DESIGN_MAX_PAIRS, 0, 0, 0, NULL, "gear",
-     "The sliding gear: its pair (row of gears.pairs, 1 = first gear).", NULL, 0, 0},
+    {"gear", T_INT, SOFF(gear), 0, 1, 1, DESIGN_MAX_PAIRS, F_OPTIONAL, 0, 0, NULL, "gear",
+     "The sliding gear: its pair (row of gears.pairs, 1 = first gear). Not for a dog ring.",
+     NULL, 0, 0},
     {"shaft", T_ENUM, SOFF(shaft), 0, 1, 0, 0, 0, 0, 0, E_shaft, "",
      "The shaft it slides on (splined): its gear of the pair there carries the dogs.", NULL, 0, 0},
     {"engages", T_INT_LIST, SOFF(engages), SOFF(engages_len), 1, 1, DESIGN_MAX_PAIRS, 0, 1, 2, NULL,
      "gear", "The gears it engages, next to it in shiftdrum.order, on the same shaft.", NULL, 0, 0},
+    {"ring", T_ENUM, SOFF(ring), 0, 1, 0, 0, F_DEFAULT, 0, 0, E_noyes, "",
+     "`yes`: a separate dog ring splined to the shaft between two gears (the thesis' "
+     "alternative, §7.2), not a sliding gear; it needs `between`. Default `no`.", NULL, 0, 0, 0},
+    {"between", T_INT_LIST, SOFF(between), SOFF(between_len), 1, 1, DESIGN_MAX_PAIRS, F_OPTIONAL,
+     2, 2, NULL, "gear",
+     "A dog ring: the two gears next to each other in shiftdrum.order it sits between; it "
+     "engages one or both.", NULL, 0, 0},
 };
 
 static const key_def SCHEMA[] = {
@@ -298,6 +331,22 @@ static const key_def SCHEMA[] = {
         "Spark gap (overcut) per side. ASSUMPTION: 0.03."),
     NUM("gears.dxf_tolerance_um", gears.dxf_tolerance, 1e-6, 0.01, 100, 0, "µm",
         "Largest distance of the DXF arcs from the exact involute and fillet."),
+    {"gears.thickness_tolerance", T_ENUM, OFF(gears.thickness_tolerance), 0, 1, 0, 0, F_DEFAULT, 0,
+     0, E_din3967, "",
+     "DIN 3967 tooth thickness allowance of every gear without its own "
+     "(`gears.pairs[].thickness_allowance_um`): a deviation series a..h (upper allowance) and a "
+     "tolerance series 21..30 (the band), both by reference diameter (DIN 3967 Tables 1, 2), "
+     "e.g. `cd25`. Default cd25: KISSsoft's, which its NREL 5 MW reports print (tests).",
+     NULL, 0, 0, DIN3967_CD25},
+    NUMD("gears.cut_in_band", gears.cut_in_band, 1, 0, 1, 0, "1", 0.5,
+         "Where in the thickness band the DXF, STL, STEP and FE teeth are cut: 0 at the upper "
+         "allowance (thickest tooth), 1 at the lower, default 0.5 (the middle, so that the "
+         "wire's scatter falls inside the band either way). ISO 6336 rates the nominal tooth."),
+    {"gears.centre_distance_allowance_um", T_NUM_LIST, OFF(gears.centre_allowance),
+     OFF(gears.centre_allowance_len), 1e-6, -1000, 1000, F_OPTIONAL, 2, 2, NULL, "µm",
+     "Upper and lower allowance of the shafts' centre distance, for the backlash. Absent: ISO "
+     "286 js7 of the centre distance (±15 µm at 62.5 mm), the class of KISSsoft's stage 1 "
+     "and 2 reports.", NULL, 0, 0},
     {"gears.pairs", T_TABLE, OFF(gears.pairs), OFF(gears.n_pairs), 1, 0, 0, 0, 1, DESIGN_MAX_PAIRS,
      NULL, "", "teeth, x1, face_width_mm, body1, body2",
      PAIR_COLUMNS, sizeof PAIR_COLUMNS / sizeof PAIR_COLUMNS[0], sizeof(design_gear_pair)},
@@ -321,6 +370,18 @@ static const key_def SCHEMA[] = {
         "Angular width of one pocket or dog. ASSUMPTION: 36."),
     NUM("gear_body.corner_radius_mm", gear_body.corner_radius, 1e-3, 4, 50, 0, "mm",
         "Corner radius of pockets and dogs (§7.3: at least 4 mm)."),
+    NUMD("gear_body.engagement_window_deg", gear_body.engagement_window, DEG, 0, 120, 0, "deg",
+         18, "How much wider a pocket is than the dog that enters it (§7.2: \"the pockets are "
+         "larger than the dogs, allowing for easier gear engagement\"). ASSUMPTION: 18, a "
+         "pocket of 54 deg for the 36 deg dogs, the widest the 72 deg pitch of five leaves with "
+         "a web as wide as the window."),
+    NUMD("gear_body.dog_backcut_deg", gear_body.dog_backcut, DEG, 0, 30, 0, "deg", 6,
+         "Back-cut (hook) angle of the dogs' and pockets' drive flanks: under torque it pulls "
+         "the dogs into the pockets when its tangent exceeds the flank friction. ASSUMPTION: 6 "
+         "deg, above the friction angle atan(0.1) = 5.7 deg of lubricated hardened steel."),
+    NUMD("gear_body.dog_friction", gear_body.dog_friction, 1, 0, 1, 0, "1", 0.1,
+         "Friction coefficient on the dog flanks the back-cut must overcome. ASSUMPTION: 0.1, "
+         "boundary-lubricated hardened steel."),
 
     INT("analytic.gears_min", analytic.gears_min, 1, SIM_MAX_GEARS, "gears",
         "Smallest gearbox `dogbox design` optimises (Table 9: 3)."),
@@ -468,6 +529,9 @@ static const key_def SCHEMA[] = {
         "Narrowest face width the sizing may choose."),
     NUM("strength.width_max_mm", strength.width_max, 1e-3, 0, 200, F_MIN_EXCL, "mm",
         "Widest face width the sizing may choose."),
+    NUMD("strength.width_step_mm", strength.width_step, 1e-3, 0, 50, F_MIN_EXCL, "mm", 1,
+         "The design rounds every sized face width up to a multiple of this (plate stock). "
+         "ASSUMPTION: 1."),
     /* ---- the finite-element check of the gear bodies (issue 8): thesis §7.4 */
     NUM("fea.mesh_size_mm", fea.mesh_size, 1e-3, 0.2, 100, F_MIN_EXCL, "mm",
         "Largest element edge in a gear body. ASSUMPTION: 5 (rim and web; the roots are finer)."),
@@ -587,6 +651,14 @@ static const key_def SCHEMA[] = {
         "Drum material beyond the outermost groove edge at each end. ASSUMPTION: 5."),
     NUM("shiftdrum.stl_tolerance_mm", shiftdrum.stl_tolerance, 1e-3, 0.0001, 1, 0, "mm",
         "Chordal deflection of the drum's STL triangulation."),
+    {"shiftdrum.turn_time_s", T_NUM_AUTO, OFF(shiftdrum.turn_time), 0, 1, 0, 5, F_MIN_EXCL | F_DEFAULT,
+     0, 0, NULL, "s",
+     "Time the shift actuator takes to turn the drum by one shift angle: with the groove's "
+     "slope it gives the fork speed and the time the dogs need to slide in. `auto` (the "
+     "default): shifting.shift_time_s, the whole shift.", NULL, 0, 0, NAN},
+    NUMD("shiftdrum.dog_ring_width_mm", shiftdrum.ring_width, 1e-3, 0, 100, F_MIN_EXCL, "mm", 6,
+         "Axial width of a separate dog ring's body, its dogs standing on both faces. "
+         "ASSUMPTION: 6."),
     {"fea.solver", T_ENUM, OFF(fea.solver_pcg), 0, 1, 0, 0, 0, 0, 0, E_solver, "",
      "How the TET10 system is solved: `pcg`, conjugate gradients with a two-level p-multigrid "
      "preconditioner (the TET4 level factorised once by CHOLMOD), to a relative residual of "
@@ -824,6 +896,17 @@ static int check_range(const key_def *d, const node *n, double v, const char *la
 static void store_table(const key_def *d, const node *n, char *base, const char *label,
                         io_car_errors *errs);
 
+/* the value of an absent F_DEFAULT key */
+static void store_default(const key_def *d, char *base) {
+  switch (d->type) {
+  case T_NUM:
+  case T_NUM_AUTO: *(double *)(base + d->off) = isnan(d->dflt) ? NAN : d->dflt * d->to_si; return;
+  case T_INT:
+  case T_ENUM: *(int *)(base + d->off) = (int)d->dflt; return;
+  default: return;
+  }
+}
+
 /* Stores node n as key d into the struct at base; label is the key's full
  * path for messages (with [i] inside tables). */
 static void store_leaf(const key_def *d, const node *n, char *base, const char *label,
@@ -861,8 +944,13 @@ static void store_leaf(const key_def *d, const node *n, char *base, const char *
           return;
         }
     char names[200];
-    add_err(errs, "%s: %s must be one of %s (got %s)", p, label,
-            enum_join(d->enums, "|", names, sizeof names),
+    int count = 0;
+    while (d->enums(count)) ++count;
+    if (count > 12)
+      snprintf(names, sizeof names, "%s .. %s (%d names)", d->enums(0), d->enums(count - 1), count);
+    else
+      enum_join(d->enums, "|", names, sizeof names);
+    add_err(errs, "%s: %s must be one of %s (got %s)", p, label, names,
             n->kind == N_SCALAR ? n->value : "a list or mapping");
     return;
   }
@@ -968,7 +1056,9 @@ static void store_table(const key_def *d, const node *n, char *base, const char 
       store_leaf(&d->sub[j], c, item, full, errs);
     }
     for (size_t j = 0; j < d->n_sub; ++j)
-      if (!seen[j] && !(d->sub[j].flags & F_OPTIONAL))
+      if (!seen[j] && (d->sub[j].flags & F_DEFAULT)) store_default(&d->sub[j], item);
+    for (size_t j = 0; j < d->n_sub; ++j)
+      if (!seen[j] && !(d->sub[j].flags & (F_OPTIONAL | F_DEFAULT)))
         add_err(errs, "%s: missing key %s.%s (expected %s in %s)", p, row, d->sub[j].path,
                 type_text(&d->sub[j]), d->sub[j].unit);
   }
@@ -1188,6 +1278,35 @@ static void cross_checks(const node *root, const seen_t *s, design_car *car, io_
     pos(dis, p, sizeof p);
     add_err(errs, "%s: analytic.launch_disengaged_rpm must be above engine.idle_rpm", p);
   }
+  /* gear rows: allowances in order, a stock pair with its own shifts */
+  const node *rows = seen_node(s, "gears.pairs");
+  for (size_t i = 0; rows && i < car->gears.n_pairs && i < rows->n; ++i) {
+    const design_gear_pair *gp = &car->gears.pairs[i];
+    pos(rows->kids[i], p, sizeof p);
+    if (gp->allowance_len == 4 &&
+        !(gp->allowance[0] >= gp->allowance[1] && gp->allowance[2] >= gp->allowance[3]))
+      add_err(errs, "%s: gears.pairs[%zu].thickness_allowance_um: each gear's upper allowance "
+                    "must be at or above its lower (got %g, %g, %g, %g)", p, i,
+              gp->allowance[0] * 1e6, gp->allowance[1] * 1e6, gp->allowance[2] * 1e6,
+              gp->allowance[3] * 1e6);
+    if (gp->stock && isnan(gp->x1))
+      add_err(errs, "%s: gears.pairs[%zu] is stock: give its own x1 (and x2), not auto; a stock "
+                    "gear keeps the profile shift it was made with", p, i);
+  }
+  const node *sls = seen_node(s, "shiftdrum.sliders");
+  for (size_t i = 0; sls && i < car->shiftdrum.n_sliders && i < sls->n; ++i) {
+    design_drum_slider *ds = &car->shiftdrum.sliders[i];
+    pos(sls->kids[i], p, sizeof p);
+    if (ds->ring && ds->between_len != 2)
+      add_err(errs, "%s: shiftdrum.sliders[%zu] is a dog ring: give `between: [a, b]`, the two "
+                    "gears next to each other it sits between", p, i);
+    if (ds->ring && ds->gear)
+      add_err(errs, "%s: shiftdrum.sliders[%zu] is a dog ring: it has no `gear` (it slides "
+                    "between gears %s)", p, i, "`between`");
+    if (!ds->ring && !ds->gear)
+      add_err(errs, "%s: missing key shiftdrum.sliders[%zu].gear (a sliding gear; or `ring: yes` "
+                    "with `between`)", p, i);
+  }
   /* the drum's gear order (thesis §7.2): each of 1..N once, N its length,
    * and sliders among them. That N equals the number of gear pairs, and
    * which gears a slider may engage, the drum stage checks: a command that
@@ -1220,7 +1339,7 @@ static void cross_checks(const node *root, const seen_t *s, design_car *car, io_
   if (sl && ord)
     for (size_t i = 0; i < car->shiftdrum.n_sliders && i < sl->n; ++i) {
       int g = car->shiftdrum.sliders[i].gear;
-      if (g >= 1 && (size_t)g <= no) continue;
+      if (car->shiftdrum.sliders[i].ring || (g >= 1 && (size_t)g <= no)) continue;
       pos(sl->kids[i], p, sizeof p);
       add_err(errs, "%s: shiftdrum.sliders[%zu].gear must be one of the %zu gears of "
                     "shiftdrum.order (got %d)", p, i, no, g);
@@ -1283,7 +1402,8 @@ dogbox_status io_car_load(const char *path, const io_override *ov, int n_ov, des
   seen_t seen = {0};
   walk(root, "", car, &seen, errs);
   for (size_t k = 0; k < N_SCHEMA; ++k) {
-    if (seen.found[k] || (SCHEMA[k].flags & F_OPTIONAL)) continue;
+    if (!seen.found[k] && (SCHEMA[k].flags & F_DEFAULT)) store_default(&SCHEMA[k], (char *)car);
+    if (seen.found[k] || (SCHEMA[k].flags & (F_OPTIONAL | F_DEFAULT))) continue;
     const node *at = nearest(root, SCHEMA[k].path);
     pos(at, p, sizeof p);
     add_err(errs, "%s: missing key %s (expected %s in %s)", p, SCHEMA[k].path,
@@ -1310,7 +1430,11 @@ int io_car_load_or_report(const char *path, const io_override *ov, int n_ov, des
 
 static void reference_row(FILE *out, const key_def *d, const char *name) {
   char r[120] = "";
-  if (d->type == T_ENUM) {
+  int n_enum = 0;
+  while (d->type == T_ENUM && d->enums(n_enum)) ++n_enum;
+  if (d->type == T_ENUM && n_enum > 12) {
+    snprintf(r, sizeof r, "`%s` … `%s` (%d names)", d->enums(0), d->enums(n_enum - 1), n_enum);
+  } else if (d->type == T_ENUM) {
     /* a '|' would end the Markdown table cell */
     char t[sizeof r];
     snprintf(r, sizeof r, "`%.100s`", enum_join(d->enums, "`, `", t, sizeof t));
@@ -1323,8 +1447,13 @@ static void reference_row(FILE *out, const key_def *d, const char *name) {
     else snprintf(lens, sizeof lens, "; %d–%d entries", d->len_min, d->len_max);
     if (d->flags & F_INCREASING) strncat(lens, ", increasing", sizeof lens - strlen(lens) - 1);
   }
-  fprintf(out, "| `%s` | %s%s | %s | %s%s | %s |\n", name, type_text(d),
-          d->flags & F_OPTIONAL ? " (optional)" : "", d->unit, r, lens,
+  char opt[80] = "";
+  if (d->flags & F_OPTIONAL) snprintf(opt, sizeof opt, " (optional)");
+  else if ((d->flags & F_DEFAULT) && d->type == T_ENUM)
+    snprintf(opt, sizeof opt, " (default `%s`)", d->enums((int)d->dflt));
+  else if ((d->flags & F_DEFAULT) && isnan(d->dflt)) snprintf(opt, sizeof opt, " (default `auto`)");
+  else if (d->flags & F_DEFAULT) snprintf(opt, sizeof opt, " (default %g)", d->dflt);
+  fprintf(out, "| `%s` | %s%s | %s | %s%s | %s |\n", name, type_text(d), opt, d->unit, r, lens,
           d->type == T_TABLE ? "See the rows below." : d->doc);
 }
 
@@ -1333,7 +1462,8 @@ void io_car_write_reference(FILE *out) {
           "# Car file reference\n\n"
           "<!-- Generated by `dogbox config --reference` from the schema in io/car.c; "
           "a test keeps this file equal to that output. -->\n\n"
-          "A car file is YAML. Every key below is required unless marked optional; an unknown "
+          "A car file is YAML. Every key below is required unless marked optional or with a "
+          "default (used when the key is absent); an unknown "
           "key is an error (a misspelt key must not be silently ignored). Units are part of "
           "the key names; dogbox converts to SI on reading. Any value can be overridden from "
           "the command line with `--set section.key=value` (the value is YAML, so lists are "

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "shiftdrum.h"
@@ -26,6 +27,18 @@ static const char *SHAFT_NAME[2] = {"input", "output"};
 
 const char *shiftdrum_shaft_name(int shaft) {
   return shaft == SHIFTDRUM_INPUT || shaft == SHIFTDRUM_OUTPUT ? SHAFT_NAME[shaft] : NULL;
+}
+
+const char *shiftdrum_slider_label(const shiftdrum_slider *s, char *buf, size_t len) {
+  if (s->ring) snprintf(buf, len, "dog ring %d|%d", s->between[0], s->between[1]);
+  else snprintf(buf, len, "gear %d", s->gear);
+  return buf;
+}
+
+/* the position of a slider along the shafts: a ring's is between its gears' */
+static double slider_pos(const shiftdrum_slider *s, const int *pos_of) {
+  if (!s->ring) return pos_of[s->gear];
+  return 0.5 * (pos_of[s->between[0]] + pos_of[s->between[1]]);
 }
 
 /* ------------------------------------------------------------ Bézier */
@@ -293,6 +306,22 @@ static int check_arrangement(const shiftdrum_params *p, int pos_of[], int engage
   for (int g = 0; g <= n; ++g) engager[g] = -1;
   for (int s = 0; s < p->n_sliders; ++s) {
     const shiftdrum_slider *sl = &p->slider[s];
+    if (sl->ring) {
+      if (sl->shaft != SHIFTDRUM_INPUT && sl->shaft != SHIFTDRUM_OUTPUT)
+        return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                                               "shiftdrum: slider %d (a dog ring): shaft must be "
+                                               "input or output", s + 1));
+      int a = sl->between[0], b = sl->between[1];
+      if (a < 1 || a > n || b < 1 || b > n || abs(pos_of[a] - pos_of[b]) != 1)
+        return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                                               "shiftdrum: slider %d (a dog ring) must sit between "
+                                               "two gears next to each other in the order (got %d "
+                                               "and %d)", s + 1, a, b));
+      if (!(p->ring_width > 0))
+        return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                                               "shiftdrum: a dog ring needs a ring width > 0"));
+      continue;
+    }
     if (sl->gear < 1 || sl->gear > n)
       return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
                                              "shiftdrum: slider %d: gear %d is not a gear of this "
@@ -326,6 +355,24 @@ static int check_arrangement(const shiftdrum_params *p, int pos_of[], int engage
                                                "shiftdrum: slider %d (gear %d) engages gear %d, "
                                                "which this %d-gear box does not have", s + 1,
                                                sl->gear, g, n));
+      if (sl->ring) {
+        if (g != sl->between[0] && g != sl->between[1])
+          return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                                                 "shiftdrum: slider %d (the dog ring between gears "
+                                                 "%d and %d) cannot engage gear %d", s + 1,
+                                                 sl->between[0], sl->between[1], g));
+        if (slider_on[g][sl->shaft] >= 0)
+          return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                                                 "shiftdrum: gear %d slides on the %s shaft, so "
+                                                 "the dog ring there cannot engage it", g,
+                                                 SHAFT_NAME[sl->shaft]));
+        if (engager[g] >= 0)
+          return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                                                 "shiftdrum: gear %d is engaged by two sliders: it "
+                                                 "would be engaged in two drum positions", g));
+        engager[g] = s;
+        continue;
+      }
       int d = pos_of[g] - pos_of[sl->gear];
       if (d != 1 && d != -1)
         return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
@@ -359,8 +406,37 @@ static int check_arrangement(const shiftdrum_params *p, int pos_of[], int engage
                          "shiftdrum: no slider engages gear %d: every gear needs a sliding gear "
                          "next to it on the shaft where it turns free", g);
   }
+  /* a ring needs its gap to itself: no other ring or slider's dogs cross it */
   for (int s = 0; s < p->n_sliders; ++s) {
     const shiftdrum_slider *sl = &p->slider[s];
+    if (!sl->ring) continue;
+    int gap = pos_of[sl->between[0]] < pos_of[sl->between[1]] ? pos_of[sl->between[0]]
+                                                               : pos_of[sl->between[1]];
+    for (int t = 0; t < p->n_sliders; ++t) {
+      if (t == s) continue;
+      const shiftdrum_slider *o = &p->slider[t];
+      int crosses = 0;
+      if (o->ring) {
+        int og = pos_of[o->between[0]] < pos_of[o->between[1]] ? pos_of[o->between[0]]
+                                                               : pos_of[o->between[1]];
+        crosses = og == gap;
+      } else {
+        for (int e = 0; e < 2; ++e)
+          if (o->engages[e]) {
+            int a = pos_of[o->gear], b = pos_of[o->engages[e]];
+            crosses |= (a < b ? a : b) == gap;
+          }
+      }
+      if (crosses)
+        return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                                               "shiftdrum: slider %d (a dog ring) shares its gap "
+                                               "between gears %d and %d with slider %d", s + 1,
+                                               sl->between[0], sl->between[1], t + 1));
+    }
+  }
+  for (int s = 0; s < p->n_sliders; ++s) {
+    const shiftdrum_slider *sl = &p->slider[s];
+    if (sl->ring) continue;
     if (p->slider[engager[sl->gear]].shaft == sl->shaft)
       return slider_rule(err, s, dogbox_fail(err, DOGBOX_BAD_INPUT,
                                              "shiftdrum: gear %d slides on the %s shaft, so it "
@@ -419,16 +495,20 @@ static void check_sliders(const shiftdrum_design *d, shiftdrum_check *c) {
   char what[200] = "no sliding gear reaches another gear";
   for (int f = 0; f < d->n_forks; ++f) {
     const shiftdrum_fork *fk = &d->fork[f];
-    int s = fk->slider.gear - 1, sh = fk->slider.shaft;
+    int s = fk->slider.gear - 1, sh = fk->slider.shaft, ring = fk->slider.ring;
     for (int side = 0; side < 2; ++side) {
       double move = side ? fk->travel[1] : -fk->travel[0];
-      double l = d->extent[s][sh][0] + move, r = d->extent[s][sh][1] + move;
+      double l = (ring ? fk->ring_extent[0] : d->extent[s][sh][0]) + move;
+      double r = (ring ? fk->ring_extent[1] : d->extent[s][sh][1]) + move;
+      char who[40];
+      shiftdrum_slider_label(&fk->slider, who, sizeof who);
       for (int g = 0; g < p->n_gears; ++g) {
         if (g == s) continue;
         for (int h = 0; h < 2; ++h) {
           double gl = d->extent[g][h][0], gr = d->extent[g][h][1];
           double axial = fmax(gl - r, l - gr); /* gap, < 0: overlap */
           double room;
+          if (ring && h != sh) continue; /* a ring stays in its gap; the other shaft has one there */
           if (h == sh) {
             int engaged = fk->slider.engages[0] == g + 1 || fk->slider.engages[1] == g + 1;
             room = axial - (engaged ? p->final_clearance : 0);
@@ -440,8 +520,8 @@ static void check_sliders(const shiftdrum_design *d, shiftdrum_check *c) {
           if (room < worst) {
             worst = room;
             if (h == sh)
-              snprintf(what, sizeof what, "sliding gear %d %s comes %.2f mm from gear %d on the "
-                       "%s shaft", s + 1, side ? "right" : "left", axial * MM, g + 1, SHAFT_NAME[h]);
+              snprintf(what, sizeof what, "sliding %s %s comes %.2f mm from gear %d on the "
+                       "%s shaft", who, side ? "right" : "left", axial * MM, g + 1, SHAFT_NAME[h]);
             else
               snprintf(what, sizeof what, "sliding gear %d (tip d %.2f mm) overlaps gear %d on the "
                        "%s shaft (tip d %.2f mm) axially by %.2f mm; radial room %.2f mm", s + 1,
@@ -493,14 +573,28 @@ dogbox_status shiftdrum_design_make(const shiftdrum_params *p, shiftdrum_design 
   /* axial layout along the shafts (shaft coordinate, moved to the drum's below) */
   double gap[SHIFTDRUM_MAX_GEARS] = {0}; /* between position i and i+1 */
   for (int i = 0; i + 1 < n; ++i) gap[i] = p->gear_gap;
-  for (int s = 0; s < p->n_sliders; ++s)
+  for (int s = 0; s < p->n_sliders; ++s) {
+    const shiftdrum_slider *sl = &p->slider[s];
+    if (sl->ring) {
+      /* the ring's body, and on each side its dogs' neutral clearance or a washer */
+      int a = pos_of[sl->between[0]], b = pos_of[sl->between[1]], i = a < b ? a : b;
+      double need = p->ring_width;
+      for (int side = 0; side < 2; ++side) {
+        int g = p->order[i + side];
+        int eng = sl->engages[0] == g || sl->engages[1] == g;
+        need += eng ? p->dog_length + p->initial_clearance : p->gear_gap;
+      }
+      gap[i] = fmax(gap[i], need);
+      continue;
+    }
     for (int e = 0; e < 2; ++e)
-      if (p->slider[s].engages[e]) {
-        int a = pos_of[p->slider[s].gear], b = pos_of[p->slider[s].engages[e]];
+      if (sl->engages[e]) {
+        int a = pos_of[sl->gear], b = pos_of[sl->engages[e]];
         int i = a < b ? a : b;
         /* neutral: dog tips at the initial clearance from the gear they engage (eq. 209) */
         gap[i] = fmax(gap[i], p->dog_length + p->initial_clearance);
       }
+  }
   double zc[SHIFTDRUM_MAX_GEARS], z = 0;
   for (int i = 0; i < n; ++i) {
     double b = p->face_width[p->order[i] - 1];
@@ -521,7 +615,8 @@ dogbox_status shiftdrum_design_make(const shiftdrum_params *p, shiftdrum_design 
   int order_s[SHIFTDRUM_MAX_FORKS];
   for (int s = 0; s < p->n_sliders; ++s) order_s[s] = s;
   for (int i = 1; i < p->n_sliders; ++i)
-    for (int j = i; j > 0 && pos_of[p->slider[order_s[j]].gear] < pos_of[p->slider[order_s[j - 1]].gear]; --j) {
+    for (int j = i; j > 0 && slider_pos(&p->slider[order_s[j]], pos_of) <
+                                 slider_pos(&p->slider[order_s[j - 1]], pos_of); --j) {
       int t = order_s[j];
       order_s[j] = order_s[j - 1], order_s[j - 1] = t;
     }
@@ -531,6 +626,33 @@ dogbox_status shiftdrum_design_make(const shiftdrum_params *p, shiftdrum_design 
     shiftdrum_fork *fk = &out->fork[f];
     fk->slider = p->slider[order_s[f]];
     int g = fk->slider.gear - 1, sh = fk->slider.shaft;
+    if (fk->slider.ring) {
+      /* in its gap: the engaged sides' dog clearance (or a washer) from each gear */
+      const shiftdrum_slider *sl = &fk->slider;
+      int a = pos_of[sl->between[0]] < pos_of[sl->between[1]] ? sl->between[0] : sl->between[1];
+      int b = a == sl->between[0] ? sl->between[1] : sl->between[0];
+      int eng_a = sl->engages[0] == a || sl->engages[1] == a;
+      double l = out->extent[a - 1][sh][1] +
+                 (eng_a ? p->dog_length + p->initial_clearance : p->gear_gap);
+      fk->ring_extent[0] = l, fk->ring_extent[1] = l + p->ring_width;
+      fk->z_neutral = l + 0.5 * p->ring_width;
+      for (int e = 0; e < 2; ++e) {
+        int t = sl->engages[e];
+        if (!t) continue;
+        int side = t == b;
+        fk->engage_side[e] = side ? 1 : -1;
+        double face_gap = side ? out->extent[t - 1][sh][0] - fk->ring_extent[1]
+                               : fk->ring_extent[0] - out->extent[t - 1][sh][1];
+        double init = face_gap - p->dog_length;
+        if (init < 0)
+          return dogbox_fail(err, DOGBOX_NO_SOLUTION,
+                             "shiftdrum: the dogs of the ring between gears %d and %d touch gear "
+                             "%d in neutral", sl->between[0], sl->between[1], t);
+        fk->initial_clearance[side] = init;
+        fk->travel[side] = p->dog_length + init - p->final_clearance; /* eq. (209) */
+      }
+      continue;
+    }
     fk->z_neutral = 0.5 * (out->extent[g][sh][0] + out->extent[g][sh][1]);
     for (int e = 0; e < 2; ++e) {
       int t = fk->slider.engages[e];
@@ -574,7 +696,10 @@ dogbox_status shiftdrum_design_make(const shiftdrum_params *p, shiftdrum_design 
   }
   double z0 = zlo - p->end_wall;
   out->length = zhi + p->end_wall - z0;
-  for (int f = 0; f < out->n_forks; ++f) out->fork[f].z_neutral -= z0;
+  for (int f = 0; f < out->n_forks; ++f) {
+    out->fork[f].z_neutral -= z0;
+    if (out->fork[f].slider.ring) out->fork[f].ring_extent[0] -= z0, out->fork[f].ring_extent[1] -= z0;
+  }
   for (int i = 0; i < n; ++i) out->position_z[i] = zc[i] - z0;
   for (int k = 0; k < n; ++k)
     for (int h = 0; h < 2; ++h) out->extent[k][h][0] -= z0, out->extent[k][h][1] -= z0;
@@ -653,12 +778,14 @@ dogbox_status shiftdrum_design_make(const shiftdrum_params *p, shiftdrum_design 
       for (int i = 0; i < na; ++i) {
         double xq;
         shiftdrum_fork_eval(&out->fork[q], ua[i], &xq, NULL);
+        char la[40], lb[40];
         if (xq <= xa[i])
           return dogbox_fail(err, DOGBOX_NO_SOLUTION,
-                             "shiftdrum: the grooves of fork %d (gear %d) and fork %d (gear %d) "
-                             "cross at drum angle %.1f deg: move the sliders apart or shorten "
-                             "their travel", f + 1, out->fork[f].slider.gear, q + 1,
-                             out->fork[q].slider.gear, ua[i] / R * DEG);
+                             "shiftdrum: the grooves of fork %d (%s) and fork %d (%s) cross at "
+                             "drum angle %.1f deg: move the sliders apart or shorten their "
+                             "travel", f + 1, shiftdrum_slider_label(&out->fork[f].slider, la, sizeof la),
+                             q + 1, shiftdrum_slider_label(&out->fork[q].slider, lb, sizeof lb),
+                             ua[i] / R * DEG);
       }
       for (int i = 0; i < na; ++i)
         for (int j = 0; j + 1 < nb; ++j) {

@@ -11,9 +11,11 @@
  * splined to its shaft and carries dogs; it engages the free gear of an
  * adjacent position on the same shaft. Every gear must be engaged by exactly
  * one slider, on the shaft where its gear is free; the other gear of that
- * pair is fixed to its shaft or is itself a slider. Axial gaps: dog length +
- * initial clearance where a slider faces the gear it engages (the neutral
- * state of eq. 209), gear_gap elsewhere.
+ * pair is fixed to its shaft or is itself a slider. A dog ring instead sits
+ * in the gap between two positions on one shaft and engages the free gears
+ * there; nothing else may cross that gap. Axial gaps: dog length + initial
+ * clearance where a slider faces the gear it engages (the neutral state of
+ * eq. 209), gear_gap elsewhere, and a ring's width plus those on either side.
  *
  * Grooves are developed on the drum's outer diameter (eq. 210): u = φ·D/2
  * against the axial position x measured from the drum's left face. Every
@@ -50,10 +52,17 @@ enum { SHIFTDRUM_INPUT = 0, SHIFTDRUM_OUTPUT = 1 };
 const char *shiftdrum_shaft_name(int shaft);
 
 typedef struct {
-  int gear;       /* 1-based gear number of the sliding gear */
+  int gear;       /* 1-based gear number of the sliding gear; 0 for a dog ring */
   int shaft;      /* SHIFTDRUM_INPUT or SHIFTDRUM_OUTPUT: the shaft it slides on */
   int engages[2]; /* gears it engages (1-based); the second 0 if only one */
+  /* A separate dog ring (the thesis' alternative to sliding gears, §7.2):
+   * splined to its shaft in the gap between the gears between[0] and
+   * between[1] (next to each other in the order), engaging one or both. */
+  int ring;
+  int between[2];
 } shiftdrum_slider;
+/* "gear 5" or "dog ring 2|5" */
+const char *shiftdrum_slider_label(const shiftdrum_slider *s, char *buf, size_t len);
 
 typedef struct {
   int n_gears;
@@ -79,6 +88,7 @@ typedef struct {
   double pressure_angle_max; /* limit at the groove bottom, rad */
   double wall_min;          /* least wall between two grooves, m */
   double end_wall;          /* material beyond the outermost groove at each drum end, m */
+  double ring_width;        /* axial width of a dog ring's body, m (> 0 when there are rings) */
   /* Optional (C callers): axial extent [left, right] of each gear [k−1][shaft],
    * m along the shaft; when have_extents is 0 they follow from the face widths
    * and the gaps above. */
@@ -97,6 +107,7 @@ typedef struct {
   double z_neutral;    /* groove centre in neutral, m from the drum's left face */
   double travel[2];    /* Δx of eq. (209) towards the left and the right gear, m */
   double initial_clearance[2]; /* dog tip to the gear face in neutral, per side, m */
+  double ring_extent[2];       /* a dog ring: its body in neutral, m from the drum's left face */
   double offset[SHIFTDRUM_MAX_POSITIONS]; /* fork position at each detent, m from neutral */
   shiftdrum_bezier seg[SHIFTDRUM_MAX_SEGMENTS]; /* the groove, u increasing, C1 */
   int n_seg;

@@ -36,14 +36,14 @@ typedef struct {
 
 static const gear_case CASES[] = {
     {"stock first pair, pockets in the wheel", 62.5e-3, 0.2011, 20, 1.0, 1.25, 0.38, 14, 36,
-     {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3},
-      {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3}}},
+     {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0},
+      {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0}}},
     {"25 degrees, short rack, spline bore, dogs", 62.5e-3, 0.35, 25, 0.9, 1.2, 0.25, 17, 32,
-     {{16e-3, 6, 20e-3, 4e-3, 3e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3},
-      {22e-3, 8, 26e-3, 4e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 4, 30 * DEG, 4e-3}}},
+     {{16e-3, 6, 20e-3, 4e-3, 3e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0},
+      {22e-3, 8, 26e-3, 4e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 4, 30 * DEG, 4e-3, 0, 0}}},
     {"negative pinion shift, fillets meeting in the space", 60e-3, -0.1, 20, 1.0, 1.4, 0.39, 30,
-     31, {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3},
-          {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 6, 30 * DEG, 4e-3}}},
+     31, {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0},
+          {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 6, 30 * DEG, 4e-3, 0, 0}}},
 };
 
 static int run(const char *cmd, char *out, size_t len) {

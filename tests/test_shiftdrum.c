@@ -33,8 +33,8 @@ static shiftdrum_params four_speed(void) {
   int order[4] = {2, 3, 4, 1};
   memcpy(p.order, order, sizeof order);
   p.n_sliders = 2;
-  p.slider[0] = (shiftdrum_slider){3, SHIFTDRUM_OUTPUT, {2, 4}};
-  p.slider[1] = (shiftdrum_slider){4, SHIFTDRUM_INPUT, {3, 1}};
+  p.slider[0] = (shiftdrum_slider){3, SHIFTDRUM_OUTPUT, {2, 4}, 0, {0, 0}};
+  p.slider[1] = (shiftdrum_slider){4, SHIFTDRUM_INPUT, {3, 1}, 0, {0, 0}};
   const double da[4][2] = {{41.3, 94.6}, {46.3, 89.6}, {51.4, 83.3}, {56.3, 78.4}};
   const double df[4][2] = {{28.9, 83.1}, {34.2, 78.2}, {40.4, 72.5}, {44.9, 67.3}};
   const double dw1[4] = {35.0, 40.8, 46.6, 51.5};
@@ -165,8 +165,8 @@ static void test_single_slider_radius_limit(void **state) {
   int order[3] = {1, 3, 2};
   memcpy(p.order, order, sizeof order);
   p.n_sliders = 2;
-  p.slider[0] = (shiftdrum_slider){3, SHIFTDRUM_INPUT, {1, 2}};  /* N-1 and 1-2 alone */
-  p.slider[1] = (shiftdrum_slider){2, SHIFTDRUM_OUTPUT, {3, 0}};
+  p.slider[0] = (shiftdrum_slider){3, SHIFTDRUM_INPUT, {1, 2}, 0, {0, 0}};  /* N-1 and 1-2 alone */
+  p.slider[1] = (shiftdrum_slider){2, SHIFTDRUM_OUTPUT, {3, 0}, 0, {0, 0}};
   p.pressure_angle_max = 75 * DEG;
   p.groove_radius_min = 12 * MM;
   shiftdrum_design d;
@@ -206,9 +206,9 @@ static void test_thesis_layout(void **state) {
   int order[5] = {2, 5, 3, 4, 1};
   memcpy(p.order, order, sizeof order);
   p.n_sliders = 3;
-  p.slider[0] = (shiftdrum_slider){5, SHIFTDRUM_INPUT, {2, 0}};
-  p.slider[1] = (shiftdrum_slider){3, SHIFTDRUM_OUTPUT, {5, 4}};
-  p.slider[2] = (shiftdrum_slider){4, SHIFTDRUM_INPUT, {3, 1}};
+  p.slider[0] = (shiftdrum_slider){5, SHIFTDRUM_INPUT, {2, 0}, 0, {0, 0}};
+  p.slider[1] = (shiftdrum_slider){3, SHIFTDRUM_OUTPUT, {5, 4}, 0, {0, 0}};
+  p.slider[2] = (shiftdrum_slider){4, SHIFTDRUM_INPUT, {3, 1}, 0, {0, 0}};
   p.tip_diameter[4][0] = 58 * MM, p.tip_diameter[4][1] = 76 * MM;
   p.root_diameter[4][0] = 47 * MM, p.root_diameter[4][1] = 65 * MM;
   p.face_width[4] = 12 * MM, p.tooth_force[4] = 100.0 / 0.027;
@@ -230,7 +230,7 @@ typedef struct {
 
 static void e_dup(shiftdrum_params *p) { p->order[1] = 2; }
 static void e_far(shiftdrum_params *p) { p->slider[1].engages[1] = 2; p->slider[0].engages[0] = 1; }
-static void e_twice(shiftdrum_params *p) { p->slider[p->n_sliders++] = (shiftdrum_slider){2, SHIFTDRUM_INPUT, {3, 0}}; }
+static void e_twice(shiftdrum_params *p) { p->slider[p->n_sliders++] = (shiftdrum_slider){2, SHIFTDRUM_INPUT, {3, 0}, 0, {0, 0}}; }
 static void e_never(shiftdrum_params *p) { p->slider[0].engages[0] = 4, p->slider[0].engages[1] = 0; }
 static void e_sameshaft(shiftdrum_params *p) { p->slider[1].shaft = SHIFTDRUM_OUTPUT; }
 static void e_range(shiftdrum_params *p) { p->slider[0].engages[1] = 7; }
@@ -346,10 +346,10 @@ static void test_slider_and_load_checks(void **state) {
   p = four_speed();
   int order[4] = {2, 1, 3, 4};
   memcpy(p.order, order, sizeof order);
-  p.slider[0] = (shiftdrum_slider){3, SHIFTDRUM_OUTPUT, {1, 4}};
-  p.slider[1] = (shiftdrum_slider){4, SHIFTDRUM_INPUT, {3, 0}};
+  p.slider[0] = (shiftdrum_slider){3, SHIFTDRUM_OUTPUT, {1, 4}, 0, {0, 0}};
+  p.slider[1] = (shiftdrum_slider){4, SHIFTDRUM_INPUT, {3, 0}, 0, {0, 0}};
   p.n_sliders = 3;
-  p.slider[2] = (shiftdrum_slider){1, SHIFTDRUM_INPUT, {2, 0}};
+  p.slider[2] = (shiftdrum_slider){1, SHIFTDRUM_INPUT, {2, 0}, 0, {0, 0}};
   /* gear 1 slides on the input shaft, so it must be engaged from the output shaft (it is, by 3) */
   dogbox_error e = {.index = -1};
   int rc = shiftdrum_design_make(&p, &d, &e);
