@@ -66,12 +66,17 @@ typedef struct {
   double volume; /* of the written mesh, m³ */
 } cad_mesh_stats;
 
-/* The gear body (TEETH minus BORE and POCKETS) extruded to width, as a
+/* The gear body (TEETH minus BORE and POCKETS) extruded to width (no dogs), as a
  * closed triangle mesh through assimp's exporter; format is an assimp
  * export id ("stl", "stlb", "obj", "ply", "3mf", ...). The outline is
  * sampled within tol; the caps are triangulated by CGAL (fea_mesh2d). */
 dogbox_status cad_mesh_write(const char *path, const char *format, const geartooth_outline *o,
                              double width, double tol, cad_mesh_stats *st, dogbox_error *err);
+/* The same with the dogs (layer DOGS) standing dog_height proud of the face
+ * z = width, each a closed prism on it (0: no dogs, as cad_mesh_write). */
+dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const geartooth_outline *o,
+                                  double width, double dog_height, double tol, cad_mesh_stats *st,
+                                  dogbox_error *err);
 
 /* VTK XML unstructured grid (.vtu, ASCII) of a tetrahedral mesh with the
  * displacement (m), the stress tensor and von Mises and largest principal

@@ -124,79 +124,122 @@ oom:
   return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory writing %s", path);
 }
 
+/* Appends the closed prism of the rings (material on the left of each ring)
+ * from z0 to z1 to tm: caps from CGAL's constrained Delaunay triangulation
+ * (fea_mesh2d), walls from the rings; returns its exact volume in *vol. */
+static dogbox_status prism(const double *xy, const size_t *starts, size_t rings, double z0,
+                           double z1, cad_trimesh *tm, double *vol, dogbox_error *err) {
+  size_t n = starts[rings];
+  fea_mesh2d cdt;
+  dogbox_error fe;
+  if (fea_mesh2d_build(xy, starts, rings, 0, 0, &cdt, &fe) != 0) return dogbox_error_copy(err, &fe);
+  size_t V = cdt.n_vertices, nf = 2 * cdt.n_triangles + 2 * n, v0 = tm->n_vertices, q = tm->n_triangles;
+  double *nx = realloc(tm->xyz, (v0 + 2 * V) * 3 * sizeof(double));
+  if (nx) tm->xyz = nx;
+  unsigned *nt = nx ? realloc(tm->tri, (q + nf) * 3 * sizeof(unsigned)) : NULL;
+  if (nt) tm->tri = nt;
+  if (!nx || !nt) {
+    fea_mesh2d_free(&cdt);
+    return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
+  }
+  for (size_t i = 0; i < V; ++i) {
+    double *lo = tm->xyz + 3 * (v0 + i), *hi = tm->xyz + 3 * (v0 + V + i);
+    lo[0] = hi[0] = cdt.xy[2 * i], lo[1] = hi[1] = cdt.xy[2 * i + 1];
+    lo[2] = z0, hi[2] = z1;
+  }
+  double h = z1 - z0, v = 0;
+  for (size_t t = 0; t < cdt.n_triangles; ++t) {
+    size_t a = cdt.tri[3 * t], b = cdt.tri[3 * t + 1], c = cdt.tri[3 * t + 2];
+    unsigned bottom[3] = {(unsigned)(v0 + a), (unsigned)(v0 + c), (unsigned)(v0 + b)}; /* −z */
+    unsigned top[3] = {(unsigned)(v0 + V + a), (unsigned)(v0 + V + b), (unsigned)(v0 + V + c)};
+    memcpy(tm->tri + 3 * q++, bottom, sizeof bottom);
+    memcpy(tm->tri + 3 * q++, top, sizeof top);
+    double ax = cdt.xy[2 * a], ay = cdt.xy[2 * a + 1];
+    v += 0.5 * ((cdt.xy[2 * b] - ax) * (cdt.xy[2 * c + 1] - ay) -
+                (cdt.xy[2 * c] - ax) * (cdt.xy[2 * b + 1] - ay)) * h;
+  }
+  /* the ring points are the CDT's first vertices, in order (fea_mesh2d keeps them) */
+  for (size_t r = 0; r < rings; ++r)
+    for (size_t i = starts[r]; i < starts[r + 1]; ++i) {
+      size_t j = i + 1 < starts[r + 1] ? i + 1 : starts[r];
+      /* outward normal on the right of the ring direction (material on the left) */
+      unsigned w1[3] = {(unsigned)(v0 + i), (unsigned)(v0 + j), (unsigned)(v0 + V + j)};
+      unsigned w2[3] = {(unsigned)(v0 + i), (unsigned)(v0 + V + j), (unsigned)(v0 + V + i)};
+      memcpy(tm->tri + 3 * q++, w1, sizeof w1);
+      memcpy(tm->tri + 3 * q++, w2, sizeof w2);
+    }
+  tm->n_vertices = v0 + 2 * V, tm->n_triangles = q;
+  fea_mesh2d_free(&cdt);
+  *vol = v;
+  return DOGBOX_OK;
+}
+
 dogbox_status cad_mesh_write(const char *path, const char *format, const geartooth_outline *o,
                              double width, double tol, cad_mesh_stats *st, dogbox_error *err) {
+  return cad_mesh_write_dogs(path, format, o, width, 0, tol, st, err);
+}
+
+dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const geartooth_outline *o,
+                                  double width, double dog_height, double tol, cad_mesh_stats *st,
+                                  dogbox_error *err) {
   memset(st, 0, sizeof *st);
   if (!(width > 0)) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "face width must be > 0 (got %g mm)", width * 1e3);
   }
-  /* rings: the material boundary (no dogs: they stand on the face) */
+  if (!(dog_height >= 0)) {
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "dog height must be >= 0 (got %g mm)", dog_height * 1e3);
+  }
+  /* rings: the material boundary of the body; each dog its own ring */
   size_t cap = 1 << 20, n = 0, rings = 0, starts[257];
   double *xy = malloc(2 * cap * sizeof *xy);
-  if (!xy) goto oom;
+  if (!xy) return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
+  size_t ndogs = 0, dog_at[64];
   for (size_t k = 0; k < o->n && rings < 256; ++k) {
-    if (strcmp(o->contour[k].layer, "DOGS") == 0) continue;
+    int dog = strcmp(o->contour[k].layer, "DOGS") == 0;
+    if (dog && !(dog_height > 0)) continue;
+    if (dog && ndogs >= 64) continue;
     long m = geartooth_contour_polyline(&o->contour[k], tol, xy + 2 * n, cap - n);
     if (m < 3) {
       free(xy);
       return dogbox_fail(err, DOGBOX_NUMERICAL, "mesh: contour %s has too many points",
                          o->contour[k].layer);
     }
+    if (dog) dog_at[ndogs++] = rings; /* the dogs go after the body: reorder below */
     starts[rings++] = n;
     n += (size_t)m;
   }
   starts[rings] = n;
-  fea_mesh2d cdt;
-  dogbox_error fe;
-  if (fea_mesh2d_build(xy, starts, rings, 0, 0, &cdt, &fe) != 0) {
+  /* the body's rings (all but the dogs) as one list */
+  double *bxy = malloc(2 * (n ? n : 1) * sizeof *bxy);
+  size_t bst[257], br = 0, bn = 0;
+  if (!bxy) {
     free(xy);
-    return dogbox_error_copy(err, &fe);
+    return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
   }
-  /* the closed extrusion as a triangle mesh: caps from the CDT, walls
-   * from the rings; cad_trimesh_write turns it into the file */
-  size_t V = cdt.n_vertices, nf = 2 * cdt.n_triangles + 2 * n;
-  cad_trimesh tm = {malloc(2 * V * 3 * sizeof(double)), 2 * V, malloc(3 * nf * sizeof(unsigned)), 0};
-  if (!tm.xyz || !tm.tri) {
-    cad_trimesh_free(&tm);
-    goto oom_cdt;
+  for (size_t r = 0; r < rings; ++r) {
+    int dog = 0;
+    for (size_t d = 0; d < ndogs; ++d) dog |= dog_at[d] == r;
+    if (dog) continue;
+    bst[br++] = bn;
+    size_t len = starts[r + 1] - starts[r];
+    memcpy(bxy + 2 * bn, xy + 2 * starts[r], 2 * len * sizeof *xy);
+    bn += len;
   }
-  for (size_t i = 0; i < V; ++i) {
-    double *lo = tm.xyz + 3 * i, *hi = tm.xyz + 3 * (V + i);
-    lo[0] = hi[0] = cdt.xy[2 * i], lo[1] = hi[1] = cdt.xy[2 * i + 1];
-    lo[2] = 0.0, hi[2] = width;
+  bst[br] = bn;
+  cad_trimesh tm = {NULL, 0, NULL, 0};
+  double vol = 0, v = 0;
+  dogbox_status rc = prism(bxy, bst, br, 0.0, width, &tm, &vol, err);
+  /* each dog a closed prism standing on the face z = width (shells that
+   * touch the body's face: the volumes add; a CAD import unites them) */
+  for (size_t d = 0; !rc && d < ndogs; ++d) {
+    size_t r = dog_at[d], ds[2] = {0, starts[r + 1] - starts[r]};
+    rc = prism(xy + 2 * starts[r], ds, 1, width, width + dog_height, &tm, &v, err);
+    vol += v;
   }
-  size_t q = 0;
-  double vol = 0;
-  for (size_t t = 0; t < cdt.n_triangles; ++t) {
-    size_t a = cdt.tri[3 * t], b = cdt.tri[3 * t + 1], c = cdt.tri[3 * t + 2];
-    unsigned bottom[3] = {(unsigned)a, (unsigned)c, (unsigned)b}; /* normal −z */
-    unsigned top[3] = {(unsigned)(V + a), (unsigned)(V + b), (unsigned)(V + c)};
-    memcpy(tm.tri + 3 * q++, bottom, sizeof bottom);
-    memcpy(tm.tri + 3 * q++, top, sizeof top);
-    /* prism volume of this triangle */
-    double ax = cdt.xy[2 * a], ay = cdt.xy[2 * a + 1];
-    vol += 0.5 * ((cdt.xy[2 * b] - ax) * (cdt.xy[2 * c + 1] - ay) -
-                  (cdt.xy[2 * c] - ax) * (cdt.xy[2 * b + 1] - ay)) * width;
-  }
-  for (size_t r = 0; r < rings; ++r)
-    for (size_t i = starts[r]; i < starts[r + 1]; ++i) {
-      size_t j = i + 1 < starts[r + 1] ? i + 1 : starts[r];
-      /* outward normal on the right of the ring direction (material on the left) */
-      unsigned w1[3] = {(unsigned)i, (unsigned)j, (unsigned)(V + j)};
-      unsigned w2[3] = {(unsigned)i, (unsigned)(V + j), (unsigned)(V + i)};
-      memcpy(tm.tri + 3 * q++, w1, sizeof w1);
-      memcpy(tm.tri + 3 * q++, w2, sizeof w2);
-    }
-  tm.n_triangles = q;
-  int rc = cad_trimesh_write(path, format, &tm, st, err);
-  st->volume = vol; /* the exact prism sum, not the divergence sum of the facets */
+  if (!rc) rc = cad_trimesh_write(path, format, &tm, st, err);
+  st->volume = vol; /* the exact prism sums, not the divergence sum of the facets */
   cad_trimesh_free(&tm);
-  fea_mesh2d_free(&cdt);
+  free(bxy);
   free(xy);
   return rc;
-oom_cdt:
-  fea_mesh2d_free(&cdt);
-oom:
-  free(xy);
-  return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
 }

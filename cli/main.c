@@ -1,6 +1,7 @@
 /* main.c — the `dogbox` command: argument parsing and dispatch, and the
  * commands design, ratios analytic, config, gear and fea. Exit status: 0
- * success, 1 a computation failed, 2 bad input (usage or car file).
+ * success, 1 a computation failed, 2 bad input (usage or car file), 3 a
+ * design check failed under --strict (the files are still written).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <jansson.h>
 #include <math.h>
@@ -64,7 +65,7 @@ typedef struct {
   const char *car;
   const char *out;
   const char *gears;
-  int json, reference;
+  int json, reference, strict;
   io_override sets[MAX_SETS];
   int n_sets;
 } args;
@@ -72,7 +73,7 @@ typedef struct {
 #define usage_error(...) cli_input_error("dogbox", __VA_ARGS__)
 
 /* Parses the options shared by the subcommands; allowed is a set of letters:
- * o (-o), g (--gears), j (--json), r (--reference). */
+ * o (-o), g (--gears), j (--json), r (--reference), s (--strict). */
 static int parse_args(int argc, char **argv, const char *allowed, args *a) {
   memset(a, 0, sizeof *a);
   for (int k = 0; k < argc; ++k) {
@@ -92,6 +93,8 @@ static int parse_args(int argc, char **argv, const char *allowed, args *a) {
       a->json = 1;
     } else if (!strcmp(s, "--reference") && strchr(allowed, 'r')) {
       a->reference = 1;
+    } else if (!strcmp(s, "--strict") && strchr(allowed, 's')) {
+      a->strict = 1;
     } else if (s[0] == '-' && s[1]) {
       return usage_error("unknown option %s", s);
     } else if (!a->car) {
@@ -136,7 +139,7 @@ static int cmd_design(int argc, char **argv) {
   design_car car;
   io_car_where where;
   int rc, lo, hi;
-  if ((rc = parse_args(argc, argv, "og", &a)) || (rc = load_car(&a, &car, &where)) ||
+  if ((rc = parse_args(argc, argv, "ogs", &a)) || (rc = load_car(&a, &car, &where)) ||
       (rc = gear_range(&a, &car, &lo, &hi)))
     return rc;
   const char *out = a.out ? a.out : "out";
@@ -169,6 +172,15 @@ static int cmd_design(int argc, char **argv) {
   }
   design_run_in in = {lo, hi, &tracks.tracks, &tracks.report, db};
   st = design_run(&ctx, &car, &in, r);
+  int failed_checks = 0;
+  if (!st) {
+    /* every FAIL also on stderr (the report and results.json hold them all) */
+    design_verdicts v;
+    design_verdicts_of(r, &v);
+    failed_checks = v.failed;
+    for (size_t k = 0; k < v.n; ++k)
+      if (!v.v[k].pass) fprintf(stderr, "FAIL %s: %s\n", v.v[k].what, v.v[k].detail);
+  }
   if (!st) {
     fprintf(stderr, "writing %s: plots, results.json, report.md\n", out);
     io_design_info info = {where.source, a.sets, a.n_sets, &car, tracks.report_path,
@@ -181,7 +193,7 @@ static int cmd_design(int argc, char **argv) {
     io_outdir_abort(&od);
   }
   /* a drum the car file's arrangement cannot make is bad input */
-  int drum = st && r->failed && !strcmp(r->failed, "drum") &&
+  int drum = st && r->failed && (!strcmp(r->failed, "drum") || !strcmp(r->failed, "arrangement")) &&
              (st == DOGBOX_BAD_INPUT || st == DOGBOX_NO_SOLUTION);
   design_result_free(r);
   free(r), free(db);
@@ -192,7 +204,10 @@ static int cmd_design(int argc, char **argv) {
     return drum ? EXIT_INPUT : 1;
   }
   fprintf(stderr, "dogbox design: wrote %s/results.json and %s/report.md\n", out, out);
-  return 0;
+  if (failed_checks)
+    fprintf(stderr, "dogbox design: %d check%s FAIL%s\n", failed_checks, failed_checks > 1 ? "s" : "",
+            a.strict ? " (--strict: exit 3)" : "");
+  return failed_checks && a.strict ? 3 : 0;
 }
 
 static const char *start_text(sim_start_case c) {

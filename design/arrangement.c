@@ -364,6 +364,21 @@ dogbox_status design_arrangement(dogbox_ctx *ctx, const design_car *car,
   o->ring_outer = car->gearbox.centre_distance - r_hub - car->gears.clearance_min_module * m_min;
   c->ring_band[0] = r_hub + car->gear_body.hub_min;
   c->ring_band[1] = o->ring_outer - car->gear_body.rim_min;
+  /* An arrangement the drum's rules refuse (a gear no slider engages, a
+   * slider that is not next to its gear, ...) is bad input: the car file is
+   * wrong, not short of room, and the design stops there (exit 2). Only one
+   * that is valid but whose rings do not fit or whose grooves cross is
+   * replaced by the search's. */
+  {
+    design_drum_in di = {pr};
+    design_drum_result dr;
+    dogbox_status ds = design_drum(ctx, car, &di, &dr);
+    if (ds == DOGBOX_BAD_INPUT || ds == DOGBOX_CANCELLED) {
+      free(c), free(scratch), free(bl);
+      return ds;
+    }
+    dogbox_error_clear(&ctx->error);
+  }
   /* the car file's arrangement, when every ring of it fits */
   check_car(c, car, o->car_refusal, sizeof o->car_refusal);
   if (!o->car_refusal[0] && car->shiftdrum.order_len == pr->n) {

@@ -32,6 +32,21 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
   g->drive = feature == GEARTOOTH_BODY_POCKETS ? FEA_DRIVE_POCKETS
              : feature == GEARTOOTH_BODY_DOGS  ? FEA_DRIVE_DOGS
                                                : FEA_DRIVE_BORE;
+  /* A sliding gear's dogs carry the torque of the gear they engage, not its
+   * own pair's (in first gear the slider next to gear 1 on the output shaft
+   * carries gear 1's wheel torque): the largest over its engagements. */
+  g->engaged = 0;
+  for (size_t s = 0; g->drive == FEA_DRIVE_DOGS && s < car->shiftdrum.n_sliders; ++s) {
+    const design_drum_slider *sl = &car->shiftdrum.sliders[s];
+    if (sl->ring || sl->gear != pair + 1 || sl->shaft != gear) continue;
+    for (size_t e = 0; e < sl->engages_len; ++e) {
+      int t = sl->engages[e] - 1;
+      if (t < 0 || (size_t)t >= car->gears.n_pairs) continue;
+      const int *zt = car->gears.pairs[t].teeth;
+      double Tt = gear == 0 ? Tp : Tp * zt[1] / zt[0];
+      if (!g->engaged || Tt > g->torque) g->torque = Tt, g->engaged = t + 1;
+    }
+  }
   const strength_material *mat = &material->mat;
   snprintf(g->material, sizeof g->material, "%s", mat->name);
   g->yield = mat->yield;
@@ -66,6 +81,7 @@ dogbox_status design_body_summary_of(const design_body_model *g, int z, design_b
   memset(s, 0, sizeof *s);
   const fea_result *r = &g->result;
   s->pair = g->pair, s->gear = g->gear, s->z = z, s->torque = g->torque, s->drive = g->drive;
+  s->engaged = g->engaged;
   s->yield = g->yield, s->safety_factor = g->safety_factor;
   s->nodes = g->model.mesh.n_nodes, s->elements = g->model.mesh.n_elements, s->dofs = r->dofs;
   s->max_von_mises = r->max_von_mises, s->body_max = g->body_max;
@@ -103,7 +119,7 @@ dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design
   dogbox_error *err = &ctx->error;
   size_t np = in->pairs->n, total = 2 * np;
   for (size_t k = 0; k < np; ++k)
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < 2 && !in->pairs->pair[k].stock; ++i) { /* the stock pair is not made */
       dogbox_status st = design_check_cancel(ctx, "a gear body");
       if (st) {
         design_bodies_free(out);

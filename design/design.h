@@ -66,6 +66,22 @@ dogbox_status design_run(dogbox_ctx *ctx, const design_car *car, const design_ru
                          design_result *out);
 void design_result_free(design_result *r);
 
+/* The verdicts of a design: one line per pair and per check (geometry,
+ * inspection, ISO 6336 at the files' width, the width loop, the dogs'
+ * arrangement, FE, drum), each PASS or FAIL with its margin. */
+#define DESIGN_MAX_VERDICTS 64
+typedef struct {
+  char what[64];
+  int pass;
+  char detail[700];
+} design_verdict;
+typedef struct {
+  size_t n;
+  int failed; /* how many fail */
+  design_verdict v[DESIGN_MAX_VERDICTS];
+} design_verdicts;
+void design_verdicts_of(const design_result *r, design_verdicts *out);
+
 DOGBOX_END_DECLS
 
 #endif

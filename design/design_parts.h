@@ -82,7 +82,8 @@ dogbox_status design_drum(dogbox_ctx *ctx, const design_car *car, const design_d
  * (for VTU and CalculiX decks). */
 typedef struct {
   int pair, gear;       /* 0-based pair, 0 pinion / 1 wheel */
-  double torque;        /* N·m */
+  double torque;        /* N·m; a sliding gear's: that of the gear its dogs engage (the largest) */
+  int engaged;          /* a sliding gear: the 1-based gear whose torque it carries; else 0 */
   fea_drive drive;      /* pockets or dogs: engaged through them; else fixed, at the bore */
   double yield;         /* Pa */
   fea_material elastic; /* E, ν as the solve used them */
@@ -110,6 +111,7 @@ typedef struct {
   int pair, gear;
   int z;
   double torque;
+  int engaged; /* see design_body_model */
   fea_drive drive;
   double yield, safety_factor;
   size_t nodes, elements, dofs;

@@ -86,6 +86,8 @@ dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design
    * widths), the arrangement of dogs and pockets on them, the rating, every
    * width sized and rounded up to the step; again until nothing changes. */
   t0 = design_now();
+  int from_car = 0;
+  char car_refusal[sizeof r->arrangement.car_refusal] = "";
   for (r->width_rounds = 0; r->width_rounds < DESIGN_WIDTH_ROUNDS; ++r->width_rounds) {
     int round = r->width_rounds;
     for (size_t k = 0; k < car->gears.n_pairs; ++k)
@@ -102,6 +104,13 @@ dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design
     design_arrangement_in ain = {&r->pairs};
     if ((st = design_arrangement(ctx, car, &ain, &r->arrangement))) return st;
     design_arrangement_adopt(&r->arrangement, car);
+    if (round == 0) { /* later rounds start from this round's arrangement */
+      from_car = r->arrangement.from_car;
+      snprintf(car_refusal, sizeof car_refusal, "%s", r->arrangement.car_refusal);
+    } else {
+      r->arrangement.from_car = from_car;
+      snprintf(r->arrangement.car_refusal, sizeof r->arrangement.car_refusal, "%s", car_refusal);
+    }
     if (round == 0) {
       char t[1200];
       design_arrangement_describe(&r->arrangement, t, sizeof t);
@@ -151,6 +160,8 @@ dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design
     design_arrangement_in ain = {&r->pairs};
     if ((st = design_arrangement(ctx, car, &ain, &r->arrangement))) return st;
     design_arrangement_adopt(&r->arrangement, car);
+    r->arrangement.from_car = from_car;
+    snprintf(r->arrangement.car_refusal, sizeof r->arrangement.car_refusal, "%s", car_refusal);
     if ((st = reoutline(ctx, car, &r->pairs))) return st;
     design_rating_in ri = {&r->pairs, &r->material, r->optimised ? &r->usage : NULL};
     if ((st = design_rating(ctx, car, &ri, &r->rating))) return st;

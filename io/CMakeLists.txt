@@ -1,7 +1,7 @@
 # io — the edges: the car file, tracks, materials and spectra in; results.json,
 # report.md, plots and shop files out; the JSON entry points of the bindings
 include(GNUInstallDirs)
-add_library(io OBJECT car.c data.c track.c material.c outdir.c plot.c plots.c json.c report.c
+add_library(io OBJECT car.c data.c track.c material.c outdir.c plot.c plots.c json.c sheet.c report.c
             write.c api.c)
 target_include_directories(io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 file(RELATIVE_PATH DOGBOX_DATA_FROM_LIB "${CMAKE_INSTALL_FULL_LIBDIR}"

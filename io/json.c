@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "io_json.h"
+#include "io_sheet.h"
 
 #define RPM SIM_RPM_TO_RAD_S
 #define DEG (180.0 / SIM_PI)
@@ -334,11 +335,14 @@ json_t *io_json_pair_design(const design_car *car, const design_pairs_result *pa
   char n[64];
   static const char *const FMT[5] = {"gear%zu-1.dxf", "gear%zu-2.dxf", "pair%zu.svg",
                                      "gear%zu-1.stl", "gear%zu-2.stl"};
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < 5 && !gp->stock; ++i) {
     snprintf(n, sizeof n, FMT[i], k + 1);
     json_array_append_new(files, json_string(n));
   }
   json_object_set_new(o, "files", files);
+  /* the stock pair (§7.1) is rated and checked, not redrawn: no files */
+  json_object_set_new(o, "stock", json_boolean(gp->stock));
+  json_object_set_new(o, "tolerances", io_json_sheet(car, gp));
   return o;
 }
 
@@ -519,6 +523,7 @@ json_t *io_json_body_design(const design_body_summary *g) {
   json_object_set_new(o, "gear", json_integer(g->gear + 1));
   json_object_set_new(o, "torque_Nm", json_real(g->torque));
   json_object_set_new(o, "drive", json_string(fea_drive_name(g->drive)));
+  if (g->engaged) json_object_set_new(o, "torque_of_engaged_gear", json_integer(g->engaged));
   json_object_set_new(o, "body_max_von_mises_MPa", json_real(g->body_max / 1e6));
   json_object_set_new(o, "worst_dihedral_deg", json_real(g->worst_dihedral_deg));
   json_object_set_new(o, "worst_radius_edge", json_real(g->worst_radius_edge));

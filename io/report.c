@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "io_write.h"
+#include "io_sheet.h"
 
 #define RPM SIM_RPM_TO_RAD_S
 #define DEG (180.0 / SIM_PI)
@@ -13,7 +14,6 @@
 static void car_and_analytic(FILE *f, const design_car *car, const io_design_info *info,
                              const design_analytic_result *s) {
   const sim_engine_params *ep = sim_engine_params_of(s->engine);
-  fprintf(f, "# dogbox design report\n\n");
   fprintf(f, "Car file: `%s`", info->car_file);
   for (int k = 0; k < info->n_overrides; ++k)
     fprintf(f, "%s`--set %s`", k ? ", " : " with ", info->overrides[k].assignment);
@@ -250,10 +250,18 @@ static void gear_pairs(FILE *f, const design_car *car, const design_pairs_result
     for (int c = 0; c < GEARTOOTH_N_CHECKS; ++c)
       fprintf(f, "| %s | %s | %s |\n", p->checks[c].name, p->checks[c].pass ? "pass" : "**FAIL**",
               p->checks[c].text);
-    fprintf(f, "\nFiles: `gear%zu-1.dxf`, `gear%zu-2.dxf` (wire EDM, mm, arcs within %.2g µm), "
-               "`gear%zu-1.stl`, `gear%zu-2.stl` (face width %.1f mm); body rim %.1f / %.1f mm.\n",
-            k + 1, k + 1, car->gears.dxf_tolerance * 1e6, k + 1, k + 1, gp[k].face_width * 1e3,
-            gp[k].outline[0].rim * 1e3, gp[k].outline[1].rim * 1e3);
+    io_report_sheet(f, car, &gp[k]);
+    if (gp[k].stock)
+      fprintf(f, "\n**Stock pair** (§7.1): kept as made (x1 %+.4f, x2 %+.4f, face width %.1f mm), "
+                 "rated and checked here, not redrawn: no files.\n",
+              gp[k].pair.g[0].x, gp[k].pair.g[1].x, gp[k].face_width * 1e3);
+    else
+      fprintf(f, "\nFiles: `gear%zu-1.dxf`, `gear%zu-2.dxf` (wire EDM, mm, arcs within %.2g µm, "
+                 "teeth cut at A_sn %+.1f / %+.1f µm), `gear%zu-1.stl`, `gear%zu-2.stl` (face width "
+                 "%.1f mm); body rim %.1f / %.1f mm.\n",
+              k + 1, k + 1, car->gears.dxf_tolerance * 1e6, gp[k].sheet[0].A_cut * 1e6,
+              gp[k].sheet[1].A_cut * 1e6, k + 1, k + 1, gp[k].face_width * 1e3,
+              gp[k].outline[0].rim * 1e3, gp[k].outline[1].rim * 1e3);
   }
 }
 
@@ -351,7 +359,9 @@ static void bodies(FILE *f, const design_car *car, const design_bodies_result *b
              "Linear elastic %s model of each body (the geartooth outline extruded to the face "
              "width), loaded at the engine's largest torque: the mesh force as pressure on one "
              "flank around the pitch circle, the drive torque on the loaded walls of the dog "
-             "pockets (gears with pockets) or on the bore (gears fixed to the shaft), the "
+             "pockets (gears with pockets), on the dogs (sliding gears: the torque of the gear "
+             "they engage, the largest of their engagements) or on the bore (gears fixed to the "
+             "shaft), the "
              "bearing reaction on the bore; self-equilibrated loads on a 3-2-1 support. The "
              "largest von Mises stress is compared with the yield strength of the material; "
              "the teeth themselves are ISO 6336's business (the section above).\n\n"
@@ -361,8 +371,13 @@ static void bodies(FILE *f, const design_car *car, const design_bodies_result *b
           car->fea.quadratic ? "TET10" : "TET4");
   for (size_t k = 0; k < b->n; ++k) {
     const design_body_summary *s = &b->body[k];
+    char drive[64];
+    if (s->engaged)
+      snprintf(drive, sizeof drive, "%s (engaging gear %d)", fea_drive_name(s->drive), s->engaged);
+    else
+      snprintf(drive, sizeof drive, "%s", fea_drive_name(s->drive));
     fprintf(f, "| %d.%d | %d | %.1f | %s | %zu | %.1f | %.1f | %.4f | %.2f%s | %.2f |\n",
-            s->pair + 1, s->gear + 1, s->z, s->torque, fea_drive_name(s->drive), s->dofs,
+            s->pair + 1, s->gear + 1, s->z, s->torque, drive, s->dofs,
             s->max_von_mises / 1e6, s->body_max / 1e6, s->max_displacement * 1e3,
             s->safety_factor, s->safety_factor < 1 ? " **yields**" : "", s->solve_s);
   }
@@ -397,6 +412,8 @@ static void laps(FILE *md, const design_car *car, const design_laps_result *l,
 void io_report(FILE *f, const design_result *d, const io_design_info *info,
                const io_drum_written *w) {
   const design_car *car = &d->car;
+  fprintf(f, "# dogbox design report\n\n");
+  io_report_summary(f, d);
   car_and_analytic(f, car, info, &d->analytic);
   if (d->optimised) optimum(f, info->car_in, d);
   gear_pairs(f, car, &d->pairs);

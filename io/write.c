@@ -11,6 +11,7 @@
 #include "cad_out.h"
 #include "io_json.h"
 #include "io_plot.h"
+#include "io_sheet.h"
 #include "io_write.h"
 
 #ifndef DOGBOX_VERSION
@@ -28,13 +29,20 @@ dogbox_status io_pair_files(const design_car *car, const design_pair *s, const c
   dogbox_status st;
   for (int i = 0; i < 2; ++i) {
     cad_fit_stats fs;
-    if (dxf && dxf[i] &&
-        (st = cad_dxf_write(dxf[i], &s->outline[i], car->gears.dxf_tolerance, &fs, err)))
-      return st;
+    if (dxf && dxf[i]) {
+      /* the gear's data sheet as text on the layer DATA beside it */
+      char lines[IO_SHEET_LINES][IO_SHEET_LINE];
+      const char *lp[IO_SHEET_LINES];
+      size_t nl = io_sheet_lines(car, s, i, lines);
+      for (size_t l = 0; l < nl; ++l) lp[l] = lines[l];
+      if ((st = cad_dxf_write_sheet(dxf[i], &s->outline[i], car->gears.dxf_tolerance, lp, nl, &fs,
+                                    err)))
+        return st;
+    }
     cad_mesh_stats ms;
     if (stl && stl[i] &&
-        (st = cad_mesh_write(stl[i], "stlb", &s->outline[i], s->face_width,
-                             car->gears.dxf_tolerance, &ms, err)))
+        (st = cad_mesh_write_dogs(stl[i], "stlb", &s->outline[i], s->face_width,
+                                  car->gear_body.dog_height, car->gears.dxf_tolerance, &ms, err)))
       return st;
   }
   if (svg && (st = cad_svg_pair(svg, &s->pair, &s->outline[0], &s->outline[1], err))) return st;
@@ -147,6 +155,7 @@ json_t *io_results_json(const design_result *d, const io_design_info *info,
   json_object_set_new(dj, "stl_volume_mm3", json_real(w->mesh_volume * 1e9));
   json_object_set_new(dj, "estimated_volume_mm3", json_real(w->estimate_volume * 1e9));
   json_object_set_new(root, "drum", dj);
+  json_object_set_new(root, "verdicts", io_json_verdicts(d));
   return root;
 }
 
@@ -177,6 +186,7 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
   }
   /* every pair's shop files */
   for (size_t k = 0; k < d->pairs.n; ++k) {
+    if (d->pairs.pair[k].stock) continue; /* the stock pair is not redrawn (§7.1) */
     const char *dxf[2] = {file(od, p[0], "gear%zu-1.dxf", k + 1),
                           file(od, p[1], "gear%zu-2.dxf", k + 1)};
     const char *stl[2] = {file(od, p[3], "gear%zu-1.stl", k + 1),

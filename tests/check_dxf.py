@@ -12,6 +12,11 @@ dogbox uses (the normal through the pitch point).
 
 usage: check_dxf.py FILE --m MM --z Z --x X --alpha DEG --rack HA,HF,RHO
                     --da MM --df MM --tol UM [--holes N] [--pockets N]
+                    [--measure-d MM]
+TEXT entities are allowed on the layer DATA only (the gear's data sheet; they
+are returned as data_lines). --measure-d intersects the TEETH contour with the
+circle of that diameter and returns every tooth's arc thickness there (mm),
+so that a test can measure the backlash a pair of files leaves.
 Prints one JSON line with the figures; exits 1 on any failure.
 """
 import argparse
@@ -146,6 +151,39 @@ def arc_points(p, q, bulge, k):
     return [(cx + R * math.cos(a0 + th * j / (k + 1)), cy + R * math.sin(a0 + th * j / (k + 1))) for j in range(1, k + 1)]
 
 
+def thickness_at(v, r, z):
+    """Arc thicknesses (mm) of the teeth of the closed contour v (vertices
+    with bulges, counter-clockwise) on the circle of radius r: the contour
+    sampled densely along its arcs, each crossing of r placed by linear
+    interpolation of the angle (the samples are a few um apart, so the
+    chord error is far below a um); a tooth runs from an outward crossing
+    to the next inward one."""
+    pts = []
+    n = len(v)
+    for i in range(n):
+        p, q, b = v[i][:2], v[(i + 1) % n][:2], v[i][2]
+        pts.append(p)
+        pts.extend(arc_points(p, q, b, 24))
+    cross = []  # (angle, +1 outward / -1 inward)
+    m = len(pts)
+    for i in range(m):
+        x0, y0 = pts[i]
+        x1, y1 = pts[(i + 1) % m]
+        r0, r1 = math.hypot(x0, y0), math.hypot(x1, y1)
+        if (r0 - r) * (r1 - r) < 0:
+            t = (r - r0) / (r1 - r0)
+            a0, a1 = math.atan2(y0, x0), math.atan2(y1, x1)
+            da = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
+            cross.append((a0 + t * da, 1 if r1 > r0 else -1))
+    out = []
+    k = len(cross)
+    for i in range(k):
+        if cross[i][1] == 1 and cross[(i + 1) % k][1] == -1:
+            da = (cross[(i + 1) % k][0] - cross[i][0]) % (2 * math.pi)
+            out.append(r * da)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("file")
@@ -158,6 +196,7 @@ def main():
     ap.add_argument("--df", type=float, required=True)
     ap.add_argument("--tol", type=float, required=True, help="micrometres")
     ap.add_argument("--pockets", type=int, default=0)
+    ap.add_argument("--measure-d", type=float, default=0.0)
     a = ap.parse_args()
     ha, hf, rho = (float(v) for v in a.rack.split(","))
     problems = []
@@ -167,7 +206,11 @@ def main():
         problems.append("$INSUNITS is %r, not 4 (mm)" % doc.header.get("$INSUNITS"))
     msp = doc.modelspace()
     by_layer = {}
+    data_lines = []
     for e in msp:
+        if e.dxftype() == "TEXT" and e.dxf.layer == "DATA":
+            data_lines.append(e.dxf.text)
+            continue
         if e.dxftype() != "POLYLINE":
             problems.append("unexpected entity %s" % e.dxftype())
             continue
@@ -209,11 +252,17 @@ def main():
                 kinks += 1
         if kinks != 2 * a.z:  # the tip corners, and nowhere else
             problems.append("%d tangent breaks in the tooth contour, expected %d (the tip corners)" % (kinks, 2 * a.z))
+    thick = []
+    if a.measure_d > 0 and by_layer.get("TEETH"):
+        thick = thickness_at(v, a.measure_d / 2, a.z)
+        if len(thick) != a.z:
+            problems.append("%d teeth cross d = %.4f mm, expected %d" % (len(thick), a.measure_d, a.z))
     worst_um = worst * 1e3
     if worst_um > a.tol:
         problems.append("largest distance from the exact profile %.4f um > %.4f um" % (worst_um, a.tol))
     print(json.dumps({"arcs": arcs, "max_deviation_um": worst_um, "tangent_breaks": kinks,
-                      "layers": {k: len(v) for k, v in by_layer.items()}, "problems": problems}))
+                      "layers": {k: len(v) for k, v in by_layer.items()},
+                      "thickness_mm": thick, "data_lines": data_lines, "problems": problems}))
     return 1 if problems else 0
 
 

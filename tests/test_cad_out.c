@@ -205,6 +205,47 @@ static void stl_reimported_closed_with_the_right_volume(void **state) {
     geartooth_outline_free(&o[0]);
     geartooth_outline_free(&o[1]);
   }
+  /* a dog gear's STL has its dogs: 4 dogs of 30° standing 4 mm proud of the
+   * face; the volume read back is the body's plus dog height × the dogs'
+   * area (their polygons' shoelace area, the same 2e-4 as above) */
+  {
+    geartooth_pair p;
+    geartooth_outline o[2];
+    make_case(&CASES[1], &p, o);
+    double w = 11e-3, h = 4e-3, tol = 1e-6, dog_area = 0;
+    int dogs = 0;
+    for (size_t c = 0; c < o[1].n; ++c) {
+      if (strcmp(o[1].contour[c].layer, "DOGS") != 0) continue;
+      static double xy[2 * 200000];
+      long m = geartooth_contour_polyline(&o[1].contour[c], tol, xy, 200000);
+      assert_true(m > 3);
+      double a = 0;
+      for (long i = 0; i < m; ++i) {
+        long j = (i + 1) % m;
+        a += xy[2 * i] * xy[2 * j + 1] - xy[2 * j] * xy[2 * i + 1];
+      }
+      dog_area += 0.5 * a, ++dogs;
+    }
+    assert_int_equal(dogs, 4);
+    assert_true(dog_area > 0); /* counter-clockwise: material */
+    char path[80];
+    snprintf(path, sizeof path, "/tmp/dogbox-cad-dogs-%d.stl", (int)getpid());
+    cad_mesh_stats ms;
+    dogbox_error ce;
+    if (cad_mesh_write_dogs(path, "stlb", &o[1], w, h, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
+    const struct aiScene *sc = aiImportFile(path, 0);
+    if (!sc) fail_msg("assimp cannot read %s: %s", path, aiGetErrorString());
+    const struct aiMesh *me = sc->mMeshes[0];
+    if (!closed_and_oriented(me)) fail_msg("the dog gear's STL is not closed and oriented");
+    double V = volume(me) * 1e-9, exact = o[1].area * w + dog_area * h;
+    if (!(fabs(V - exact) < 2e-4 * exact))
+      fail_msg("dog gear volume %.9g m³, body + dogs %.9g m³", V, exact);
+    assert_true(V - o[1].area * w > 0.99 * dog_area * h);
+    aiReleaseImport(sc);
+    unlink(path);
+    geartooth_outline_free(&o[0]);
+    geartooth_outline_free(&o[1]);
+  }
   cad_mesh_stats ms;
   dogbox_error ce;
   geartooth_pair p;

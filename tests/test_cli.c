@@ -139,31 +139,72 @@ static void design_writes_a_complete_folder(void **state) {
     } else {
       assert_non_null(strstr(json_string_value(json_object_get(ps, "note")), "undercut rule"));
     }
+    /* the files are the gears as cut (their x_E and deeper roots, the tip
+     * unchanged); measured back at the reference circle, tooth + mate's
+     * tooth leave the backlash the allowances give (at the free module the
+     * reference circle is the operating pitch circle) */
+    json_t *tol = json_object_get(g, "tolerances");
+    assert_non_null(tol);
+    if (json_is_true(json_object_get(g, "stock"))) {
+      assert_int_equal(json_array_size(json_object_get(g, "files")), 0);
+      snprintf(p, sizeof p, "%s/gear%zu-1.dxf", dir, k + 1);
+      struct stat sst;
+      assert_int_not_equal(stat(p, &sst), 0);
+      continue;
+    }
+    double s_mean[2] = {0, 0};
     for (int i = 0; i < 2; ++i) {
-      char cmd[2048];
+      char cmd[2048], res[1400];
+      snprintf(res, sizeof res, "%s/../check%zu-%d.json", dir, k + 1, i + 1);
+      double d_mm = json_real_value(json_array_get(json_object_get(g, "d_mm"), i));
       snprintf(cmd, sizeof cmd,
                "/usr/bin/python3 %s/tests/check_dxf.py %s/gear%zu-%d.dxf --m %.17g --z %d --x %.17g "
-               "--alpha %.17g --rack %.17g,%.17g,%.17g --da %.17g --df %.17g --tol 1 --pockets %d >/dev/null",
+               "--alpha %.17g --rack %.17g,%.17g,%.17g --da %.17g --df %.17g --tol 1 --pockets %d "
+               "--measure-d %.17g >%s",
                DOGBOX_SOURCE_DIR, dir, k + 1, i + 1,
                json_real_value(json_object_get(g, "module_mm")),
                (int)json_integer_value(json_array_get(json_object_get(g, "teeth"), i)),
-               json_real_value(json_array_get(json_object_get(g, "x"), i)),
+               json_real_value(json_array_get(json_object_get(tol, "x_as_cut"), i)),
                json_real_value(json_object_get(car_gears, "pressure_angle_deg")),
                json_real_value(json_object_get(car_gears, "rack_addendum")),
                json_real_value(json_object_get(car_gears, "rack_dedendum")),
                json_real_value(json_object_get(car_gears, "rack_root_radius")),
                json_real_value(json_array_get(json_object_get(g, "da_mm"), i)),
-               json_real_value(json_array_get(json_object_get(g, "df_mm"), i)),
+               json_real_value(json_array_get(json_object_get(tol, "df_as_cut_mm"), i)),
                !strcmp(json_string_value(json_array_get(json_object_get(g, "body"), i)), "pockets")
                    ? 5
-                   : 0);
+                   : 0,
+               d_mm, res);
       int st = system(cmd);
       if (st != 0) fail_msg("check_dxf refused gear%zu-%d.dxf", k + 1, i + 1);
+      json_t *cj = json_load_file(res, 0, &je);
+      assert_non_null(cj);
+      json_t *th = json_object_get(cj, "thickness_mm");
+      size_t nt = json_array_size(th);
+      assert_int_equal(nt, json_integer_value(json_array_get(json_object_get(g, "teeth"), i)));
+      for (size_t t = 0; t < nt; ++t) s_mean[i] += json_real_value(json_array_get(th, t)) / (double)nt;
+      /* the data sheet is on the DXF's layer DATA */
+      json_t *dl = json_object_get(cj, "data_lines");
+      assert_true(json_array_size(dl) >= 10);
+      int has_span = 0;
+      for (size_t l = 0; l < json_array_size(dl); ++l)
+        has_span |= strstr(json_string_value(json_array_get(dl, l)), "span W_k") != NULL;
+      assert_true(has_span);
+      json_decref(cj);
       snprintf(p, sizeof p, "%s/gear%zu-%d.stl", dir, k + 1, i + 1);
       struct stat sst;
       assert_int_equal(stat(p, &sst), 0);
       assert_true(sst.st_size > 84 + 50 * 100);
     }
+    double m = json_real_value(json_object_get(g, "module_mm"));
+    double jt = M_PI * m - s_mean[0] - s_mean[1]; /* mm, on the reference circle */
+    double want = json_real_value(json_object_get(tol, "backlash_as_cut_circumferential_um"));
+    /* 4 µm: each flank's arcs lie within 1 µm of the profile (2 flanks × 2
+     * gears); measured on the default car 0.3..0.9 µm off, against 150..180
+     * µm of backlash (the files before the allowances left none) */
+    if (!(jt > 0 && fabs(jt * 1e3 - want) < 4))
+      fail_msg("pair %zu: the DXFs leave %.3f µm of backlash at the reference circle, the "
+               "allowances %.3f µm", k + 1, jt * 1e3, want);
   }
   json_decref(r);
 

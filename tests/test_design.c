@@ -232,6 +232,79 @@ static void pair_refusal_names_the_row(void **state) {
   assert_non_null(strstr(e.msg, "bore diameter"));
 }
 
+/* ------------------------------------------------- tolerances, stock */
+
+/* The stock pair (§7.1) keeps its own x1 and x2 (1e-12) and its width; the
+ * allowances of every gear are DIN 3967's unless a row states its own; the
+ * backlash by hand from DIN 3967 for a spur pair at the free module
+ * (α_wt = α): j_t = −(A_sn1 + A_sn2) + 2 A_a tan α, least from the upper
+ * allowances and the lower centre allowance, most from the others, j_n =
+ * j_t cos α (1e-12 m); the files are cut at the middle of the band. */
+static void tolerances_and_stock(void **state) {
+  (void)state;
+  io_override ov[1] = {{"gears.pairs=[{teeth: [14, 36], x1: 0.25, x2: -0.25, face_width_mm: "
+                        "12, body1: none, body2: pockets, stock: yes}, {teeth: [18, 27], x1: auto, "
+                        "face_width_mm: 12, body1: none, body2: pockets, thickness_allowance_um: "
+                        "[-40, -80, -50, -100]}, {teeth: [18, 24], x1: auto, face_width_mm: 12, "
+                        "body1: none, body2: pockets}, {teeth: [22, 26], x1: auto, face_width_mm: "
+                        "12, body1: none, body2: dogs}, {teeth: [29, 26], x1: auto, "
+                        "face_width_mm: 12, body1: pockets, body2: dogs}]"}};
+  design_car car;
+  dogbox_ctx ctx;
+  test_car(0, ov, 1, &car, &ctx);
+  design_material mat;
+  material(&ctx, &car, &mat);
+  design_pairs_result *p = designed_pairs(&ctx, &car, &mat, 1);
+  const design_pair *st = &p->pair[0];
+  assert_true(st->stock);
+  assert_true(fabs(st->pair.g[0].x - 0.25) < 1e-12 && fabs(st->pair.g[1].x + 0.25) < 1e-12);
+  assert_false(p->pair[1].stock);
+  /* the row's own allowances, cut in the middle */
+  assert_true(fabs(p->pair[1].sheet[0].A_sn[0] + 40e-6) < 1e-12);
+  assert_true(fabs(p->pair[1].sheet[1].A_sn[1] + 100e-6) < 1e-12);
+  assert_true(fabs(p->pair[1].sheet[0].A_cut + 60e-6) < 1e-12);
+  assert_true(fabs(p->pair[1].sheet[1].A_cut + 75e-6) < 1e-12);
+  assert_string_equal(p->pair[1].sheet[0].source, "gears.pairs[1]");
+  assert_non_null(strstr(p->pair[2].sheet[0].source, "DIN 3967 cd25"));
+  for (size_t k = 0; k < p->n; ++k) {
+    const design_pair *dp = &p->pair[k];
+    double ta = tan(dp->pair.p.rack.alpha), ca = cos(dp->pair.p.rack.alpha);
+    const design_gear_sheet *s = dp->sheet;
+    double least = -(s[0].A_sn[0] + s[1].A_sn[0]) + 2 * dp->A_a[1] * ta;
+    double most = -(s[0].A_sn[1] + s[1].A_sn[1]) + 2 * dp->A_a[0] * ta;
+    if (fabs(dp->backlash.jt[0] - least) > 1e-12 || fabs(dp->backlash.jt[1] - most) > 1e-12)
+      fail_msg("pair %zu: j_t %g..%g µm, by hand %g..%g", k + 1, dp->backlash.jt[0] * 1e6,
+               dp->backlash.jt[1] * 1e6, least * 1e6, most * 1e6);
+    assert_true(fabs(dp->backlash.jn[0] - least * ca) < 1e-12);
+    assert_true(least > 0); /* the least backlash is still backlash */
+    /* js7 at 62.5 mm: ±15 µm (ISO 286-1 IT7 = 30 µm over 50..80 mm) */
+    assert_true(fabs(dp->A_a[0] - 15e-6) < 1e-12 && fabs(dp->A_a[1] + 15e-6) < 1e-12);
+    /* the cut teeth: thinner by the cut allowance at d, the tip unchanged */
+    for (int i = 0; i < 2; ++i) {
+      double s_nom = geartooth_thickness_at(&dp->pair.g[i], dp->pair.g[i].d);
+      double s_cut = geartooth_thickness_at(&dp->cut.g[i], dp->cut.g[i].d);
+      assert_true(fabs(s_nom - s_cut + s[i].A_cut) < 1e-12);
+      assert_true(fabs(dp->cut.g[i].da - dp->pair.g[i].da) < 1e-15);
+    }
+  }
+  design_pairs_free(p);
+  free(p);
+  /* refusals: upper below lower; a stock pair with an auto x1 */
+  static const char *const BAD[2][2] = {
+      {"gears.pairs=[{teeth: [14, 36], x1: auto, face_width_mm: 12, body1: none, body2: none, "
+       "thickness_allowance_um: [-80, -40, -50, -100]}]",
+       "upper allowance must be at or above its lower"},
+      {"gears.pairs=[{teeth: [14, 36], x1: auto, face_width_mm: 12, body1: none, body2: none, "
+       "stock: yes}]",
+       "is stock: give its own x1"}};
+  for (int b = 0; b < 2; ++b) {
+    io_override o[1] = {{BAD[b][0]}};
+    io_car_errors errs;
+    assert_int_equal(io_car_load(NULL, o, 1, &car, NULL, &errs), DOGBOX_BAD_INPUT);
+    if (!strstr(errs.lines[0], BAD[b][1])) fail_msg("%s", errs.lines[0]);
+  }
+}
+
 /* -------------------------------------------------------------- rating */
 
 /* ISO 6336 method B per pair of both cars at the engine's largest torque:
@@ -412,6 +485,7 @@ int main(void) {
       cmocka_unit_test(analytic_optimum),      cmocka_unit_test(analytic_refuses_sizes),
       cmocka_unit_test(tooth_counts),          cmocka_unit_test(tooth_count_refusals),
       cmocka_unit_test(pairs_and_profile_shift), cmocka_unit_test(pair_refusal_names_the_row),
+      cmocka_unit_test(tolerances_and_stock),
       cmocka_unit_test(rating),                cmocka_unit_test(drum),
       cmocka_unit_test(drum_refusal_names_the_slider), cmocka_unit_test(bodies),
   };

@@ -208,7 +208,7 @@ static void whole_design(void **state) {
     io_drum_written w = {0};
     json_t *j = io_results_json(r, &info, &w);
     static const char *const KEYS[] = {"meta",     "car", "analytic", "gears",
-                                       "strength", "fea", "drum"};
+                                       "strength", "fea", "drum", "verdicts"};
     assert_int_equal(json_object_size(j), sizeof KEYS / sizeof *KEYS);
     for (size_t k = 0; k < sizeof KEYS / sizeof *KEYS; ++k)
       assert_non_null(json_object_get(j, KEYS[k]));
@@ -221,7 +221,7 @@ static void whole_design(void **state) {
       design_car b;
       test_car(0, bad, 3, &b, NULL);
       assert_int_equal(design_run(&ctx, &b, &in, r), DOGBOX_BAD_INPUT);
-      assert_string_equal(r->failed, "drum");
+      assert_string_equal(r->failed, "arrangement");
       assert_string_equal(ctx.error.place, "shiftdrum.sliders");
       design_result_free(r);
     }

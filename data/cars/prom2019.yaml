@@ -131,14 +131,16 @@ gears:                                   # section 7.3: free module, x1 = -x2
     # the design loop's result for the default car (dogbox design: the launch
     # gear of eq. 208 on the stock pair + the 4-speed optimum on the three
     # generated tracks); bodies for the drum layout 2 5 3 4 1 (shiftdrum
-    # below): sliders carry dogs, the gears they engage pockets
-    - {teeth: [14, 36], x1: auto, face_width_mm: 12, body1: none, body2: pockets}
+    # below): sliders carry dogs, the gears they engage pockets. dogbox design
+    # checks that arrangement (pockets wider than the dogs must fit between
+    # hub and rim of both parts) and chooses another where it does not; the
+    # face widths are the design's starting point, it sizes them for the life.
+    # The first pair is KTM's stock 14:36 (section 7.1): rated and checked as
+    # it is, not redrawn. ASSUMPTION: x1 = +0.25, 12 mm (KTM's values are not
+    # published; a 14-tooth pinion cut with the cd25 allowance, x_E = x -
+    # 0.038, needs x >= 0.22 against undercut).
+    - {teeth: [14, 36], x1: 0.25, face_width_mm: 12, body1: none, body2: pockets, stock: yes}
     - {teeth: [18, 27], x1: auto, face_width_mm: 12, body1: none, body2: pockets}
-    # gear 3's 18-tooth pinion is the input-shaft slider and gear 4's 22-tooth
-    # pinion is engaged by it: 5 dogs or pockets with the 4 mm corners of
-    # section 7.3 do not fit between their hub and rim (bore 20 mm), so they
-    # are checked as plain webs (ASSUMPTION: dogs on an extended hub, not
-    # modelled; dogbox design reports the same)
     - {teeth: [18, 24], x1: auto, face_width_mm: 12, body1: none, body2: pockets}
     - {teeth: [22, 26], x1: auto, face_width_mm: 12, body1: none, body2: dogs}
     - {teeth: [29, 26], x1: auto, face_width_mm: 12, body1: pockets, body2: dogs}
