@@ -17,6 +17,7 @@
 #include "cmd_teeth.h"
 #include "cmd_track.h"
 #include "input_error.h"
+#include "io_sheet.h"
 
 
 static const char *USAGE =
@@ -33,7 +34,9 @@ static const char *USAGE =
     "      gear (thesis §5.6); --launch-gear adds the eq. (208) gear below\n"
     "  dogbox gear [CAR.yaml] (--pair K | --m MM --z1 Z1 --z2 Z2 [--x1 X1] [--x2 X2] [--a MM]\n"
     "              [--alpha DEG] [--rack HA,HF,RHO] [--width-mm B]) [--dxf F] [--stl F] [--svg F] [--json]\n"
-    "      spur pair geometry and checks; F.dxf/F.stl become F-1 and F-2 (pinion, wheel)\n"
+    "              [--strict]\n"
+    "      spur pair geometry, checks, data sheet and backlash; F.dxf/F.stl become F-1 and F-2\n"
+    "      (pinion, wheel); --strict: exit 3 if a check fails\n"
     "  dogbox lap [CAR.yaml] --track NAME|FILE [--laps N] [--ratios r1,r2,...]\n"
     "             [--telemetry F.csv] [--json] [--set KEY=VALUE]...\n"
     "      endurance laps with the full-car simulator (thesis §3); objective = mean of laps 2..N\n"
@@ -316,7 +319,7 @@ static int cmd_gear(int argc, char **argv) {
   const char *dxf = NULL, *stl = NULL, *svg = NULL;
   double pair_k = 0, m = NAN, z1 = NAN, z2 = NAN, x1 = 0, x2 = 0, ad = 0, alpha = NAN, width = NAN;
   double rack[3] = {NAN, NAN, NAN};
-  int have_x2 = 0;
+  int have_x2 = 0, strict = 0;
   for (int k = 0; k < argc; ++k) {
     const char *s = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
     int used = 1;
@@ -344,6 +347,7 @@ static int cmd_gear(int argc, char **argv) {
     else {
       used = 0;
       if (!strcmp(s, "--json")) a.json = 1;
+      else if (!strcmp(s, "--strict")) strict = 1;
       else if (s[0] == '-' && s[1]) return usage_error("unknown option %s", s);
       else if (!a.car) a.car = s;
       else return usage_error("unexpected argument %s (one car file only)", s);
@@ -422,7 +426,9 @@ static int cmd_gear(int argc, char **argv) {
     return 1;
   }
   if (a.json) {
-    io_json_print(io_json_pair(&sp), stdout, 12);
+    json_t *j = io_json_pair(&sp);
+    json_object_set_new(j, "tolerances", io_json_sheet(&car, &sp));
+    io_json_print(j, stdout, 12);
   } else {
     const geartooth_pair *p = &sp.pair;
     printf("pair z %d:%d  m %.5f mm  a %.4f mm  alpha_wt %.4f deg  eps_alpha %.4f  k %.4f\n",
@@ -441,9 +447,21 @@ static int cmd_gear(int argc, char **argv) {
     printf("checks:\n");
     for (int k = 0; k < GEARTOOTH_N_CHECKS; ++k)
       printf("  %-22s %s  %s\n", p->checks[k].name, p->checks[k].pass ? "pass" : "FAIL", p->checks[k].text);
+    for (int i = 0; i < 2; ++i) { /* the data sheet, as on the DXF's layer DATA */
+      char lines[IO_SHEET_LINES][IO_SHEET_LINE];
+      size_t nl = io_sheet_lines(&car, &sp, i, lines);
+      printf("gear %d data sheet:\n", i + 1);
+      for (size_t l = 1; l < nl; ++l) printf("  %s\n", lines[l]);
+    }
+  }
+  int failed = !sp.pair.all_pass;
+  if (failed) {
+    for (int k = 0; k < GEARTOOTH_N_CHECKS; ++k)
+      if (!sp.pair.checks[k].pass)
+        fprintf(stderr, "FAIL %s: %s\n", sp.pair.checks[k].name, sp.pair.checks[k].text);
   }
   design_pair_free(&sp);
-  return 0;
+  return failed && strict ? 3 : 0;
 }
 
 static int cmd_fea(int argc, char **argv) {

@@ -73,6 +73,7 @@ void design_result_free(design_result *r);
 typedef struct {
   char what[64];
   int pass;
+  int info; /* a figure beside the checks (pass 1), not a check */
   char detail[700];
 } design_verdict;
 typedef struct {

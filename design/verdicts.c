@@ -15,13 +15,111 @@ static void add(design_verdicts *v, int pass, const char *what, const char *fmt,
 static void add(design_verdicts *v, int pass, const char *what, const char *fmt, ...) {
   if (v->n >= DESIGN_MAX_VERDICTS) return;
   design_verdict *d = &v->v[v->n++];
-  d->pass = pass;
+  d->pass = pass, d->info = 0;
   snprintf(d->what, sizeof d->what, "%s", what);
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(d->detail, sizeof d->detail, fmt, ap);
   va_end(ap);
   v->failed += !pass;
+}
+
+/* a figure the summary shows beside the checks, neither PASS nor FAIL */
+static void info(design_verdicts *v, const char *what, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void info(design_verdicts *v, const char *what, const char *fmt, ...) {
+  if (v->n >= DESIGN_MAX_VERDICTS) return;
+  design_verdict *d = &v->v[v->n++];
+  d->pass = 1, d->info = 1;
+  snprintf(d->what, sizeof d->what, "%s", what);
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(d->detail, sizeof d->detail, fmt, ap);
+  va_end(ap);
+}
+
+/* The dogs (thesis §7.2) at the largest torque each ring carries and at
+ * the shifts. Hand-written: a dog is a short cantilever and a flat contact;
+ * no library models it.
+ * - back-cut: the hook angle holds the dogs in under torque when tan(angle)
+ *   exceeds the flank friction (the drive force then pulls them in);
+ * - contact pressure p = F_n / (h b) on the loaded flank, F_n = T / (n r_m)
+ *   / cos(hook), h the dog height, b the radial band, r_m its middle: against
+ *   the yield strength (a static, rarely repeated load);
+ * - root bending σ = 6 F h / (b t²) of a dog of tangential thickness t = β r_m
+ *   as a cantilever of height h: against the yield strength;
+ * - engagement window: at an upshift into gear g at n_max (the fastest
+ *   shift) the free gear turns against its dogs at Δω (from the two ratios);
+ *   the window w lets the dogs in during t_w = w / Δω,
+ *   set against the time they need to slide in, t_in = h / v_fork with
+ *   v_fork = Δx / turn time (eq. 209's travel over one drum step): reported,
+ *   not checked (see below). */
+static void dogs(const design_result *r, design_verdicts *v) {
+  const design_car *car = &r->car;
+  const design_arrangement_result *a = &r->arrangement;
+  if (!a->found) return;
+  double hook = car->gear_body.dog_backcut, mu = car->gear_body.dog_friction;
+  add(v, tan(hook) > mu, "dogs: back-cut",
+      "hook angle %.1f°: tan %.3f against the flank friction %.3f (friction angle %.1f°)",
+      hook * 180 / M_PI, tan(hook), mu, atan(mu) * 180 / M_PI);
+  double Tp, wp;
+  dogbox_error e;
+  if (design_max_load(car, &Tp, &wp, &e)) return;
+  double yield = r->material.mat.yield, h = car->gear_body.dog_height;
+  int n = car->gear_body.feature_count;
+  double beta = car->gear_body.feature_angle;
+  char what[64];
+  for (size_t s = 0; s < a->n_sliders; ++s) {
+    const design_drum_slider *sl = &a->sliders[s];
+    double T = 0;
+    int tg = 0;
+    for (size_t k = 0; k < sl->engages_len; ++k) {
+      int g = sl->engages[k] - 1;
+      if (g < 0 || (size_t)g >= r->pairs.n) continue;
+      const geartooth_pair *p = &r->pairs.pair[g].pair;
+      double Tg = sl->shaft == 0 ? Tp : Tp * p->g[1].z / p->g[0].z;
+      if (Tg > T) T = Tg, tg = g + 1;
+    }
+    double r_in = a->slider_band[s][0], r_out = a->slider_band[s][1];
+    double b = r_out - r_in, rm = 0.5 * (r_in + r_out), t = beta * rm;
+    double F = T / (n * rm), Fn = F / cos(hook);
+    double pc = Fn / (h * b), sb = 6 * F * h / (b * t * t);
+    if (sl->ring)
+      snprintf(what, sizeof what, "dogs: ring %d|%d (%s shaft)", sl->between[0], sl->between[1],
+               sl->shaft ? "output" : "input");
+    else
+      snprintf(what, sizeof what, "dogs: slider %d (%s shaft)", sl->gear, sl->shaft ? "output" : "input");
+    char w2[80];
+    snprintf(w2, sizeof w2, "%s pressure", what);
+    add(v, pc <= yield, w2, "%.1f N·m (gear %d) on %d dogs at r %.1f mm: %.0f N each, p = %.0f MPa "
+        "over %.1f × %.1f mm against yield %.0f MPa (× %.2f)", T, tg, n, rm * 1e3, Fn, pc / 1e6,
+        h * 1e3, b * 1e3, yield / 1e6, yield / pc);
+    snprintf(w2, sizeof w2, "%s bending", what);
+    add(v, sb <= yield, w2, "root bending σ = 6 F h / (b t²) = %.0f MPa (t %.1f mm) against yield "
+        "%.0f MPa (× %.2f)", sb / 1e6, t * 1e3, yield / 1e6, yield / sb);
+  }
+  /* engagement at the upshifts into gears 2..N */
+  double tt = isnan(car->shiftdrum.turn_time) ? car->vehicle.shift_time : car->shiftdrum.turn_time;
+  double dx = car->shiftdrum.dog_length + car->shiftdrum.initial_clearance -
+              car->shiftdrum.final_clearance;
+  double vf = dx / tt, t_in = h / vf, w = car->gear_body.engagement_window;
+  double w_in = car->engine.w_max / car->vehicle.primary_ratio;
+  for (size_t g = 1; g < r->pairs.n; ++g) {
+    const geartooth_pair *p0 = &r->pairs.pair[g - 1].pair, *p1 = &r->pairs.pair[g].pair;
+    double r0 = (double)p0->g[1].z / p0->g[0].z, r1 = (double)p1->g[1].z / p1->g[0].z;
+    int free_shaft = car->gears.pairs[g].body[1] == GEARTOOTH_BODY_POCKETS ? 1 : 0;
+    double dw = free_shaft ? w_in * fabs(1 / r1 - 1 / r0) : (w_in / r0) * fabs(r1 - r0);
+    double t_w = w / dw;
+    snprintf(what, sizeof what, "dogs: engagement into gear %zu", g + 1);
+    /* a figure, not a check: a sprung fork lets the dogs ride on the faces
+     * until a window comes round; how deep they must be in before the next
+     * dog arrives is not in the thesis, so no limit is set */
+    info(v, what, "upshift at n_max %.0f rpm: relative speed %.0f rpm, the %.1f° window "
+        "passes in %.2f ms; the dogs (%.1f mm) slide in in %.2f ms (fork %.0f mm/s: %.1f mm in "
+        "%.0f ms): %.0f windows pass while they slide in", car->engine.w_max * 30 / M_PI,
+        dw * 30 / M_PI, w * 180 / M_PI, t_w * 1e3, h * 1e3, t_in * 1e3, vf * 1e3, dx * 1e3,
+        tt * 1e3, t_in / t_w);
+  }
 }
 
 void design_verdicts_of(const design_result *r, design_verdicts *v) {
@@ -78,6 +176,7 @@ void design_verdicts_of(const design_result *r, design_verdicts *v) {
   } else {
     add(v, 0, "dogs: arrangement", "%s", r->arrangement.none_reason);
   }
+  dogs(r, v);
   for (size_t k = 0; r->have_bodies && k < r->bodies.n; ++k) {
     const design_body_summary *b = &r->bodies.body[k];
     snprintf(what, sizeof what, "FE gear %d-%d", b->pair + 1, b->gear + 1);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "io.h"
+#include "io_sheet.h"
 
 #define MAX_SETS 64
 
@@ -117,7 +118,9 @@ char *dogbox_api_gear(const char *path, const char *const *sets, int n_sets, int
   design_pair p;
   char *s = NULL;
   if (design_pair_from_car(err, car, pair - 1, &p) == 0) {
-    s = text(io_json_pair(&p), 12, err);
+    json_t *j = io_json_pair(&p);
+    json_object_set_new(j, "tolerances", io_json_sheet(car, &p)); /* as `dogbox gear --json` */
+    s = text(j, 12, err);
     design_pair_free(&p);
   }
   free(car);

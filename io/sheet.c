@@ -163,10 +163,13 @@ void io_report_summary(FILE *f, const design_result *d) {
     fprintf(f, "| %zu | %d:%d | %.4f | %.1f | %s |\n", k + 1, p->pair.g[0].z, p->pair.g[1].z,
             (double)p->pair.g[1].z / p->pair.g[0].z, p->face_width * MM, p->stock ? "stock (§7.1)" : "");
   }
+  size_t nc = 0;
+  for (size_t k = 0; k < v.n; ++k) nc += !v.v[k].info;
   fprintf(f, "\n%s: %zu checks, %d FAIL.\n\n| check | verdict | margin |\n|---|---|---|\n",
-          v.failed ? "**FAIL**" : "PASS", v.n, v.failed);
+          v.failed ? "**FAIL**" : "PASS", nc, v.failed);
   for (size_t k = 0; k < v.n; ++k)
-    fprintf(f, "| %s | %s | %s |\n", v.v[k].what, v.v[k].pass ? "PASS" : "**FAIL**", v.v[k].detail);
+    fprintf(f, "| %s | %s | %s |\n", v.v[k].what,
+            v.v[k].info ? "info" : v.v[k].pass ? "PASS" : "**FAIL**", v.v[k].detail);
   fprintf(f, "\n");
 }
 
@@ -177,7 +180,8 @@ json_t *io_json_verdicts(const design_result *d) {
   json_object_set_new(o, "failed", json_integer(v.failed));
   for (size_t k = 0; k < v.n; ++k)
     json_array_append_new(a, json_pack("{s:s,s:s,s:s}", "what", v.v[k].what, "result",
-                                       v.v[k].pass ? "PASS" : "FAIL", "detail", v.v[k].detail));
+                                       v.v[k].info ? "INFO" : v.v[k].pass ? "PASS" : "FAIL",
+                                       "detail", v.v[k].detail));
   json_object_set_new(o, "checks", a);
   return o;
 }

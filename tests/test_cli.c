@@ -212,8 +212,24 @@ static void design_writes_a_complete_folder(void **state) {
   snprintf(p, sizeof p, "%s/results.json", dir);
   r = json_load_file(p, 0, &je);
   json_t *fea = json_object_get(r, "fea");
-  assert_int_equal(json_array_size(fea), 10);
-  for (size_t k = 0; k < 10; ++k) {
+  /* two bodies per pair but the stock pair's (not made: §7.1) */
+  size_t made = 0;
+  json_t *gs = json_object_get(r, "gears");
+  for (size_t k = 0; k < json_array_size(gs); ++k)
+    made += json_is_true(json_object_get(json_array_get(gs, k), "stock")) ? 0 : 2;
+  assert_int_equal(made, 8); /* the default car's first pair is stock */
+  assert_int_equal(json_array_size(fea), made);
+  /* the verdicts: the stock pair fails its life at its 12 mm (calmax), said in results.json */
+  json_t *vd = json_object_get(r, "verdicts");
+  assert_true(json_integer_value(json_object_get(vd, "failed")) >= 1);
+  int stock_fails = 0;
+  for (size_t k = 0; k < json_array_size(json_object_get(vd, "checks")); ++k) {
+    json_t *c = json_array_get(json_object_get(vd, "checks"), k);
+    if (!strcmp(json_string_value(json_object_get(c, "what")), "pair 1 ISO 6336 (stock)"))
+      stock_fails = !strcmp(json_string_value(json_object_get(c, "result")), "FAIL");
+  }
+  assert_true(stock_fails);
+  for (size_t k = 0; k < made; ++k) {
     json_t *o = json_array_get(fea, k);
     double sf = json_real_value(json_object_get(o, "safety_factor"));
     double vm = json_real_value(json_object_get(o, "max_von_mises_MPa"));
@@ -242,6 +258,18 @@ static void design_writes_a_complete_folder(void **state) {
   /* a second run replaces the folder's files and leaves no staging folder */
   snprintf(args, sizeof args, "design -o %s --set fea.in_design=no --set optimiser.in_design=no", dir);
   assert_int_equal(dogbox(args), 0);
+  /* --strict: a failing check (the stock pair's life) exits 3, the files
+   * still written, every FAIL on stderr */
+  snprintf(args, sizeof args, "design -o %s --strict --set fea.in_design=no --set optimiser.in_design=no", dir);
+  assert_int_equal(dogbox(args), 3);
+  {
+    char *e = out_text("err");
+    assert_non_null(strstr(e, "FAIL pair 1 ISO 6336 (stock)"));
+    free(e);
+    snprintf(p, sizeof p, "%s/results.json", dir);
+    struct stat rs;
+    assert_int_equal(stat(p, &rs), 0);
+  }
   snprintf(p, sizeof p, "%s/runs", tmp);
   DIR *d = opendir(p);
   struct dirent *de;

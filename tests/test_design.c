@@ -206,6 +206,7 @@ static void pairs_and_profile_shift(void **state) {
       const design_profile_shift *s = &p->shift[k];
       assert_true(fabs(s->x1 - g->g[0].x) < 1e-12);
       if (!strcmp(s->source, "strength")) assert_true(s->safety >= s->safety_rule - 1e-12);
+      else if (p->pair[k].stock) assert_string_equal(s->source, "car file"); /* its own x1 */
       else assert_string_equal(s->source, "undercut rule");
       if (!g->all_pass) fail_msg("%s, pair %zu fails a check", CAR_NAME[c], k + 1);
     }
@@ -302,6 +303,69 @@ static void tolerances_and_stock(void **state) {
     io_car_errors errs;
     assert_int_equal(io_car_load(NULL, o, 1, &car, NULL, &errs), DOGBOX_BAD_INPUT);
     if (!strstr(errs.lines[0], BAD[b][1])) fail_msg("%s", errs.lines[0]);
+  }
+}
+
+/* The dogs' arrangement (§7.2): on the default car the file's (a slider on
+ * the 18-tooth input pinion) is refused because 5 pockets of 36 + 18° with
+ * 4 mm corners do not fit between its hub and rim, and the search engages
+ * every gear exactly once with rings whose band fits every part they touch;
+ * pockets are the window wider than the dogs. With 12 mm corners nothing
+ * fits: no arrangement, and the reason says so. */
+static void dog_arrangement(void **state) {
+  (void)state;
+  for (int c = 0; c < 2; ++c) {
+    /* the car's rows with plain bodies (the arrangement places pockets and
+     * dogs) and corners too large for any ring */
+    io_override big[2] = {{"gear_body.corner_radius_mm=12"},
+                          {"gears.pairs=[{teeth: [14, 36], x1: 0.25, face_width_mm: 12, body1: "
+                           "none, body2: none, stock: yes}, {teeth: [18, 27], x1: auto, "
+                           "face_width_mm: 12, body1: none, body2: none}, {teeth: [18, 24], x1: "
+                           "auto, face_width_mm: 12, body1: none, body2: none}, {teeth: [22, "
+                           "26], x1: auto, face_width_mm: 12, body1: none, body2: none}, {teeth: "
+                           "[29, 26], x1: auto, face_width_mm: 12, body1: none, body2: none}]"}};
+    design_car car;
+    dogbox_ctx ctx;
+    test_car(0, big, 2 * c, &car, &ctx);
+    design_material mat;
+    material(&ctx, &car, &mat);
+    design_pairs_result *p = designed_pairs(&ctx, &car, &mat, 0);
+    design_arrangement_result *a = calloc(1, sizeof *a);
+    assert_non_null(a);
+    design_arrangement_in in = {p};
+    CHECK_OK(&ctx, design_arrangement(&ctx, &car, &in, a));
+    if (c == 1) {
+      assert_false(a->found);
+      assert_non_null(strstr(a->none_reason, "no arrangement"));
+    } else {
+      assert_true(a->found);
+      assert_false(a->from_car);
+      assert_non_null(strstr(a->car_refusal, "cannot carry its dogs between hub and rim"));
+      int engaged[DESIGN_MAX_PAIRS + 1] = {0};
+      for (size_t s = 0; s < a->n_sliders; ++s) {
+        const design_drum_slider *sl = &a->sliders[s];
+        for (size_t e = 0; e < sl->engages_len; ++e) ++engaged[sl->engages[e]];
+        double b[2] = {a->slider_band[s][0], a->slider_band[s][1]};
+        double dog = car.gear_body.feature_angle, pocket = dog + car.gear_body.engagement_window;
+        assert_true(geartooth_features_fit(b[0], b[1], car.gear_body.feature_count, pocket,
+                                           car.gear_body.corner_radius));
+      }
+      for (size_t g = 1; g <= p->n; ++g)
+        if (engaged[g] != 1) fail_msg("gear %zu engaged %d times", g, engaged[g]);
+      /* adopted: the engaged gears carry pockets of dog + window */
+      design_car c2 = car;
+      design_arrangement_adopt(a, &c2);
+      for (size_t s = 0; s < a->n_sliders; ++s) {
+        int g = a->sliders[s].engages[0] - 1, h = a->sliders[s].shaft;
+        assert_int_equal(c2.gears.pairs[g].body[h], GEARTOOTH_BODY_POCKETS);
+        geartooth_body_params bp = design_car_gear_body(&c2, g, h);
+        assert_true(fabs(bp.feature_angle - c2.gear_body.feature_angle -
+                         c2.gear_body.engagement_window) < 1e-15);
+      }
+    }
+    free(a);
+    design_pairs_free(p);
+    free(p);
   }
 }
 
@@ -463,6 +527,22 @@ static void bodies(void **state) {
       assert_string_equal(fea_drive_name(b.drive), T[k].name);
       const geartooth_pair *g = &p->pair[T[k].pair].pair;
       double torque = T[k].gear ? T0 * g->g[1].z / g->g[0].z : T0;
+      if (T[k].drive == FEA_DRIVE_DOGS) {
+        /* a slider's dogs carry the torque of the gear they engage: the
+         * largest of its engagements on its shaft (issue 15; on the default
+         * car slider 4 engages gears 3 and 1, so first gear's 296 N·m) */
+        torque = 0;
+        for (size_t q = 0; q < car.shiftdrum.n_sliders; ++q) {
+          const design_drum_slider *sl = &car.shiftdrum.sliders[q];
+          if (sl->ring || sl->gear != T[k].pair + 1 || sl->shaft != T[k].gear) continue;
+          for (size_t e = 0; e < sl->engages_len; ++e) {
+            const int *zt = car.gears.pairs[sl->engages[e] - 1].teeth;
+            torque = fmax(torque, T[k].gear ? T0 * zt[1] / zt[0] : T0);
+          }
+        }
+        assert_true(torque > 0 && b.engaged > 0);
+        if (c == 0) assert_true(fabs(b.torque - T0 * 36 / 14) < 1e-9);
+      }
       assert_true(rel_diff(b.torque, torque) < 1e-12);
       assert_true(rel_diff(b.safety_factor, mat.mat.yield / b.result.max_von_mises) < 1e-12);
       assert_true(b.body_max <= b.result.max_von_mises);
@@ -485,7 +565,7 @@ int main(void) {
       cmocka_unit_test(analytic_optimum),      cmocka_unit_test(analytic_refuses_sizes),
       cmocka_unit_test(tooth_counts),          cmocka_unit_test(tooth_count_refusals),
       cmocka_unit_test(pairs_and_profile_shift), cmocka_unit_test(pair_refusal_names_the_row),
-      cmocka_unit_test(tolerances_and_stock),
+      cmocka_unit_test(tolerances_and_stock), cmocka_unit_test(dog_arrangement),
       cmocka_unit_test(rating),                cmocka_unit_test(drum),
       cmocka_unit_test(drum_refusal_names_the_slider), cmocka_unit_test(bodies),
   };

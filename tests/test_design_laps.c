@@ -204,6 +204,32 @@ static void whole_design(void **state) {
     assert_int_equal(r->pairs.n, car.gears.n_pairs);
     assert_int_equal(r->rating.n, car.gears.n_pairs);
     assert_int_equal(r->analytic.gears_min, car.analytic.gears_min);
+    /* the closed width loop: it settled, every width is a multiple of the
+     * step within the limits, and at the files' width every pair but the
+     * stock one lives at least the required life (or is reported as not
+     * met at width_max, a FAIL verdict) */
+    assert_true(r->width_converged);
+    design_verdicts *vd = malloc(sizeof *vd);
+    assert_non_null(vd);
+    design_verdicts_of(r, vd);
+    for (size_t k = 0; k < r->pairs.n; ++k) {
+      const design_pair *dp = &r->pairs.pair[k];
+      const design_rating_pair *rp = &r->rating.pair[k];
+      double b = dp->face_width, step = r->car.strength.width_step;
+      assert_true(fabs(rp->car_width - b) < 1e-12); /* rated at the files' width */
+      if (dp->stock) continue;
+      assert_true(fabs(b / step - round(b / step)) < 1e-9);
+      assert_true(b <= r->car.strength.width_max + 1e-12);
+      int ok = !isfinite(rp->life_car.life_h) || rp->life_car.life_h >= rp->life_car.spectrum_h * (1 - 1e-9);
+      char what[64];
+      snprintf(what, sizeof what, "pair %zu ISO 6336", k + 1);
+      for (size_t q = 0; q < vd->n; ++q)
+        if (!strcmp(vd->v[q].what, what)) assert_int_equal(vd->v[q].pass, ok && rp->sized);
+      if (rp->sized && !ok)
+        fail_msg("pair %zu: %.3g h at %.1f mm < %.3g h required", k + 1, rp->life_car.life_h,
+                 b * 1e3, rp->life_car.spectrum_h);
+    }
+    free(vd);
     io_design_info info = {"car.yaml", NULL, 0, &car, ts.report_path, ts.report.track};
     io_drum_written w = {0};
     json_t *j = io_results_json(r, &info, &w);
