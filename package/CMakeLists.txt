@@ -1,8 +1,11 @@
-# libdogbox: every module (core, sim, geartooth, strength, fea, shiftdrum,
-# cad_out, design, io) in one library, shared (libdogbox.so.0) and static
-# (libdogbox.a), the public headers under include/dogbox/, a CMake package
-# (find_package(dogbox): dogbox::dogbox) and a pkg-config file (dogbox.pc).
-set(DOGBOX_MODULES core sim geartooth strength fea shiftdrum cad_out design io)
+# libdogbox: every module (core, parallel, sim, geartooth, strength, fea,
+# shiftdrum, cad_out, design, io) in one library, shared (libdogbox.so.0) and
+# static (libdogbox.a), the public headers under include/dogbox/, a CMake
+# package (find_package(dogbox): dogbox::dogbox) and a pkg-config file
+# (dogbox.pc). parallel is internal: its header is not installed and its
+# symbols are not exported (a caller sets threads through dogbox_ctx.threads
+# and fea_solve_options.threads).
+set(DOGBOX_MODULES core parallel sim geartooth strength fea shiftdrum cad_out design io)
 
 # (the target dogbox is the command; the libraries are dogbox_shared and
 # dogbox_static, both named libdogbox, the shared one exported as dogbox::dogbox)
