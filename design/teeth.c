@@ -151,6 +151,15 @@ void design_teeth_adopt(const design_teeth_result *t, design_car *car) {
     } else {
       size_t src = (size_t)k < car->gears.n_pairs ? (size_t)k : car->gears.n_pairs - 1;
       rows[k] = car->gears.pairs[src];
+      /* the stock pair (§7.1) goes with its teeth, wherever the chosen
+       * gearbox puts them (below it may come the eq. 208 launch gear); a
+       * row that took a stock row's place is a new pair, its x1 auto */
+      for (size_t q = 0; q < car->gears.n_pairs; ++q) {
+        const design_gear_pair *cq = &car->gears.pairs[q];
+        if (cq->stock && cq->teeth[0] == tr->z[k][0] && cq->teeth[1] == tr->z[k][1]) rows[k] = *cq;
+      }
+      if (rows[k].stock && !(rows[k].teeth[0] == tr->z[k][0] && rows[k].teeth[1] == tr->z[k][1]))
+        rows[k].stock = 0, rows[k].x1 = NAN, rows[k].x2 = NAN;
       rows[k].teeth[0] = tr->z[k][0], rows[k].teeth[1] = tr->z[k][1], rows[k].teeth_len = 2;
     }
     car->lap_ratios[k] = tr->ratio[k];

@@ -242,8 +242,8 @@ static void gear_pairs(FILE *f, const design_car *car, const design_pairs_result
   }
   for (size_t k = 0; k < n; ++k) {
     const geartooth_pair *p = &gp[k].pair;
-    fprintf(f, "\n### Pair %zu: %d:%d\n\n![pair %zu in mesh](pair%zu.svg)\n\n", k + 1, p->g[0].z,
-            p->g[1].z, k + 1, k + 1);
+    fprintf(f, "\n### Pair %zu: %d:%d\n\n", k + 1, p->g[0].z, p->g[1].z);
+    if (!gp[k].stock) fprintf(f, "![pair %zu in mesh](pair%zu.svg)\n\n", k + 1, k + 1);
     if (xs[k].note[0]) fprintf(f, "Profile shift: %s.\n\n", xs[k].note);
     if (gp[k].changes[0]) fprintf(f, "Design (§7.3): %s.\n\n", gp[k].changes);
     fprintf(f, "| check | verdict | detail |\n|---|---|---|\n");

@@ -219,13 +219,15 @@ static void design_writes_a_complete_folder(void **state) {
     made += json_is_true(json_object_get(json_array_get(gs, k), "stock")) ? 0 : 2;
   assert_int_equal(made, 8); /* the default car's first pair is stock */
   assert_int_equal(json_array_size(fea), made);
-  /* the verdicts: the stock pair fails its life at its 12 mm (calmax), said in results.json */
+  /* the verdicts: the stock pair (wherever the chosen gearbox puts it: the
+   * eq. 208 launch gear may come below it) fails its life at its 12 mm
+   * (calmax), said in results.json */
   json_t *vd = json_object_get(r, "verdicts");
   assert_true(json_integer_value(json_object_get(vd, "failed")) >= 1);
   int stock_fails = 0;
   for (size_t k = 0; k < json_array_size(json_object_get(vd, "checks")); ++k) {
     json_t *c = json_array_get(json_object_get(vd, "checks"), k);
-    if (!strcmp(json_string_value(json_object_get(c, "what")), "pair 1 ISO 6336 (stock)"))
+    if (strstr(json_string_value(json_object_get(c, "what")), "ISO 6336 (stock)"))
       stock_fails = !strcmp(json_string_value(json_object_get(c, "result")), "FAIL");
   }
   assert_true(stock_fails);
@@ -403,7 +405,7 @@ static void gear_command(void **state) {
   assert_non_null(o);
   static const char *keys[] = {"module_mm", "centre_distance_mm", "alpha_wt_deg", "x", "d_mm",
                                "db_mm", "da_mm", "df_mm", "dw_mm", "dFf_mm", "dNf_mm", "s_a_mm",
-                               "eps_alpha", "checks"};
+                               "eps_alpha", "checks", "tolerances"};
   assert_int_equal(json_object_size(o), sizeof keys / sizeof *keys);
   for (size_t j = 0; j < sizeof keys / sizeof *keys; ++j)
     if (!json_object_get(o, keys[j])) fail_msg("key %s missing", keys[j]);
