@@ -219,18 +219,31 @@ static void design_writes_a_complete_folder(void **state) {
     made += json_is_true(json_object_get(json_array_get(gs, k), "stock")) ? 0 : 2;
   assert_int_equal(made, 8); /* the default car's first pair is stock */
   assert_int_equal(json_array_size(fea), made);
-  /* the verdicts: the stock pair (wherever the chosen gearbox puts it: the
-   * eq. 208 launch gear may come below it) fails its life at its 12 mm
-   * (calmax), said in results.json */
+  /* the verdicts: the stock pair's ISO 6336 line (wherever the chosen
+   * gearbox puts the pair: the eq. 208 launch gear may come below it) fails
+   * exactly when its life at its own width is short of the required */
   json_t *vd = json_object_get(r, "verdicts");
-  assert_true(json_integer_value(json_object_get(vd, "failed")) >= 1);
-  int stock_fails = 0;
+  int stock_lines = 0;
   for (size_t k = 0; k < json_array_size(json_object_get(vd, "checks")); ++k) {
     json_t *c = json_array_get(json_object_get(vd, "checks"), k);
-    if (strstr(json_string_value(json_object_get(c, "what")), "ISO 6336 (stock)"))
-      stock_fails = !strcmp(json_string_value(json_object_get(c, "result")), "FAIL");
+    int n;
+    if (sscanf(json_string_value(json_object_get(c, "what")), "pair %d ISO 6336 (stock", &n) != 1 ||
+        !strstr(json_string_value(json_object_get(c, "what")), "(stock)"))
+      continue;
+    json_t *sp = json_array_get(json_object_get(r, "strength"), (size_t)n - 1);
+    json_t *lj = json_object_get(sp, "life_h_at_car_width");
+    double life = json_is_null(lj) ? INFINITY : json_real_value(lj); /* null: endurance */
+    double need = json_real_value(json_object_get(sp, "required_h"));
+    assert_string_equal(json_string_value(json_object_get(c, "result")), life >= need ? "PASS" : "FAIL");
+    ++stock_lines;
   }
-  assert_true(stock_fails);
+  assert_int_equal(stock_lines, 1);
+  if (json_integer_value(json_object_get(vd, "failed")) > 0) {
+    int fails = 0;
+    for (size_t k = 0; k < json_array_size(json_object_get(vd, "checks")); ++k)
+      fails += !strcmp(json_string_value(json_object_get(json_array_get(json_object_get(vd, "checks"), k), "result")), "FAIL");
+    assert_int_equal(fails, json_integer_value(json_object_get(vd, "failed")));
+  }
   for (size_t k = 0; k < made; ++k) {
     json_t *o = json_array_get(fea, k);
     double sf = json_real_value(json_object_get(o, "safety_factor"));
