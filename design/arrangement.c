@@ -50,6 +50,33 @@ static void band_text(const arr_ctx *c, const double b[2], char *t, size_t len) 
            b[0] * MM, b[0] * MM, b[1] * MM, (b[1] - b[0]) * MM);
 }
 
+/* The bands of o's sliders: each slider's (gear or ring) ∩ every gear it
+ * engages, and the features they give: dogs on a sliding gear, pockets on
+ * the gears engaged. need_fit: 0 if a band does not fit (else placed anyway,
+ * for the files of a refused arrangement). */
+static int place_rings(const arr_ctx *c, design_arrangement_result *o, int need_fit) {
+  for (int k = 0; k < c->n; ++k) o->feature[k][0] = o->feature[k][1] = GEARTOOTH_BODY_NONE;
+  for (size_t s = 0; s < o->n_sliders; ++s) {
+    const design_drum_slider *sl = &o->sliders[s];
+    double b[2];
+    if (sl->ring) b[0] = c->ring_band[0], b[1] = c->ring_band[1];
+    else b[0] = c->band[sl->gear - 1][sl->shaft][0], b[1] = c->band[sl->gear - 1][sl->shaft][1];
+    for (size_t e = 0; e < sl->engages_len; ++e) intersect(b, c->band[sl->engages[e] - 1][sl->shaft]);
+    if (need_fit && !band_fits(c, b)) return 0;
+    o->slider_band[s][0] = b[0], o->slider_band[s][1] = b[1];
+    if (!sl->ring) {
+      o->feature[sl->gear - 1][sl->shaft] = GEARTOOTH_BODY_DOGS;
+      o->band[sl->gear - 1][sl->shaft][0] = b[0], o->band[sl->gear - 1][sl->shaft][1] = b[1];
+    }
+    for (size_t e = 0; e < sl->engages_len; ++e) {
+      int g = sl->engages[e] - 1;
+      o->feature[g][sl->shaft] = GEARTOOTH_BODY_POCKETS;
+      o->band[g][sl->shaft][0] = b[0], o->band[g][sl->shaft][1] = b[1];
+    }
+  }
+  return 1;
+}
+
 /* a candidate: per gear the shaft its free gear is on and what engages it */
 typedef struct {
   int order[DESIGN_MAX_PAIRS];
@@ -88,27 +115,7 @@ static int sliders_of(const arr_ctx *c, const candidate *cd, design_arrangement_
     design_drum_slider *s = &o->sliders[*slot];
     s->engages[s->engages_len++] = g;
   }
-  /* the bands: slider (gear or ring) ∩ every gear it engages */
-  for (int k = 0; k < n; ++k) o->feature[k][0] = o->feature[k][1] = GEARTOOTH_BODY_NONE;
-  for (size_t s = 0; s < o->n_sliders; ++s) {
-    const design_drum_slider *sl = &o->sliders[s];
-    double b[2];
-    if (sl->ring) b[0] = c->ring_band[0], b[1] = c->ring_band[1];
-    else b[0] = c->band[sl->gear - 1][sl->shaft][0], b[1] = c->band[sl->gear - 1][sl->shaft][1];
-    for (size_t e = 0; e < sl->engages_len; ++e) intersect(b, c->band[sl->engages[e] - 1][sl->shaft]);
-    if (!band_fits(c, b)) return 0;
-    o->slider_band[s][0] = b[0], o->slider_band[s][1] = b[1];
-    if (!sl->ring) {
-      o->feature[sl->gear - 1][sl->shaft] = GEARTOOTH_BODY_DOGS;
-      o->band[sl->gear - 1][sl->shaft][0] = b[0], o->band[sl->gear - 1][sl->shaft][1] = b[1];
-    }
-    for (size_t e = 0; e < sl->engages_len; ++e) {
-      int g = sl->engages[e] - 1;
-      o->feature[g][sl->shaft] = GEARTOOTH_BODY_POCKETS;
-      o->band[g][sl->shaft][0] = b[0], o->band[g][sl->shaft][1] = b[1];
-    }
-  }
-  return 1;
+  return place_rings(c, o, 1);
 }
 
 /* the best candidates so far, cheapest first */
@@ -274,24 +281,7 @@ static void fill_from_car(const arr_ctx *c, const design_car *car, design_arrang
   memcpy(o->order, car->shiftdrum.order, sizeof o->order);
   o->n_sliders = car->shiftdrum.n_sliders;
   memcpy(o->sliders, car->shiftdrum.sliders, sizeof o->sliders);
-  for (int k = 0; k < c->n; ++k) o->feature[k][0] = o->feature[k][1] = GEARTOOTH_BODY_NONE;
-  for (size_t s = 0; s < o->n_sliders; ++s) {
-    const design_drum_slider *sl = &o->sliders[s];
-    double b[2];
-    if (sl->ring) b[0] = c->ring_band[0], b[1] = c->ring_band[1];
-    else b[0] = c->band[sl->gear - 1][sl->shaft][0], b[1] = c->band[sl->gear - 1][sl->shaft][1];
-    for (size_t e = 0; e < sl->engages_len; ++e) intersect(b, c->band[sl->engages[e] - 1][sl->shaft]);
-    o->slider_band[s][0] = b[0], o->slider_band[s][1] = b[1];
-    if (!sl->ring) {
-      o->feature[sl->gear - 1][sl->shaft] = GEARTOOTH_BODY_DOGS;
-      o->band[sl->gear - 1][sl->shaft][0] = b[0], o->band[sl->gear - 1][sl->shaft][1] = b[1];
-    }
-    for (size_t e = 0; e < sl->engages_len; ++e) {
-      int g = sl->engages[e] - 1;
-      o->feature[g][sl->shaft] = GEARTOOTH_BODY_POCKETS;
-      o->band[g][sl->shaft][0] = b[0], o->band[g][sl->shaft][1] = b[1];
-    }
-  }
+  place_rings(c, o, 0);
 }
 
 void design_arrangement_describe(const design_arrangement_result *a, char *t, size_t len) {
