@@ -136,6 +136,12 @@ static void design_writes_a_complete_folder(void **state) {
                  json_real_value(rule));
       assert_true(fabs(json_real_value(json_object_get(ps, "x1")) -
                        json_real_value(json_array_get(json_object_get(g, "x"), 0))) < 1e-12);
+    } else if (json_is_true(json_object_get(g, "stock"))) {
+      /* the stock pair keeps the x1 the car file states (§7.1) */
+      assert_string_equal(src, "car file");
+      json_t *row = json_array_get(json_object_get(car_gears, "pairs"), 0);
+      assert_true(fabs(json_real_value(json_array_get(json_object_get(g, "x"), 0)) -
+                       json_real_value(json_object_get(row, "x1"))) < 1e-12);
     } else {
       assert_non_null(strstr(json_string_value(json_object_get(ps, "note")), "undercut rule"));
     }
