@@ -234,7 +234,7 @@ static void design_writes_a_complete_folder(void **state) {
     json_t *c = json_array_get(json_object_get(vd, "checks"), k);
     int n;
     if (sscanf(json_string_value(json_object_get(c, "what")), "pair %d ISO 6336 (stock", &n) != 1 ||
-        !strstr(json_string_value(json_object_get(c, "what")), "(stock)"))
+        !strstr(json_string_value(json_object_get(c, "what")), "ISO 6336 (stock)"))
       continue;
     json_t *sp = json_array_get(json_object_get(r, "strength"), (size_t)n - 1);
     json_t *lj = json_object_get(sp, "life_h_at_car_width");
