@@ -30,10 +30,9 @@ size_t io_sheet_lines(const design_car *car, const design_pair *p, int gear,
 /* Markdown: the pair's backlash line and the two gears' data sheets. */
 void io_report_sheet(FILE *f, const design_car *car, const design_pair *p);
 
-/* The verdicts (design_verdicts_of): the report's opening summary (ratios,
- * teeth, widths, one line per pair and check) and results.json's
- * {"failed": n, "checks": [{what, result, detail}]}. */
-void io_report_summary(FILE *f, const design_result *d);
+/* The verdicts (design_verdicts_of) as results.json's
+ * {"failed": n, "checks": [{what, result, detail}]} (the report's summary
+ * holds them through io_design_checks). */
 json_t *io_json_verdicts(const design_result *d);
 
 DOGBOX_END_DECLS

@@ -6,7 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "io_internal.h"
 #include "io_plot.h"
+#include "plot_title.h"
 
 #define RPM SIM_RPM_TO_RAD_S
 #define DEG (180.0 / SIM_PI)
@@ -154,7 +156,10 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   const double *vm = g->von_mises_2d;
   double vmax = 0;
   for (size_t k = 0; k < n2; ++k) vmax = fmax(vmax, vm[k]);
-  FILE *probe = fopen(path, "wb"); /* PLplot would exit() on a bad path */
+  /* PLplot writes the picture to path.tmp, renamed when checked whole */
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *probe = fopen(tmp, "wb"); /* PLplot would exit() on a bad path */
   if (!probe) return -1;
   fclose(probe);
   double R = 0;
@@ -163,12 +168,12 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   PLINT strm;
   plmkstrm(&strm);
   plsdev("pngcairo");
-  plsfnam(path);
+  plsfnam(tmp);
   plscolbg(255, 255, 255);
   plsetopt("geometry", "1000x800");
   plinit();
   pladv(0);
-  plvpas(0.12, 0.82, 0.1, 0.9, 1.0);
+  plvpas(0.12, 0.82, 0.1, 0.88, 1.0);
   plwind(-R * 1.05, R * 1.05, -R * 1.05, R * 1.05);
   plscol0(1, 0, 0, 0);
   plcol0(1);
@@ -177,7 +182,7 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   snprintf(title, sizeof title, "von Mises, pair %d gear %d, %.0f N·m (max %.0f MPa; shown: largest "
            "through the width at the element corners)", g->pair + 1, g->gear + 1, g->torque,
            g->max_von_mises / 1e6);
-  pllab("x [mm]", "y [mm]", title);
+  io_plot_labels("x [mm]", "y [mm]", title);
   plspal1("cmap1_blue_red.pal", 1);
   for (size_t t = 0; t < m2->n_triangles; ++t) {
     PLFLT x[3], y[3];
@@ -204,14 +209,17 @@ int io_plot_body(const design_body_summary *g, const char *path) {
   plcolorbar(&cw, &ch, opt, PL_POSITION_RIGHT, 0.04, 0, 0.04, 0.8, 0, 1, 0, 0, 0, 0, 0, 1, &lab,
              labels, 1, axis, tick, sub, nv, vals);
   plend1();
-  return 0;
+  return io_plot_finish(tmp, path);
 }
 
 /* the racing line of one lap, each piece coloured by the speed there; the
  * centreline underneath in grey (io_plot_png draws plain series only) */
 static int plot_track(const sim_track *t, const design_laps_result *a, int i0, int i1,
                       const char *path) {
-  FILE *probe = fopen(path, "wb"); /* PLplot would exit() on a bad path */
+  /* PLplot writes the picture to path.tmp, renamed when checked whole */
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *probe = fopen(tmp, "wb"); /* PLplot would exit() on a bad path */
   if (!probe) return -1;
   fclose(probe);
   const double *cx, *cy;
@@ -224,20 +232,20 @@ static int plot_track(const sim_track *t, const design_laps_result *a, int i0, i
   PLINT strm;
   plmkstrm(&strm);
   plsdev("pngcairo");
-  plsfnam(path);
+  plsfnam(tmp);
   static const PLINT R[] = {255, 0, 160}, G[] = {255, 0, 160}, B[] = {255, 0, 160};
   plscmap0(R, G, B, 3);
   plsetopt("geometry", "1000x800");
   plinit();
   pladv(0);
-  plvpor(0.11, 0.95, 0.08, 0.92);
+  plvpor(0.12, 0.95, 0.11, 0.88);
   plcol0(1);
   plwind(x0 - pad, x1 + pad, y0 - pad, y1 + pad);
   plbox("bcnstg", 0, 0, "bcnstvg", 0, 0);
   char title[160];
   snprintf(title, sizeof title, "Racing line, lap 2, by speed: blue %.0f km/h to red %.0f km/h",
            u0, u1);
-  pllab("x [m]", "y [m]", title);
+  io_plot_labels("x [m]", "y [m]", title);
   plcol0(2);
   plwidth(1.0);
   plline((PLINT)nc, cx, cy);
@@ -251,7 +259,7 @@ static int plot_track(const sim_track *t, const design_laps_result *a, int i0, i
   }
   plwidth(1.0);
   plend1();
-  return 0;
+  return io_plot_finish(tmp, path);
 }
 
 int io_plot_laps(const design_laps_result *a, const sim_track *t, const char *p_speed,

@@ -153,26 +153,6 @@ void io_report_sheet(FILE *f, const design_car *car, const design_pair *p) {
   fprintf(f, "\nThe same data sheet is on the layer DATA of each gear's DXF.\n");
 }
 
-void io_report_summary(FILE *f, const design_result *d) {
-  design_verdicts v;
-  design_verdicts_of(d, &v);
-  fprintf(f, "## Summary\n\n");
-  fprintf(f, "| pair | z1:z2 | ratio | face width [mm] | |\n|---|---|---|---|---|\n");
-  for (size_t k = 0; k < d->pairs.n; ++k) {
-    const design_pair *p = &d->pairs.pair[k];
-    fprintf(f, "| %zu | %d:%d | %.4f | %.1f | %s |\n", k + 1, p->pair.g[0].z, p->pair.g[1].z,
-            (double)p->pair.g[1].z / p->pair.g[0].z, p->face_width * MM, p->stock ? "stock (§7.1)" : "");
-  }
-  size_t nc = 0;
-  for (size_t k = 0; k < v.n; ++k) nc += !v.v[k].info;
-  fprintf(f, "\n%s: %zu checks, %d FAIL.\n\n| check | verdict | margin |\n|---|---|---|\n",
-          v.failed ? "**FAIL**" : "PASS", nc, v.failed);
-  for (size_t k = 0; k < v.n; ++k)
-    fprintf(f, "| %s | %s | %s |\n", v.v[k].what,
-            v.v[k].info ? "info" : v.v[k].pass ? "PASS" : "**FAIL**", v.v[k].detail);
-  fprintf(f, "\n");
-}
-
 json_t *io_json_verdicts(const design_result *d) {
   design_verdicts v;
   design_verdicts_of(d, &v);

@@ -8,11 +8,17 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config  # C11 toolchain and the CMake build
   libgsl-dev                        # quadrature, roots, interpolation (sim/)
+  nettle-dev                        # SHA-256 of the eq. (147) fit cache's key (sim/fitcache.c)
   coinor-libipopt-dev               # constrained optimisation (analytic optimum)
   liblapack-dev libblas-dev         # named on ipopt.pc's link line (only Recommends there)
   libyaml-dev                       # car files (io/)
   libjansson-dev                    # results.json (io/)
   libplplot-dev plplot-driver-cairo # PNG plots for the report (io/)
+  libcmark-gfm-dev libcmark-gfm-extensions-dev # report.md rendered to report.html (io/)
+  chromium                          # prints report.html to report.pdf; the browser tests
+  chromium-driver                   # WebDriver for the browser test of report.html
+  poppler-utils                     # pdftotext, pdftoppm: the test reads report.pdf's pages
+  man-db groff-base                 # man -l: the test renders the generated manual page
   libcgal-dev libgmp-dev libmpfr-dev # 2D constrained Delaunay meshing (fea/)
   libsuitesparse-dev libopenblas-dev # CHOLMOD sparse Cholesky on OpenBLAS (fea/)
   calculix-ccx                      # the independent FE reference the tests compare with
@@ -22,6 +28,8 @@ packages=(
   libtbb-dev                        # named by OpenCASCADE's CMake targets (libtbb.so)
   libcmocka-dev                     # unit tests
   python3 pngcheck python3-ezdxf    # independent readers used by the tests
+  clang libclang-rt-14-dev          # libFuzzer and its sanitizers (scripts/fuzz.sh)
+  lcov                              # line and branch coverage of the suite (scripts/coverage.sh)
 )
 
 missing=()

@@ -22,6 +22,8 @@ dogbox_test(test_optimise)
 dogbox_test(test_config)
 target_compile_definitions(test_config PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 dogbox_cli_test(test_cli)
+# the output folder under injected faults: renames, a file-size limit, signals, concurrent runs
+dogbox_cli_test(test_outdir)
 dogbox_test(test_geartooth)
 dogbox_test(test_cad_out)
 target_compile_definitions(test_cad_out PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -29,6 +31,8 @@ dogbox_test(test_fea)
 dogbox_test(test_parallel ${CMAKE_DL_LIBS})
 dogbox_test(test_tyre)
 dogbox_test(test_lapsim)
+# the eq. (147) fit cache (sim/fitcache.h); nettle for the checksums it forges
+dogbox_test(test_fitcache PkgConfig::NETTLE)
 target_compile_definitions(test_lapsim PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 dogbox_cli_test(test_cli_lap)
 dogbox_test(test_strength)
@@ -41,10 +45,16 @@ dogbox_cli_test(test_cli_track)
 dogbox_test(test_shiftdrum)
 target_compile_definitions(test_shiftdrum PRIVATE DOGBOX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 dogbox_cli_test(test_cli_drum)
+# the option table, its help, the man page, the progress printer (cli/)
+dogbox_cli_test(test_cli_help)
+target_link_libraries(test_cli_help PRIVATE dogbox_cli)
 # the design steps through the library, on two cars (design_cars.h)
 dogbox_test(test_core)
 dogbox_test(test_design)
 dogbox_test(test_design_laps)
+
+# The fuzz targets' replay of their seed and regression corpora (tests/fuzz/).
+add_subdirectory(fuzz)
 
 # The installed package: `cmake --install` into a temporary prefix, a program
 # outside the tree built against it (CMake and pkg-config) runs a design step.
@@ -70,3 +80,58 @@ if(DOGBOX_SANITIZE)
 endif()
 set_tests_properties(test_python PROPERTIES ENVIRONMENT "${DOGBOX_PYTHON_ENV}")
 add_dependencies(dogbox dogbox_shared) # the tests run both
+
+# Fault injection into the writers: every write(2), fsync(2) and rename(2) of
+# gear, lap --telemetry, drum and track generate failing in turn (an
+# LD_PRELOAD shim); each run exits 1 and leaves none of its files.
+add_library(fault_shim SHARED fault/fault_shim.c)
+target_link_libraries(fault_shim PRIVATE dl)
+# the shim must export write, fsync and rename (the tree's default is hidden)
+set_target_properties(fault_shim PROPERTIES C_VISIBILITY_PRESET default)
+add_test(NAME test_faults
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault/faults.sh $<TARGET_FILE:dogbox>
+                 $<TARGET_FILE:fault_shim>)
+# The report of a design (tests/test_report.py) and report.html in a real
+# browser (tests/test_report_browser.py, Chromium through chromedriver), on
+# two designs made once for both: the default car with every stage (the
+# optimiser and the FE coarse, to keep it quick) and report.pdf, and the
+# RGP007 YFZ450 car (a 450 cc single) with the car file's gearbox and no FE,
+# both with report.pdf.
+# Their stderr (not a terminal: one line per stage) is kept in DIR.stderr.
+# (The MUR 2014 CBR600 car spins on FSG, the report track, with main's
+# simulator: branch lap's driver fixes are not in yet.)
+set(DOGBOX_REPORT_DIR ${CMAKE_BINARY_DIR}/test-report)
+add_test(NAME report_design
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_logged.sh ${DOGBOX_REPORT_DIR}/default.stderr
+                 $<TARGET_FILE:dogbox> design -o ${DOGBOX_REPORT_DIR}/default
+                 --set fea.mesh_size_mm=10 --set fea.root_size_mm=4 --set fea.layers=2
+                 --set optimiser.evaluations=4 --set optimiser.sensitivity_loss=1e-6
+                 "--set" "optimiser.tracks=[{name: FSI, reference_lap_s: 15.6}]")
+add_test(NAME report_design_light
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_logged.sh ${DOGBOX_REPORT_DIR}/rgp007.stderr
+                 $<TARGET_FILE:dogbox> design ${CMAKE_SOURCE_DIR}/data/cars/rgp007_yfz450.yaml
+                 --gears 3 -o ${DOGBOX_REPORT_DIR}/rgp007 --set optimiser.in_design=no
+                 --set fea.in_design=no)
+set_tests_properties(report_design report_design_light PROPERTIES FIXTURES_SETUP report)
+add_test(NAME test_report
+         COMMAND sh -c "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/default && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${DOGBOX_REPORT_DIR}/rgp007")
+add_test(NAME test_report_browser
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.py
+                 ${DOGBOX_REPORT_DIR}/default ${DOGBOX_REPORT_DIR}/rgp007)
+set_tests_properties(test_report test_report_browser PROPERTIES FIXTURES_REQUIRED report)
+
+# Every code block of the README and docs/ runs as written (tests/test_docs.py)
+add_test(NAME test_docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py
+                                ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+# the blocks include searches and designs of minutes each (more under ASan)
+set_tests_properties(test_docs report_design PROPERTIES TIMEOUT 3600)
+if(DOGBOX_SANITIZE)
+  set_tests_properties(test_docs PROPERTIES ENVIRONMENT
+                       "DOGBOX_PYTHON_LD_PRELOAD=${DOGBOX_ASAN_RT} ${DOGBOX_UBSAN_RT}")
+endif()
+
+# The eq. (147) fit cache of every test in the build tree, never in the
+# user's $XDG_CACHE_HOME (test_fitcache sets its own folder)
+get_property(DOGBOX_ALL_TESTS DIRECTORY PROPERTY TESTS)
+set_property(TEST ${DOGBOX_ALL_TESTS} APPEND PROPERTY ENVIRONMENT
+             "DOGBOX_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
