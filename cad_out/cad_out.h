@@ -77,6 +77,12 @@ dogbox_status cad_mesh_write(const char *path, const char *format, const geartoo
 dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const geartooth_outline *o,
                                   double width, double dog_height, double tol, cad_mesh_stats *st,
                                   dogbox_error *err);
+/* A dog ring (geartooth_ring_outline_make): its body 0..width and the dogs
+ * standing dog_height proud of the faces in faces (bit 1: z = width, bit 2:
+ * z = 0; a ring carries dogs towards each gear it engages). */
+dogbox_status cad_mesh_write_ring(const char *path, const char *format, const geartooth_outline *o,
+                                  double width, double dog_height, int faces, double tol,
+                                  cad_mesh_stats *st, dogbox_error *err);
 
 /* VTK XML unstructured grid (.vtu, ASCII) of a tetrahedral mesh with the
  * displacement, the stress tensor and von Mises and largest principal
@@ -140,6 +146,17 @@ typedef struct {
   double volume;
 } cad_step_info;
 dogbox_status cad_step_read_info(const char *path, cad_step_info *info, dogbox_error *err);
+
+/* A gear body or a dog ring (an outline of geartooth) as one B-rep solid in
+ * STEP AP214, mm: the outline as the DXF cuts it (arcs within tol), extruded
+ * to width, the dogs (layer DOGS) dog_height proud of the face z = width
+ * (bit 1 of dog_faces; a gear: 1) and of z = 0 (bit 2: a ring's other face), fused. Fails unless the
+ * result is one solid that BRepCheck_Analyzer accepts; made: its solids,
+ * faces, validity and volume (m³) before writing. product names it in the
+ * file. */
+dogbox_status cad_body_step(const char *path, const char *product, const geartooth_outline *o,
+                            double width, double dog_height, int dog_faces, double tol,
+                            cad_step_info *made, dogbox_error *err);
 
 /* The flat development of every groove (thesis eq. 210: x against the
  * projected length φ·D/2) as one DXF R2000 SPLINE per groove, degree 3 with

@@ -59,26 +59,15 @@
 #include <unistd.h>
 
 #include "cad_out.h"
+#include "occt_util.hxx"
+
+using namespace cad_occt;
 
 struct cad_drum {
   TopoDS_Shape shape;
 };
 
 namespace {
-
-constexpr double MM = 1e3;
-
-// dogbox_fail for the messages built as std::string here
-dogbox_status fail(dogbox_error *err, dogbox_status st, const std::string &what) {
-  return dogbox_fail(err, st, "%s", what.c_str());
-}
-
-// OpenCASCADE prints progress and warnings to stdout through its default
-// messenger; the CLI's stdout carries JSON, so it is silenced once per call.
-void quiet() {
-  const Handle(Message_Messenger) &m = Message::DefaultMessenger();
-  if (!m.IsNull()) m->RemovePrinters(STANDARD_TYPE(Message_Printer));
-}
 
 TopoDS_Shape groove_tool(const shiftdrum_design *d, int f, const Handle(Geom_CylindricalSurface) &surf,
                          const TopoDS_Face &support) {
@@ -119,12 +108,6 @@ TopoDS_Shape groove_tool(const shiftdrum_design *d, int f, const Handle(Geom_Cyl
   if (!pipe.MakeSolid()) throw Standard_Failure("the groove sweep does not close into a solid");
   (void)ax;
   return pipe.Shape();
-}
-
-int count(const TopoDS_Shape &s, TopAbs_ShapeEnum t) {
-  int n = 0;
-  for (TopExp_Explorer e(s, t); e.More(); e.Next()) ++n;
-  return n;
 }
 
 }  // namespace
@@ -185,47 +168,9 @@ extern "C" double cad_drum_volume(const cad_drum *d) {
   }
 }
 
-/* the STEP file ends with END-ISO-10303-21; (and a line break) */
-static bool step_whole(const char *p) {
-  FILE *f = std::fopen(p, "rb");
-  if (!f) return false;
-  char tail[64] = {0};
-  bool ok = std::fseek(f, -(long)(sizeof tail - 1), SEEK_END) == 0 &&
-            std::fread(tail, 1, sizeof tail - 1, f) == sizeof tail - 1;
-  std::fclose(f);
-  return ok && std::strstr(tail, "END-ISO-10303-21;") != nullptr;
-}
-
 extern "C" dogbox_status cad_drum_write_step(const cad_drum *d, const char *path,
                                              dogbox_error *err) {
-  std::string tmp = std::string(path) + ".tmp";
-  try {
-    quiet();
-    STEPControl_Writer w;
-    Interface_Static::SetCVal("write.step.schema", "AP214IS");
-    Interface_Static::SetCVal("write.step.unit", "MM");
-    Interface_Static::SetCVal("write.step.product.name", "dogbox shift drum");
-    if (w.Transfer(d->shape, STEPControl_ManifoldSolidBrep) != IFSelect_RetDone)
-      return fail(err, DOGBOX_IO, std::string("cannot convert the drum to STEP for ") + path);
-    if (w.Write(tmp.c_str()) != IFSelect_RetDone) {
-      unlink(tmp.c_str());
-      return fail(err, DOGBOX_IO, std::string("cannot write ") + path);
-    }
-    /* OpenCASCADE does not see a short write: a whole file ends with the
-     * exchange structure's last line (ISO 10303-21 clause 5) */
-    if (!step_whole(tmp.c_str()) || dogbox_file_sync(tmp.c_str(), NULL) != DOGBOX_OK) {
-      unlink(tmp.c_str());
-      return fail(err, DOGBOX_IO, std::string("cannot write ") + path + " (the file was cut short)");
-    }
-    if (std::rename(tmp.c_str(), path) != 0) {
-      unlink(tmp.c_str());
-      return fail(err, DOGBOX_IO, std::string("cannot write ") + path);
-    }
-    return DOGBOX_OK;
-  } catch (...) {
-    unlink(tmp.c_str());
-    return fail(err, DOGBOX_IO, std::string("OpenCASCADE failed writing ") + path);
-  }
+  return write_step(d->shape, path, "dogbox shift drum", err);
 }
 
 extern "C" dogbox_status cad_drum_triangulate(const cad_drum *d, double deflection,

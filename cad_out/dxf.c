@@ -11,7 +11,7 @@
 static const struct {
   const char *name;
   int colour;
-} LAYERS[] = {{"TEETH", 7}, {"BORE", 1}, {"POCKETS", 3}, {"DOGS", 5}, {"DATA", 2}};
+} LAYERS[] = {{"TEETH", 7}, {"BORE", 1}, {"POCKETS", 3}, {"DOGS", 5}, {"DATA", 2}, {"OUTER", 4}};
 #define N_LAYERS (sizeof LAYERS / sizeof LAYERS[0])
 
 static void pair_s(FILE *f, int code, const char *v) { fprintf(f, "%3d\n%s\n", code, v); }

@@ -233,9 +233,26 @@ dogbox_status cad_mesh_write(const char *path, const char *format, const geartoo
   return cad_mesh_write_dogs(path, format, o, width, 0, tol, st, err);
 }
 
+/* faces: bit 1 the dogs on z = width, bit 2 on z = 0 (a dog ring) */
+static dogbox_status mesh_dogs(const char *path, const char *format, const geartooth_outline *o,
+                               double width, double dog_height, int faces, double tol,
+                               cad_mesh_stats *st, dogbox_error *err);
+
 dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const geartooth_outline *o,
                                   double width, double dog_height, double tol, cad_mesh_stats *st,
                                   dogbox_error *err) {
+  return mesh_dogs(path, format, o, width, dog_height, 1, tol, st, err);
+}
+
+dogbox_status cad_mesh_write_ring(const char *path, const char *format, const geartooth_outline *o,
+                                  double width, double dog_height, int faces, double tol,
+                                  cad_mesh_stats *st, dogbox_error *err) {
+  return mesh_dogs(path, format, o, width, dog_height, faces, tol, st, err);
+}
+
+static dogbox_status mesh_dogs(const char *path, const char *format, const geartooth_outline *o,
+                               double width, double dog_height, int faces, double tol,
+                               cad_mesh_stats *st, dogbox_error *err) {
   memset(st, 0, sizeof *st);
   if (!(width > 0)) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "face width must be > 0 (got %g mm)", width * 1e3);
@@ -287,8 +304,14 @@ dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const ge
    * touch the body's face: the volumes add; a CAD import unites them) */
   for (size_t d = 0; !rc && d < ndogs; ++d) {
     size_t r = dog_at[d], ds[2] = {0, starts[r + 1] - starts[r]};
-    rc = prism(xy + 2 * starts[r], ds, 1, width, width + dog_height, &tm, &v, err);
-    vol += v;
+    if (faces & 1) {
+      rc = prism(xy + 2 * starts[r], ds, 1, width, width + dog_height, &tm, &v, err);
+      vol += v;
+    }
+    if (!rc && (faces & 2)) { /* and on the face z = 0 */
+      rc = prism(xy + 2 * starts[r], ds, 1, -dog_height, 0.0, &tm, &v, err);
+      vol += v;
+    }
   }
   if (!rc) rc = cad_trimesh_write(path, format, &tm, st, err);
   st->volume = vol; /* the exact prism sums, not the divergence sum of the facets */

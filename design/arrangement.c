@@ -442,3 +442,16 @@ void design_arrangement_adopt(const design_arrangement_result *a, design_car *ca
       car->gears.pairs[k].band[h][1] = a->band[k][h][1];
     }
 }
+
+dogbox_status design_ring_outline(const design_car *car, const design_arrangement_result *a,
+                                  size_t s, geartooth_outline *out, dogbox_error *err) {
+  if (s >= a->n_sliders || !a->sliders[s].ring)
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "slider %zu is not a dog ring", s + 1);
+  geartooth_body_params bp = design_car_body(car, GEARTOOTH_BODY_DOGS);
+  bp.feature_r_in = a->slider_band[s][0], bp.feature_r_out = a->slider_band[s][1];
+  return geartooth_ring_outline_make(a->ring_outer, &bp, out, err);
+}
+
+void design_ring_name(const design_drum_slider *sl, char *name, size_t len) {
+  snprintf(name, len, "ring%d-%d", sl->between[0], sl->between[1]);
+}

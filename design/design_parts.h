@@ -57,6 +57,14 @@ dogbox_status design_arrangement(dogbox_ctx *ctx, const design_car *car,
 void design_arrangement_adopt(const design_arrangement_result *a, design_car *car);
 /* One line: "order 2 5 3 4 1; dog ring (output shaft, between 2 and 5) engages 2, 5; ..." */
 void design_arrangement_describe(const design_arrangement_result *a, char *text, size_t len);
+/* The outline of slider s of the arrangement when it is a separate dog
+ * ring (a part the shop cuts): outer radius a->ring_outer, the shaft's spline,
+ * the car's dogs in its band a->slider_band[s]; free it with
+ * geartooth_outline_free. DOGBOX_BAD_INPUT if s is not a ring. The file
+ * name is "ringA-B" after the two gears it sits between. */
+dogbox_status design_ring_outline(const design_car *car, const design_arrangement_result *a,
+                                  size_t s, geartooth_outline *out, dogbox_error *err);
+void design_ring_name(const design_drum_slider *sl, char *name, size_t len);
 
 /* ------------------------------------------------------------ the drum */
 
@@ -142,6 +150,8 @@ typedef struct {
 dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design_bodies_in *in,
                             design_bodies_result *out);
 void design_bodies_free(design_bodies_result *r);
+/* The pairs whose gears are made (all but a stock pair, §7.1). */
+size_t design_pairs_drawn(const design_pairs_result *p);
 
 /* --------------------------------------------------------------- the laps */
 

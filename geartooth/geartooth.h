@@ -271,7 +271,7 @@ typedef struct {
 } geartooth_seg;
 
 typedef struct {
-  char layer[32]; /* TEETH, BORE, POCKETS, DOGS */
+  char layer[32]; /* TEETH (a ring: OUTER), BORE, POCKETS, DOGS */
   geartooth_seg *seg;
   size_t n;
   int hole; /* 1: material outside (clockwise) */
@@ -304,6 +304,7 @@ typedef struct {
   geartooth_contour *contour;
   size_t n;
   double area; /* exact area of the material, m² */
+  double dogs_area; /* exact area of all its dogs (layer DOGS), m² */
   double feature_r_in, feature_r_out; /* radial extent of pockets or dogs, m */
   double rim, hub;                    /* as built, m */
 } geartooth_outline;
@@ -326,6 +327,13 @@ dogbox_status geartooth_outline_make(const geartooth_pair *pair, int gear,
                                      const geartooth_body_params *b, geartooth_outline *out,
                                      dogbox_error *err);
 void geartooth_outline_free(geartooth_outline *o);
+/* A separate dog ring (thesis §7.2): the circle r_outer (layer OUTER), the
+ * spline or bore of bp (BORE, a hole) and bp->feature_count dogs of
+ * bp->feature_angle in the band bp->feature_r_in..feature_r_out (DOGS; a
+ * ring carries them on both faces). Fails if the dogs do not fit between
+ * hub_min and rim_min. area: the ring's, without the dogs. */
+dogbox_status geartooth_ring_outline_make(double r_outer, const geartooth_body_params *bp,
+                                          geartooth_outline *out, dogbox_error *err);
 
 /* Point and unit tangent (direction of travel) of a segment at fraction u in [0, 1]. */
 void geartooth_seg_eval(const geartooth_seg *s, double u, double p[2], double tangent[2]);

@@ -507,6 +507,7 @@ dogbox_status geartooth_outline_make(const geartooth_pair *pair, int gear,
   o->area = 0;
   for (size_t k = 0; k < o->n; ++k)
     if (strcmp(o->contour[k].layer, "DOGS") != 0) o->area += contour_area(&o->contour[k]);
+    else o->dogs_area += contour_area(&o->contour[k]);
   if (!isfinite(o->area)) {
     geartooth_outline_free(o);
     return dogbox_fail(err, DOGBOX_NUMERICAL,
@@ -514,6 +515,47 @@ dogbox_status geartooth_outline_make(const geartooth_pair *pair, int gear,
                        "failed)");
   }
   return 0;
+}
+
+dogbox_status geartooth_ring_outline_make(double r_outer, const geartooth_body_params *bp,
+                                          geartooth_outline *o, dogbox_error *err) {
+  memset(o, 0, sizeof *o);
+  double Rb = bp->bore_diameter / 2, Rhub = bp->spline_teeth > 0 ? bp->spline_major_diameter / 2 : Rb;
+  if (!(Rb > 0) || !(r_outer > Rhub))
+    return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                       "dog ring: its outer radius %.3f mm is not outside its spline or bore "
+                       "(r %.3f mm)", r_outer * 1e3, Rhub * 1e3);
+  o->profile.ra = o->profile.rf = r_outer; /* the extent the DXF writer takes */
+  segbuf b = {0};
+  if (circle(r_outer, &b) || add_contour(o, "OUTER", &b, 0)) return oom(o, err);
+  if (bp->spline_teeth > 0 ? spline(bp->spline_teeth, Rb, Rhub, bp->spline_width, &b)
+                           : circle(Rb, &b))
+    return oom(o, err);
+  reverse(&b);
+  if (add_contour(o, "BORE", &b, 1)) return oom(o, err);
+  double R1 = bp->feature_r_in, R2 = bp->feature_r_out, beta = bp->feature_angle;
+  if (!(R1 >= Rhub + bp->hub_min * (1 - 1e-12)) || !(R2 <= (r_outer - bp->rim_min) * (1 + 1e-12)) ||
+      !geartooth_features_fit(R1, R2, bp->feature_count, beta, bp->corner_radius))
+    return fail(o, dogbox_fail(err, DOGBOX_BAD_INPUT,
+                               "dog ring: %d dogs of %.1f deg in r %.2f..%.2f mm do not fit between "
+                               "its hub (r %.2f mm + %.1f mm) and rim (r %.2f mm − %.1f mm)",
+                               bp->feature_count, beta * 180 / M_PI, R1 * 1e3, R2 * 1e3, Rhub * 1e3,
+                               bp->hub_min * 1e3, r_outer * 1e3, bp->rim_min * 1e3));
+  double pitch = 2 * M_PI / bp->feature_count;
+  for (int j = 0; j < bp->feature_count; ++j) {
+    if (sector(R1, R2, pitch * (j + 0.5), beta, bp->corner_radius, &b)) return oom(o, err);
+    if (add_contour(o, "DOGS", &b, 0)) return oom(o, err);
+  }
+  o->feature_r_in = R1, o->feature_r_out = R2;
+  o->hub = R1 - Rhub, o->rim = r_outer - R2;
+  for (size_t k = 0; k < o->n; ++k)
+    if (strcmp(o->contour[k].layer, "DOGS") != 0) o->area += contour_area(&o->contour[k]);
+    else o->dogs_area += contour_area(&o->contour[k]);
+  if (!isfinite(o->area)) {
+    geartooth_outline_free(o);
+    return dogbox_fail(err, DOGBOX_NUMERICAL, "the area of the dog ring is not a finite number");
+  }
+  return DOGBOX_OK;
 }
 
 void geartooth_outline_free(geartooth_outline *o) {

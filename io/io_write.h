@@ -43,6 +43,13 @@ typedef struct {
  * pair in mesh (NULL: skip) and the STL of each gear (stl NULL: skip). */
 dogbox_status io_pair_files(const design_car *car, const design_pair *p, const char *dxf[2],
                             const char *svg, const char *stl[2], dogbox_error *err);
+/* Each gear's body, dogs and pockets included, as one STEP solid
+ * (cad_body_step; step[i] NULL: skip), named after pair k (1-based). */
+dogbox_status io_pair_step(const design_car *car, const design_pair *p, size_t k,
+                           const char *step[2], dogbox_error *err);
+/* A gear's volume with its dogs: the exact outline area × face width + its
+ * dogs' area × dog height, m³ (what its STL and STEP hold). */
+double io_gear_volume(const design_car *car, const design_pair *p, int gear);
 
 /* The drum as a STEP solid (OpenCASCADE), its STL, the grooves' DXF R2000
  * and control points, the fork-travel plot. */

@@ -6,6 +6,7 @@
 
 #include "io_json.h"
 #include "io_sheet.h"
+#include "io_write.h"
 
 /* the marked value of a number that is not finite (io_json_number) */
 static const char NONFINITE[] = "\x01not a finite number";
@@ -368,13 +369,17 @@ json_t *io_json_pair_design(const design_car *car, const design_pairs_result *pa
   json_object_set_new(o, "area_mm2", json_pack("[ff]", gp->outline[0].area * 1e6,
                                                gp->outline[1].area * 1e6));
   char n[64];
-  static const char *const FMT[5] = {"gear%zu-1.dxf", "gear%zu-2.dxf", "pair%zu.svg",
-                                     "gear%zu-1.stl", "gear%zu-2.stl"};
-  for (int i = 0; i < 5 && !gp->stock; ++i) {
+  static const char *const FMT[7] = {"gear%zu-1.dxf", "gear%zu-2.dxf", "pair%zu.svg",
+                                     "gear%zu-1.stl", "gear%zu-2.stl", "gear%zu-1.step",
+                                     "gear%zu-2.step"};
+  for (int i = 0; i < 7 && !gp->stock; ++i) {
     snprintf(n, sizeof n, FMT[i], k + 1);
     json_array_append_new(files, json_string(n));
   }
   json_object_set_new(o, "files", files);
+  /* what the STL and STEP of each gear hold: outline area × width + dogs */
+  json_object_set_new(o, "volume_mm3", json_pack("[ff]", io_gear_volume(car, gp, 0) * 1e9,
+                                                 io_gear_volume(car, gp, 1) * 1e9));
   /* the stock pair (§7.1) is rated and checked, not redrawn: no files */
   json_object_set_new(o, "stock", json_boolean(gp->stock));
   json_object_set_new(o, "tolerances", io_json_sheet(car, gp));

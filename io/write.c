@@ -11,6 +11,7 @@
 #include "cad_out.h"
 #include "io_json.h"
 #include "io_plot.h"
+#include "io_rings.h"
 #include "io_sheet.h"
 #include "io_report.h"
 #include "io_summary.h"
@@ -44,6 +45,29 @@ static dogbox_status unwrite(written_files *w, dogbox_status st) {
   if (st)
     for (int k = 0; k < w->n; ++k) remove(w->path[k]);
   return st;
+}
+
+double io_gear_volume(const design_car *car, const design_pair *p, int gear) {
+  const geartooth_outline *o = &p->outline[gear];
+  return o->area * p->face_width + o->dogs_area * car->gear_body.dog_height;
+}
+
+dogbox_status io_pair_step(const design_car *car, const design_pair *s, size_t k,
+                           const char *step[2], dogbox_error *err) {
+  for (int i = 0; i < 2; ++i) {
+    if (!step || !step[i]) continue;
+    char product[64];
+    snprintf(product, sizeof product, "dogbox gear %zu-%d", k, i + 1);
+    cad_step_info made;
+    dogbox_status st = cad_body_step(step[i], product, &s->outline[i], s->face_width,
+                                     car->gear_body.dog_height, 1, car->gears.dxf_tolerance,
+                                     &made, err);
+    if (st) {
+      if (i && step[0]) remove(step[0]);
+      return st;
+    }
+  }
+  return DOGBOX_OK;
 }
 
 dogbox_status io_pair_files(const design_car *car, const design_pair *s, const char *dxf[2],
@@ -185,6 +209,7 @@ json_t *io_results_json(const design_result *d, const io_design_info *info,
   json_object_set_new(dj, "step_volume_mm3", io_json_number(w->step_volume * 1e9));
   json_object_set_new(dj, "stl_volume_mm3", io_json_number(w->mesh_volume * 1e9));
   json_object_set_new(dj, "estimated_volume_mm3", io_json_number(w->estimate_volume * 1e9));
+  json_object_set_new(dj, "dog_rings", io_json_rings(d)); /* parts cut like the gears */
   json_object_set_new(root, "drum", dj);
   json_object_set_new(root, "verdicts", io_json_verdicts(d));
   /* the laps of the report track with the final gearbox (meta.stages' lap) */
@@ -236,7 +261,12 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
     if ((st = io_pair_files(car, &d->pairs.pair[k], dxf, file(od, p[2], "pair%zu.svg", k + 1), stl,
                             err)))
       return st;
+    const char *step[2] = {file(od, p[0], "gear%zu-1.step", k + 1),
+                           file(od, p[1], "gear%zu-2.step", k + 1)};
+    if ((st = io_pair_step(car, &d->pairs.pair[k], k + 1, step, err))) return st;
   }
+  /* the separate dog rings: parts the shop cuts, like the gears */
+  if ((st = io_rings_write(d, od, err))) return st;
   /* the drum's files */
   io_drum_files df = {file(od, p[0], "drum.step"), file(od, p[1], "drum.stl"),
                       file(od, p[2], "drum.dxf"), file(od, p[3], "drum_control_points.csv"),

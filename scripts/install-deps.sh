@@ -27,7 +27,7 @@ packages=(
   libocct-modeling-algorithms-dev libocct-data-exchange-dev
   libtbb-dev                        # named by OpenCASCADE's CMake targets (libtbb.so)
   libcmocka-dev                     # unit tests
-  python3 pngcheck python3-ezdxf    # independent readers used by the tests
+  python3 pngcheck python3-ezdxf python3-stl # independent readers used by the tests (DXF; STL: numpy-stl)
   clang libclang-rt-14-dev          # libFuzzer and its sanitizers (scripts/fuzz.sh)
   lcov                              # line and branch coverage of the suite (scripts/coverage.sh)
 )

@@ -118,7 +118,19 @@ add_test(NAME test_report
 add_test(NAME test_report_browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.py
                  ${DOGBOX_REPORT_DIR}/default ${DOGBOX_REPORT_DIR}/rgp007)
-set_tests_properties(test_report test_report_browser PROPERTIES FIXTURES_REQUIRED report)
+# The shop files of both designs read back by independent readers: every
+# gear's and dog ring's DXF (ezdxf), STL (numpy-stl: closed, its volume) and
+# STEP (tests/step_read.cpp: OpenCASCADE's STEPControl_Reader without
+# libdogbox), each volume against results.json's exact one.
+find_package(OpenCASCADE REQUIRED COMPONENTS FoundationClasses ModelingData ModelingAlgorithms
+             Visualization ApplicationFramework DataExchange)
+add_executable(step_read step_read.cpp)
+target_include_directories(step_read SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(step_read PRIVATE TKernel TKMath TKG3d TKBRep TKGeomAlgo TKTopAlgo TKXSBase
+                      TKSTEP)
+add_test(NAME test_shop_files
+         COMMAND sh -c "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_shop_files.py ${DOGBOX_REPORT_DIR}/default $<TARGET_FILE:step_read> && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_shop_files.py ${DOGBOX_REPORT_DIR}/rgp007 $<TARGET_FILE:step_read>")
+set_tests_properties(test_report test_report_browser test_shop_files PROPERTIES FIXTURES_REQUIRED report)
 
 # Every code block of the README and docs/ runs as written (tests/test_docs.py)
 add_test(NAME test_docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py

@@ -262,6 +262,80 @@ static void stl_reimported_closed_with_the_right_volume(void **state) {
   geartooth_outline_free(&o[1]);
 }
 
+/* Every case's gears and a dog ring as STEP solids (cad_body_step): each is
+ * one solid that BRepCheck_Analyzer accepts, written and read back
+ * (cad_step_read_info), its volume the exact outline area × width plus the
+ * dogs' exact area × their height (the arc fit is within 1 µm: < 1e-4 of
+ * the volume here). The ring's STL (dogs on both faces, or one) holds the
+ * same volume (to the 1 µm polygon, 2e-4). tests/check_shop_files.py reads
+ * the design's files with a reader that does not link libdogbox. */
+static void step_solids_with_the_outline_volume(void **state) {
+  (void)state;
+  const double w = 11e-3, h = 4e-3, tol = 1e-6;
+  char path[96];
+  dogbox_error ce;
+  for (size_t k = 0; k < sizeof CASES / sizeof *CASES; ++k) {
+    geartooth_pair p;
+    geartooth_outline o[2];
+    make_case(&CASES[k], &p, o);
+    for (int i = 0; i < 2; ++i) {
+      snprintf(path, sizeof path, "/tmp/dogbox-cad-step-%d-%zu-%d.step", (int)getpid(), k, i);
+      cad_step_info made, back;
+      if (cad_body_step(path, "test gear", &o[i], w, h, 1, tol, &made, &ce) != 0)
+        fail_msg("%s gear %d: %s", CASES[k].name, i + 1, ce.msg);
+      if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
+      assert_int_equal(back.solids, 1);
+      assert_true(back.valid);
+      double exact = o[i].area * w + o[i].dogs_area * h;
+      if (!(fabs(back.volume - exact) < 1e-4 * exact))
+        fail_msg("%s gear %d: STEP %.9g m³, exact %.9g m³", CASES[k].name, i + 1, back.volume, exact);
+      assert_true(fabs(made.volume - back.volume) < 1e-6 * exact);
+      assert_true((o[i].dogs_area > 0) == (CASES[k].body[i].feature == GEARTOOTH_BODY_DOGS));
+      unlink(path);
+    }
+    geartooth_outline_free(&o[0]);
+    geartooth_outline_free(&o[1]);
+  }
+  /* a ring of 35 mm radius on a 6-spline shaft, 5 dogs of 36° in r 22..31 mm */
+  geartooth_body_params rb = {20e-3, 6, 24e-3, 5e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 5, 36 * DEG,
+                              3e-3, 22e-3, 31e-3};
+  geartooth_outline ring;
+  if (geartooth_ring_outline_make(35e-3, &rb, &ring, &ce) != 0) fail_msg("%s", ce.msg);
+  /* the dogs' area: 5 rounded sectors, less than the plain sectors */
+  double sector = 5 * 0.5 * 36 * DEG * (31e-3 * 31e-3 - 22e-3 * 22e-3);
+  assert_true(ring.dogs_area < sector && ring.dogs_area > 0.9 * sector);
+  for (int faces = 1; faces <= 3; ++faces) {
+    int nf = (faces & 1) + (faces >> 1);
+    double exact = ring.area * w + nf * ring.dogs_area * h;
+    cad_step_info made, back;
+    snprintf(path, sizeof path, "/tmp/dogbox-cad-ring-%d-%d.step", (int)getpid(), faces);
+    if (cad_body_step(path, "test ring", &ring, w, h, faces, tol, &made, &ce) != 0) fail_msg("%s", ce.msg);
+    if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
+    assert_int_equal(back.solids, 1);
+    assert_true(back.valid);
+    if (!(fabs(back.volume - exact) < 1e-4 * exact))
+      fail_msg("ring faces %d: STEP %.9g m³, exact %.9g m³", faces, back.volume, exact);
+    unlink(path);
+    snprintf(path, sizeof path, "/tmp/dogbox-cad-ring-%d-%d.stl", (int)getpid(), faces);
+    cad_mesh_stats ms;
+    if (cad_mesh_write_ring(path, "stlb", &ring, w, h, faces, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
+    const struct aiScene *sc = aiImportFile(path, 0);
+    if (!sc) fail_msg("assimp cannot read %s", path);
+    const struct aiMesh *me = sc->mMeshes[0];
+    if (!closed_and_oriented(me)) fail_msg("the ring's STL is not closed and oriented");
+    double V = volume(me) * 1e-9;
+    if (!(fabs(V - exact) < 2e-4 * exact)) fail_msg("ring STL %.9g m³, exact %.9g m³", V, exact);
+    aiReleaseImport(sc);
+    unlink(path);
+  }
+  /* dogs that do not fit the ring are refused */
+  rb.feature_r_out = 34e-3;
+  geartooth_outline bad;
+  assert_int_equal(geartooth_ring_outline_make(35e-3, &rb, &bad, &ce), DOGBOX_BAD_INPUT);
+  assert_non_null(strstr(ce.msg, "do not fit"));
+  geartooth_outline_free(&ring);
+}
+
 static void svg_is_well_formed(void **state) {
   (void)state;
   geartooth_pair p;
@@ -286,6 +360,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(dxf_read_back_by_ezdxf_within_tolerance),
       cmocka_unit_test(stl_reimported_closed_with_the_right_volume),
+      cmocka_unit_test(step_solids_with_the_outline_volume),
       cmocka_unit_test(svg_is_well_formed),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

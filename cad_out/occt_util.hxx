@@ -1,0 +1,92 @@
+// occt_util.hxx — what the OpenCASCADE files of cad_out share: messages,
+// silencing OpenCASCADE's stdout, counting sub-shapes and writing one solid
+// as STEP AP214 in mm, whole or not at all. C++ inside cad_out only.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DOGBOX_CAD_OCCT_UTIL_HXX
+#define DOGBOX_CAD_OCCT_UTIL_HXX
+
+#include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_Printer.hxx>
+#include <STEPControl_Writer.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS_Shape.hxx>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <unistd.h>
+
+#include "cad_out.h"
+
+namespace cad_occt {
+
+constexpr double MM = 1e3;
+
+// dogbox_fail for the messages built as std::string here
+inline dogbox_status fail(dogbox_error *err, dogbox_status st, const std::string &what) {
+  return dogbox_fail(err, st, "%s", what.c_str());
+}
+
+// OpenCASCADE prints progress and warnings to stdout through its default
+// messenger; the CLI's stdout carries JSON, so it is silenced once per call.
+inline void quiet() {
+  const Handle(Message_Messenger) &m = Message::DefaultMessenger();
+  if (!m.IsNull()) m->RemovePrinters(STANDARD_TYPE(Message_Printer));
+}
+
+inline int count(const TopoDS_Shape &s, TopAbs_ShapeEnum t) {
+  int n = 0;
+  for (TopExp_Explorer e(s, t); e.More(); e.Next()) ++n;
+  return n;
+}
+
+// the STEP file ends with END-ISO-10303-21; (and a line break)
+inline bool step_whole(const char *p) {
+  FILE *f = std::fopen(p, "rb");
+  if (!f) return false;
+  char tail[64] = {0};
+  bool ok = std::fseek(f, -(long)(sizeof tail - 1), SEEK_END) == 0 &&
+            std::fread(tail, 1, sizeof tail - 1, f) == sizeof tail - 1;
+  std::fclose(f);
+  return ok && std::strstr(tail, "END-ISO-10303-21;") != nullptr;
+}
+
+// STEP AP214, mm, the shape as one manifold solid, to path.tmp and renamed.
+inline dogbox_status write_step(const TopoDS_Shape &shape, const char *path, const char *product,
+                                dogbox_error *err) {
+  std::string tmp = std::string(path) + ".tmp";
+  try {
+    quiet();
+    STEPControl_Writer w;
+    Interface_Static::SetCVal("write.step.schema", "AP214IS");
+    Interface_Static::SetCVal("write.step.unit", "MM");
+    Interface_Static::SetCVal("write.step.product.name", product);
+    if (w.Transfer(shape, STEPControl_ManifoldSolidBrep) != IFSelect_RetDone)
+      return fail(err, DOGBOX_IO, std::string("cannot convert ") + product + " to STEP for " + path);
+    if (w.Write(tmp.c_str()) != IFSelect_RetDone) {
+      unlink(tmp.c_str());
+      return fail(err, DOGBOX_IO, std::string("cannot write ") + path);
+    }
+    /* OpenCASCADE does not see a short write: a whole file ends with the
+     * exchange structure's last line (ISO 10303-21 clause 5) */
+    if (!step_whole(tmp.c_str()) || dogbox_file_sync(tmp.c_str(), NULL) != DOGBOX_OK) {
+      unlink(tmp.c_str());
+      return fail(err, DOGBOX_IO, std::string("cannot write ") + path + " (the file was cut short)");
+    }
+    if (std::rename(tmp.c_str(), path) != 0) {
+      unlink(tmp.c_str());
+      return fail(err, DOGBOX_IO, std::string("cannot write ") + path);
+    }
+    return DOGBOX_OK;
+  } catch (...) {
+    unlink(tmp.c_str());
+    return fail(err, DOGBOX_IO, std::string("OpenCASCADE failed writing ") + path);
+  }
+}
+
+}  // namespace cad_occt
+
+#endif

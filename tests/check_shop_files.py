@@ -1,0 +1,148 @@
+#!/usr/bin/python3
+"""check_shop_files.py DIR STEP_READ — the parts a shop cuts, read back by
+readers that are not dogbox's own (DIR: a `dogbox design` folder, made by the
+report_design fixtures of tests/CMakeLists.txt):
+
+- every gear of a redrawn pair and every dog ring of drum.dog_rings has its
+  DXF, STL and STEP in DIR, and results.json lists them;
+- DXF (ezdxf, recover + audit): a ring's file holds one closed OUTER
+  polyline whose radius is outer_diameter_mm / 2 (to 1 µm), one closed BORE
+  and `dogs` closed DOGS polylines inside the dogs' band, and its data
+  block on the layer DATA;
+- STL (numpy-stl, Debian's python3-stl): every edge of the mesh, its
+  vertices merged to 0.1 µm, is used by exactly two triangles in opposite
+  directions (closed and oriented: watertight), and its volume is
+  results.json's exact one (outline area × width + dogs) within 0.1 %;
+- STEP (STEP_READ, tests/step_read.cpp: OpenCASCADE's STEPControl_Reader in
+  a program that does not link libdogbox): one solid that BRepCheck_Analyzer
+  accepts, its volume within 0.1 % of the exact one and of the STL's, its
+  height the width plus the dogs.
+The tolerance: the STL's polylines stay within the 1 µm chord tolerance and
+the STEP's arcs within 1 µm of the exact curves; on outlines of 30-90 mm
+either moves the volume by far less than 0.1 %.
+Exit 0 when all hold. SPDX-License-Identifier: GPL-3.0-or-later"""
+import collections
+import json
+import math
+import os
+import subprocess
+import sys
+
+import ezdxf
+from ezdxf import recover
+from stl import mesh as stl_mesh
+
+failures = []
+REL = 1e-3
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print('FAIL:', what)
+
+
+def stl_figures(path):
+    """(closed and oriented, volume mm³, z range) of a binary or ASCII STL"""
+    m = stl_mesh.Mesh.from_file(path)
+    vol, _, _ = m.get_mass_properties()
+    key = lambda p: tuple(int(round(c * 1e4)) for c in p)  # 0.1 µm in mm
+    edges = collections.Counter()
+    for tri in m.vectors:
+        k = [key(p) for p in tri]
+        for i in range(3):
+            edges[(k[i], k[(i + 1) % 3])] += 1
+    closed = all(n == 1 and edges.get((b, a), 0) == 1 for (a, b), n in edges.items())
+    return closed, float(vol), (float(m.z.min()), float(m.z.max())), len(m.vectors)
+
+
+def step_figures(reader, path):
+    out = subprocess.run([reader, path], capture_output=True, text=True)
+    if out.returncode != 0:
+        return None
+    return json.loads(out.stdout)
+
+
+def solid_checks(d, reader, name, volume, height):
+    stl = os.path.join(d, name + '.stl')
+    step = os.path.join(d, name + '.step')
+    check(os.path.isfile(stl), '%s.stl written' % name)
+    check(os.path.isfile(step), '%s.step written' % name)
+    if not (os.path.isfile(stl) and os.path.isfile(step)):
+        return
+    closed, v_stl, (z0, z1), ntri = stl_figures(stl)
+    check(closed, '%s.stl is closed and oriented (every edge twice, opposite)' % name)
+    check(abs(v_stl - volume) <= REL * volume,
+          '%s.stl volume %.1f mm³ against %.1f mm³' % (name, v_stl, volume))
+    check(abs((z1 - z0) - height) < 1e-6, '%s.stl height %.4f mm against %.4f' % (name, z1 - z0, height))
+    s = step_figures(reader, step)
+    check(s is not None, '%s.step read by STEPControl_Reader' % name)
+    if s is None:
+        return
+    check(s['solids'] == 1 and s['valid'], '%s.step is one valid solid: %s' % (name, s))
+    check(abs(s['volume_mm3'] - volume) <= REL * volume,
+          '%s.step volume %.1f mm³ against %.1f mm³' % (name, s['volume_mm3'], volume))
+    check(abs(s['volume_mm3'] - v_stl) <= REL * volume,
+          '%s.step volume %.1f mm³ against the STL %.1f mm³' % (name, s['volume_mm3'], v_stl))
+    b = s['box_mm']
+    check(abs((b[5] - b[2]) - height) < 1e-3, '%s.step height %.4f mm against %.4f' % (name, b[5] - b[2], height))
+    print('%-10s STL %9.1f mm³ (%d triangles, closed %s)  STEP %9.1f mm³ (%d faces)  exact %9.1f mm³' %
+          (name, v_stl, ntri, closed, s['volume_mm3'], s['faces'], volume))
+
+
+def polylines(doc, layer):
+    return [e for e in doc.modelspace() if e.dxftype() == 'POLYLINE' and e.dxf.layer == layer]
+
+
+def main():
+    d, reader = sys.argv[1], sys.argv[2]
+    r = json.load(open(os.path.join(d, 'results.json')))
+    car = r['car']
+    dog_h = car['gear_body']['dog_height_mm']
+    for k, g in enumerate(r['gears']):
+        if g.get('stock'):
+            check(not any(f.endswith('.step') for f in g['files']), 'the stock pair has no STEP')
+            continue
+        for i in range(2):
+            name = 'gear%d-%d' % (k + 1, i + 1)
+            check(name + '.step' in g['files'], 'results.json lists %s.step' % name)
+            dogs = g['body'][i] == 'dogs'
+            solid_checks(d, reader, name, g['volume_mm3'][i], g['face_width_mm'] + (dog_h if dogs else 0))
+    rings = r['drum']['dog_rings']
+    for ring in rings:
+        name = ring['name']
+        for ext in ('dxf', 'stl', 'step'):
+            check('%s.%s' % (name, ext) in ring['files'], 'results.json lists %s.%s' % (name, ext))
+        path = os.path.join(d, name + '.dxf')
+        check(os.path.isfile(path), '%s.dxf written' % name)
+        if os.path.isfile(path):
+            doc, aud = recover.readfile(path)
+            check(not aud.has_errors and not doc.audit().has_errors, '%s.dxf audits clean' % name)
+            outer, bore, dogs = polylines(doc, 'OUTER'), polylines(doc, 'BORE'), polylines(doc, 'DOGS')
+            check(len(outer) == 1 and len(bore) == 1 and len(dogs) == ring['dogs'],
+                  '%s.dxf: 1 OUTER, 1 BORE, %d DOGS (got %d, %d, %d)' %
+                  (name, ring['dogs'], len(outer), len(bore), len(dogs)))
+            check(all(p.is_closed for p in outer + bore + dogs), '%s.dxf: every polyline closed' % name)
+            if outer:
+                rad = [math.hypot(v.dxf.location.x, v.dxf.location.y) for v in outer[0].vertices]
+                R = ring['outer_diameter_mm'] / 2
+                check(max(abs(x - R) for x in rad) < 1e-3,
+                      '%s.dxf: OUTER at r %.4f..%.4f mm against %.4f' % (name, min(rad), max(rad), R))
+            lo, hi = ring['dog_band_mm']
+            rd = [math.hypot(v.dxf.location.x, v.dxf.location.y) for p in dogs for v in p.vertices]
+            check(rd and min(rd) >= lo - 1e-3 and max(rd) <= hi + 1e-3,
+                  '%s.dxf: dogs within r %.2f..%.2f mm (got %.3f..%.3f)' %
+                  (name, lo, hi, min(rd) if rd else 0, max(rd) if rd else 0))
+            texts = [e.dxf.text for e in doc.modelspace() if e.dxftype() == 'TEXT' and e.dxf.layer == 'DATA']
+            check(texts and texts[0].startswith('DOG RING %s' % name), '%s.dxf: data block on DATA' % name)
+        nf = int(ring['dog_faces']['towards_first']) + int(ring['dog_faces']['towards_second'])
+        check(nf >= 1, '%s carries dogs towards a gear it engages' % name)
+        solid_checks(d, reader, name, ring['volume_mm3'], ring['width_mm'] + nf * ring['dog_height_mm'])
+    print('%s: %d gears, %d dog rings checked' % (d, 2 * sum(1 for g in r['gears'] if not g.get('stock')), len(rings)))
+    if failures:
+        print('%d failures' % len(failures))
+        sys.exit(1)
+
+
+if __name__ == '__main__':
+    main()
