@@ -110,6 +110,15 @@ int cmd_drum(int argc, char **argv) {
              stl ? ", STL mesh below" : "", w.estimate_volume * 1e9);
     if (stl) printf("STL: %zu triangles, %.1f mm3\n", w.triangles, w.mesh_volume * 1e9);
   }
+  {
+    cli_check ck[SHIFTDRUM_N_CHECKS];
+    for (int c = 0; c < SHIFTDRUM_N_CHECKS; ++c) {
+      ck[c].name = d->checks[c].name ? d->checks[c].name : "?";
+      ck[c].pass = d->checks[c].pass;
+      snprintf(ck[c].text, sizeof ck[c].text, "%s", d->checks[c].text);
+    }
+    rc = cli_checks_status("dogbox drum", ck, SHIFTDRUM_N_CHECKS, cli_flag(&a, "--strict"));
+  }
 done:
   design_pairs_free(gp);
   free(gp);

@@ -141,7 +141,29 @@ int cmd_strength(int argc, char **argv) {
       goto out;
     }
   }
+  /* the checks: ISO 6336's safeties against the car's minimums, the life
+   * against the one required and the width against the one needed */
+  cli_check ck[4];
+  int nck = 0;
+  double sh = fmin(L.S_H[0], L.S_H[1]), sf = fmin(L.S_F[0], L.S_F[1]);
+  ck[nck] = (cli_check){"pitting S_H", sh >= in.S_Hmin * (1 - 1e-9), ""};
+  snprintf(ck[nck++].text, sizeof ck[0].text, "S_H %.3f (pinion %.3f, wheel %.3f) >= S_Hmin %.2f",
+           sh, L.S_H[0], L.S_H[1], in.S_Hmin);
+  ck[nck] = (cli_check){"bending S_F", sf >= in.S_Fmin * (1 - 1e-9), ""};
+  snprintf(ck[nck++].text, sizeof ck[0].text, "S_F %.3f (pinion %.3f, wheel %.3f) >= S_Fmin %.2f",
+           sf, L.S_F[0], L.S_F[1], in.S_Fmin);
+  ck[nck] = (cli_check){"life", !(L.life_h < L.spectrum_h * (1 - 1e-9)), ""};
+  snprintf(ck[nck++].text, sizeof ck[0].text, isfinite(L.life_h) ? "%.4g h >= %.4g h required (%s)"
+                                                                 : "endurance (%.4g) >= %.4g h required (%s)",
+           L.life_h, L.spectrum_h, L.limiting);
+  ck[nck] = (cli_check){"face width", !isnan(b_req) && b >= b_req * (1 - 1e-9), ""};
+  if (isnan(b_req))
+    snprintf(ck[nck++].text, sizeof ck[0].text, "more than strength.width_max_mm %.0f mm needed, %.2f mm given",
+             car.strength.width_max * 1e3, b * 1e3);
+  else
+    snprintf(ck[nck++].text, sizeof ck[0].text, "%.2f mm given >= %.2f mm needed", b * 1e3, b_req * 1e3);
   json_t *o = io_json_strength_pair(&res, &sp, nb, mat.notes);
+  json_object_set_new(o, "checks", cli_checks_json(ck, nck));
   if (best_x1) {
     json_object_set_new(o, "x1_best", io_json_number(xb));
     json_object_set_new(o, "x1_best_smallest_safety_ratio", io_json_number(xs));
@@ -173,8 +195,11 @@ int cmd_strength(int argc, char **argv) {
     if (isnan(b_req)) printf("width needed: more than %.0f mm (strength.width_max_mm)\n", car.strength.width_max * 1e3);
     else printf("width needed for S_Hmin %.2f, S_Fmin %.2f: %.2f mm\n", in.S_Hmin, in.S_Fmin, b_req * 1e3);
     if (best_x1) printf("best x1 (x2 = -x1): %.4f, smallest safety / required %.4f\n", xb, xs);
+    printf("checks:\n");
+    for (int k = 0; k < nck; ++k)
+      printf("  %-12s %s  %s\n", ck[k].name, ck[k].pass ? "pass" : "FAIL", ck[k].text);
   }
-  rc = 0;
+  rc = cli_checks_status("dogbox strength", ck, nck, cli_flag(&a, "--strict"));
 out:
   free(db);
   free(bins);

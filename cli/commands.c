@@ -95,7 +95,8 @@ const cli_command CLI_COMMANDS[] = {
      .files = "DIR/report.md, DIR/report.html (plots inline), DIR/report.pdf (printed by "
               "Chromium, unless --no-pdf), DIR/results.json, the plots (*.png), per pair "
               "gearK-1.dxf and gearK-2.dxf (wire EDM, mm), gearK-1.stl and gearK-2.stl (mm), "
-              "pairK.svg, the drum's drum.step, drum.stl, drum.dxf (mm) and "
+              "gearK-1.step and gearK-2.step (one solid each, mm), pairK.svg, per separate dog "
+              "ring ringA-B.dxf, ringA-B.stl and ringA-B.step (A, B the gears beside it), the drum's drum.step, drum.stl, drum.dxf (mm) and "
               "drum_control_points.csv, optimiser_history.csv, lap_telemetry.csv with "
               "lap_telemetry.json (its columns); the paths are printed at the end",
      .examples = {"dogbox design -o out",
@@ -253,7 +254,7 @@ const cli_command CLI_COMMANDS[] = {
     {.name = "gear",
      .synopsis = "[CAR.yaml] (--pair K | --m MM --z1 Z1 --z2 Z2 [--x1 X1] [--x2 X2] [--a MM] "
                  "[--alpha DEG] [--rack HA,HF,RHO]) [--width-mm B] [--dxf F.dxf] [--stl F.stl] "
-                 "[--svg F.svg] [--json] [--strict] [--set KEY=VALUE]...",
+                 "[--svg F.svg] [--step F.step] [--json] [--strict] [--set KEY=VALUE]...",
      .summary = "one spur pair: geometry, checks, data sheet, wire-EDM DXF, STL, SVG",
      .description = "One spur pair from the car file's gears.pairs (--pair K) or given "
                     "outright, in ISO 21771 terms: the geometry of both gears and the checks "
@@ -264,9 +265,10 @@ const cli_command CLI_COMMANDS[] = {
      .takes_car = 1,
      .files = "--dxf F.dxf writes F-1.dxf (pinion) and F-2.dxf (wheel): R12, mm, closed "
               "polylines of arcs on the layers TEETH, BORE, POCKETS, DOGS; --stl F.stl writes "
-              "F-1.stl and F-2.stl (mm); --svg the pair in mesh; the paths are printed",
+              "F-1.stl and F-2.stl (mm); --step F.step writes F-1.step and F-2.step (one solid "
+              "each, mm); --svg the pair in mesh; the paths are printed",
      .examples = {"dogbox gear --pair 1 --dxf gear.dxf --svg pair.svg",
-                  "dogbox gear --m 2.5 --z1 14 --z2 36 --x1 0.2 --x2 -0.2 --json"},
+                  "dogbox gear --m 2.5 --z1 14 --z2 36 --x1 0.3 --x2 -0.3 --json"},
      .exits = EXIT_COMMON EXIT_STRICT,
      .options = {
          OPT_PAIR,
@@ -287,6 +289,11 @@ const cli_command CLI_COMMANDS[] = {
           .def = "not written", .range = "a path in a folder that takes a file",
           .examples = "gear.stl|out/pair1.stl",
           .help = "Each gear extruded to the face width: F-1.stl and F-2.stl."},
+         {.name = "--step", .kind = CLI_OUT_FILE, .value = "F.step", .unit = "mm (in the file)",
+          .def = "not written", .range = "a path in a folder that takes a file",
+          .examples = "gear.step|out/pair1.step",
+          .help = "Each gear body, dogs and pockets included, as one B-rep solid (STEP AP214, "
+                  "OpenCASCADE): F-1.step and F-2.step."},
          {.name = "--svg", .kind = CLI_OUT_FILE, .value = "F.svg", .unit = "mm (in the file)",
           .def = "not written", .range = "a path in a folder that takes a file",
           .examples = "pair.svg|out/pair1.svg", .help = "A drawing of the pair in mesh."},
@@ -383,7 +390,7 @@ const cli_command CLI_COMMANDS[] = {
      .synopsis = "[CAR.yaml] (--pair K | --m MM --z1 Z1 --z2 Z2 [--x1 X1] [--x2 X2] [--a MM] "
                  "[--alpha DEG] [--rack HA,HF,RHO]) [--width-mm B] [--torque-Nm T] "
                  "[--speed-rpm N] [--material NAME] [--life-h H | --spectrum F.csv] "
-                 "[--best-x1] [--json] [--set KEY=VALUE]...",
+                 "[--best-x1] [--json] [--strict] [--set KEY=VALUE]...",
      .summary = "ISO 6336 method B pitting and bending, life, width needed, best x1",
      .description = "The ISO 6336-1 factors, pitting (ISO 6336-2), tooth bending (ISO 6336-3) "
                     "and the material limits of ISO 6336-5 of one spur pair, and its life by "
@@ -394,7 +401,7 @@ const cli_command CLI_COMMANDS[] = {
      .takes_car = 1,
      .examples = {"dogbox strength --pair 3",
                   "dogbox strength --pair 1 --width-mm 20 --life-h 40 --json"},
-     .exits = EXIT_COMMON,
+     .exits = EXIT_COMMON EXIT_STRICT,
      .options = {
          OPT_PAIR,
          OPT_M,
@@ -429,10 +436,12 @@ const cli_command CLI_COMMANDS[] = {
           .help = "Also the x1 = −x2 that maximises the smallest safety within the geometric "
                   "checks."},
          OPT_JSON,
+         OPT_STRICT,
          OPT_SET,
      }},
     {.name = "fea",
-     .synopsis = "[CAR.yaml] --gear K [--vtu F.vtu] [--inp F.inp] [--json] [--set KEY=VALUE]...",
+     .synopsis = "[CAR.yaml] --gear K [--vtu F.vtu] [--inp F.inp] [--json] [--strict] "
+                 "[--set KEY=VALUE]...",
      .summary = "finite-element check of one gear body (thesis §7.4)",
      .description = "Gear K of the car's pairs (1 the pinion of pair 1, 2 its wheel, 3 the "
                     "pinion of pair 2, ...) meshed by CGAL into quadratic tetrahedra, loaded "
@@ -444,7 +453,7 @@ const cli_command CLI_COMMANDS[] = {
               "(the VTU says so in its header); the paths are printed",
      .examples = {"dogbox fea --gear 2 --vtu wheel1.vtu --inp wheel1.inp",
                   "dogbox fea --gear 1 --json --set fea.mesh_size_mm=8"},
-     .exits = EXIT_COMMON,
+     .exits = EXIT_COMMON EXIT_STRICT,
      .options = {
          {.name = "--gear", .kind = CLI_INTEGER, .value = "K", .unit = "gear (2 per pair)",
           .def = "none (required)", .lim = {1, 2 * DESIGN_MAX_PAIRS, 0, 0}, .examples = "1|2",
@@ -457,11 +466,12 @@ const cli_command CLI_COMMANDS[] = {
           "file)", .def = "not written", .range = "a path in a folder that takes a file",
           .examples = "wheel1.inp|out/g2.inp", .help = "The same model as a CalculiX deck."},
          OPT_JSON,
+         OPT_STRICT,
          OPT_SET,
      }},
     {.name = "drum",
      .synopsis = "[CAR.yaml] [--step F.step] [--stl F.stl] [--dxf F.dxf] [--plot F.png] "
-                 "[--json] [--set KEY=VALUE]...",
+                 "[--json] [--strict] [--set KEY=VALUE]...",
      .summary = "shift drum of thesis §7.2: arrangement, fork travel, Bézier grooves, checks",
      .description = "From the car file's shiftdrum section and gears.pairs: the gears' order "
                     "along the shafts, the sliding gears and what they engage, the fork "
@@ -476,7 +486,7 @@ const cli_command CLI_COMMANDS[] = {
                   "dogbox drum --json --set shiftdrum.drum_diameter_mm=50"},
      .exits = "0 written\n1 a computation failed\n2 bad input: options, car file, an "
               "arrangement the drum cannot make, an output path that cannot be written; "
-              "nothing is written",
+              "nothing is written" EXIT_STRICT,
      .options = {
          {.name = "--step", .kind = CLI_OUT_FILE, .value = "F.step", .unit = "mm (in the file)",
           .def = "not written", .range = "a path in a folder that takes a file",
@@ -495,6 +505,7 @@ const cli_command CLI_COMMANDS[] = {
           .examples = "travel.png|out/drum_travel.png",
           .help = "Fork travel against drum angle."},
          OPT_JSON,
+         OPT_STRICT,
          OPT_SET,
      }},
     {.name = "config",

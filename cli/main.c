@@ -254,6 +254,7 @@ static int cmd_gear(int argc, char **argv) {
   int rc;
   if ((rc = cli_parse(cli_command_named("gear"), argc, argv, &a)) != CLI_GO) return rc;
   const char *dxf = cli_text(&a, "--dxf"), *stl = cli_text(&a, "--stl"), *svg = cli_text(&a, "--svg");
+  const char *step = cli_text(&a, "--step");
   double pair_k = cli_arg_number(&a, "--pair", 0), m = cli_arg_number(&a, "--m", NAN);
   double z1 = cli_arg_number(&a, "--z1", 0), z2 = cli_arg_number(&a, "--z2", 0);
   double x1 = cli_arg_number(&a, "--x1", 0), x2 = cli_arg_number(&a, "--x2", 0);
@@ -314,7 +315,17 @@ static int cmd_gear(int argc, char **argv) {
   const char *dx[2] = {NULL, NULL}, *st[2] = {NULL, NULL};
   if (dxf) numbered(dxf, 1, d1, sizeof d1), numbered(dxf, 2, d2, sizeof d2), dx[0] = d1, dx[1] = d2;
   if (stl) numbered(stl, 1, s1, sizeof s1), numbered(stl, 2, s2, sizeof s2), st[0] = s1, st[1] = s2;
-  if (io_pair_files(&car, &sp, dx, svg, st, &e) != 0) {
+  char p1[1100], p2[1100];
+  const char *sp_[2] = {NULL, NULL};
+  if (step) numbered(step, 1, p1, sizeof p1), numbered(step, 2, p2, sizeof p2), sp_[0] = p1, sp_[1] = p2;
+  int bad = io_pair_files(&car, &sp, dx, svg, st, &e) != 0;
+  if (!bad && io_pair_step(&car, &sp, pair_k > 0 ? (size_t)pair_k : 0, sp_, &e) != 0) {
+    const char *made[5] = {dx[0], dx[1], st[0], st[1], svg}; /* nothing half-written */
+    for (int i = 0; i < 5; ++i)
+      if (made[i]) remove(made[i]);
+    bad = 1;
+  }
+  if (bad) {
     fprintf(stderr, "dogbox gear: %s\n", dogbox_error_text(&e, err, sizeof err));
     design_pair_free(&sp);
     return 1;
@@ -326,8 +337,8 @@ static int cmd_gear(int argc, char **argv) {
     design_pair_free(&sp);
     return rc;
   }
-  const char *wrote[5] = {dx[0], dx[1], st[0], st[1], svg};
-  cli_print_written("dogbox gear", wrote, 5);
+  const char *wrote[7] = {dx[0], dx[1], st[0], st[1], sp_[0], sp_[1], svg};
+  cli_print_written("dogbox gear", wrote, 7);
   if (!json) {
     const geartooth_pair *p = &sp.pair;
     printf("pair z %d:%d  m %.5f mm  a %.4f mm  alpha_wt %.4f deg  eps_alpha %.4f  k %.4f\n",
@@ -435,6 +446,12 @@ static int cmd_fea(int argc, char **argv) {
            r->solver == FEA_SOLVER_PCG ? "PCG" : "direct CHOLMOD");
     if (r->solver == FEA_SOLVER_PCG) printf(", %d iterations to a relative residual of %.1e", r->iterations, r->relres);
     printf(")\n");
+  }
+  if (!rc) { /* the body against yield (§7.4) */
+    cli_check ck = {"von Mises vs yield", g.safety_factor >= 1, ""};
+    snprintf(ck.text, sizeof ck.text, "safety %.2f >= 1 (von Mises %.0f MPa, yield %.0f MPa)",
+             g.safety_factor, g.result.max_von_mises / 1e6, g.yield / 1e6);
+    rc = cli_checks_status("dogbox fea", &ck, 1, cli_flag(&a, "--strict"));
   }
   design_body_free(&g);
   design_pair_free(&sp);

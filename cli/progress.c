@@ -77,8 +77,15 @@ static void open_stage(cli_log *l, const char *prefix, const char *text) {
 
 /* the open stage ends with its summary */
 static void end_stage(cli_log *l, const char *summary) {
-  if (l->bar) fprintf(l->log, "\r\033[K%s ... ", l->head), l->bar = 0;
-  else if (!l->open) fprintf(l->log, "%s ... ", l->head);
+  if (l->bar) {
+    fprintf(l->log, "\r\033[K%s ... ", l->head), l->bar = 0;
+  } else if (!l->open) {
+    /* notes came between: the head again, its "[k/N] " blanked so that
+     * each stage keeps one numbered line */
+    const char *h = l->head, *e = h[0] == '[' ? strstr(h, "] ") : NULL;
+    if (e) fprintf(l->log, "%*s%s ... ", (int)(e + 2 - h), "", e + 2);
+    else fprintf(l->log, "%s ... ", h);
+  }
   fprintf(l->log, "%s\n", summary);
   l->open = 0, l->head[0] = 0;
 }

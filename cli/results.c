@@ -4,6 +4,8 @@
 
 #include <stdio.h>
 
+#include "input_error.h"
+
 int cli_json(const char *who, json_t *j, int precision, int print) {
   dogbox_error e;
   if (io_json_check(j, &e)) {
@@ -14,4 +16,22 @@ int cli_json(const char *who, json_t *j, int precision, int print) {
   if (print) io_json_print(j, stdout, precision);
   else json_decref(j);
   return 0;
+}
+
+int cli_checks_status(const char *who, const cli_check *c, int n, int strict) {
+  int failed = 0;
+  for (int k = 0; k < n; ++k)
+    if (!c[k].pass) fprintf(stderr, "FAIL %s: %s\n", c[k].name, c[k].text), ++failed;
+  if (failed)
+    fprintf(stderr, "%s: %d check%s FAIL%s\n", who, failed, failed > 1 ? "s" : "",
+            strict ? " (--strict: exit 3)" : "");
+  return failed && strict ? EXIT_CHECK_FAILED : 0;
+}
+
+json_t *cli_checks_json(const cli_check *c, int n) {
+  json_t *o = json_object();
+  for (int k = 0; k < n; ++k)
+    json_object_set_new(o, c[k].name, json_pack("{s:s,s:s}", "result", c[k].pass ? "pass" : "FAIL",
+                                                "text", c[k].text));
+  return o;
 }

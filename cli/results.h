@@ -11,4 +11,18 @@
  * (nothing printed): the text output is checked the same way first. */
 int cli_json(const char *who, json_t *j, int precision, int print);
 
+/* One check a command judges (PASS or FAIL) and its figures. */
+typedef struct {
+  const char *name;
+  int pass;
+  char text[320];
+} cli_check;
+
+/* The verdicts of a command's checks: every FAIL on stderr ("FAIL name:
+ * text"), then "WHO: N checks FAIL"; returns 3 (EXIT_CHECK_FAILED) when any
+ * failed and strict is set (the files are written by then), else 0. */
+int cli_checks_status(const char *who, const cli_check *c, int n, int strict);
+/* The checks as JSON: {name: {"result": "pass"|"FAIL", "text": ...}}. */
+json_t *cli_checks_json(const cli_check *c, int n);
+
 #endif

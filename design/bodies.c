@@ -130,7 +130,7 @@ dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design
                             design_bodies_result *out) {
   memset(out, 0, sizeof *out);
   dogbox_error *err = &ctx->error;
-  size_t np = in->pairs->n, total = 2 * np;
+  size_t np = in->pairs->n, total = 2 * design_pairs_drawn(in->pairs);
   for (size_t k = 0; k < np; ++k)
     for (int i = 0; i < 2 && !in->pairs->pair[k].stock; ++i) { /* the stock pair is not made */
       dogbox_status st = design_check_cancel(ctx, "a gear body");
@@ -161,6 +161,12 @@ void design_body_summary_free(design_body_summary *s) {
   fea_mesh2d_free(&s->plane);
   free(s->von_mises_2d);
   s->von_mises_2d = NULL;
+}
+
+size_t design_pairs_drawn(const design_pairs_result *p) {
+  size_t n = 0;
+  for (size_t k = 0; k < p->n; ++k) n += !p->pair[k].stock;
+  return n;
 }
 
 void design_bodies_free(design_bodies_result *r) {

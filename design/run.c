@@ -176,8 +176,8 @@ dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design
   dogbox_progress(ctx, "drum", 1, 1, "%.3f s", design_now() - t0);
   if (car->fea.in_design) {
     r->failed = "bodies";
-    dogbox_progress(ctx, "bodies", 0, (long)(2 * r->pairs.n),
-                    "FE check of %zu gear bodies (thesis §7.4)", 2 * r->pairs.n);
+    size_t nb = 2 * design_pairs_drawn(&r->pairs); /* the stock pair is not made */
+    dogbox_progress(ctx, "bodies", 0, (long)nb, "FE check of %zu gear bodies (thesis §7.4)", nb);
     design_bodies_in bi = {&r->pairs, &r->material};
     if ((st = design_bodies(ctx, car, &bi, &r->bodies))) return st;
     r->have_bodies = 1;

@@ -24,20 +24,6 @@ static void add(design_verdicts *v, int pass, const char *what, const char *fmt,
   v->failed += !pass;
 }
 
-/* a figure the summary shows beside the checks, neither PASS nor FAIL */
-static void info(design_verdicts *v, const char *what, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static void info(design_verdicts *v, const char *what, const char *fmt, ...) {
-  if (v->n >= DESIGN_MAX_VERDICTS) return;
-  design_verdict *d = &v->v[v->n++];
-  d->pass = 1, d->info = 1;
-  snprintf(d->what, sizeof d->what, "%s", what);
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(d->detail, sizeof d->detail, fmt, ap);
-  va_end(ap);
-}
-
 /* The dogs (thesis §7.2) at the largest torque each ring carries and at
  * the shifts. Hand-written: a dog is a short cantilever and a flat contact;
  * no library models it.
@@ -52,8 +38,8 @@ static void info(design_verdicts *v, const char *what, const char *fmt, ...) {
  *   shift) the free gear turns against its dogs at Δω (from the two ratios);
  *   the window w lets the dogs in during t_w = w / Δω,
  *   set against the time they need to slide in, t_in = h / v_fork with
- *   v_fork = Δx / turn time (eq. 209's travel over one drum step): reported,
- *   not checked (see below). */
+ *   v_fork = Δx / turn time (eq. 209's travel over one drum step): a check,
+ *   t_w >= t_in. */
 static void dogs(const design_result *r, design_verdicts *v) {
   const design_car *car = &r->car;
   const design_arrangement_result *a = &r->arrangement;
@@ -111,14 +97,14 @@ static void dogs(const design_result *r, design_verdicts *v) {
     double dw = free_shaft ? w_in * fabs(1 / r1 - 1 / r0) : (w_in / r0) * fabs(r1 - r0);
     double t_w = w / dw;
     snprintf(what, sizeof what, "dogs: engagement into gear %zu", g + 1);
-    /* a figure, not a check: a sprung fork lets the dogs ride on the faces
-     * until a window comes round; how deep they must be in before the next
-     * dog arrives is not in the thesis, so no limit is set */
-    info(v, what, "upshift at n_max %.0f rpm: relative speed %.0f rpm, the %.1f° window "
-        "passes in %.2f ms; the dogs (%.1f mm) slide in in %.2f ms (fork %.0f mm/s: %.1f mm in "
-        "%.0f ms): %.0f windows pass while they slide in", car->engine.w_max * 30 / M_PI,
-        dw * 30 / M_PI, w * 180 / M_PI, t_w * 1e3, h * 1e3, t_in * 1e3, vf * 1e3, dx * 1e3,
-        tt * 1e3, t_in / t_w);
+    /* judged as issue 15 defines it: the window must stay open for the time
+     * the dogs need to slide in (dog height / fork speed from the drum);
+     * the margin is t_w / t_in. A sprung fork that lets the dogs ride on
+     * the faces until a window comes round is not modelled. */
+    add(v, t_w >= t_in, what, "upshift at n_max %.0f rpm: relative speed %.0f rpm, the %.1f° window "
+        "passes in %.2f ms against the %.2f ms the dogs (%.1f mm) need to slide in (fork %.0f mm/s: "
+        "%.1f mm in %.0f ms) (× %.3f)", car->engine.w_max * 30 / M_PI, dw * 30 / M_PI,
+        w * 180 / M_PI, t_w * 1e3, t_in * 1e3, h * 1e3, vf * 1e3, dx * 1e3, tt * 1e3, t_w / t_in);
   }
 }
 

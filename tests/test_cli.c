@@ -513,6 +513,23 @@ static void fea_command(void **state) {
   }
 }
 
+/* fea judges the body against yield: the default body passes (--strict
+ * exits 0); behind a 5:300 primary (60 instead of 2.375, so 25 times the
+ * torque) it fails: FAIL on stderr and exit 3 under --strict. */
+static void fea_strict(void **state) {
+  (void)state;
+  char args[512];
+  const char *coarse = "--set fea.mesh_size_mm=10 --set fea.root_size_mm=4 --set fea.layers=2";
+  snprintf(args, sizeof args, "fea --gear 2 --strict %s", coarse);
+  assert_int_equal(dogbox(args), 0);
+  snprintf(args, sizeof args, "fea --gear 2 --strict %s --set driveline.primary_driving_teeth=5 "
+           "--set driveline.primary_driven_teeth=300", coarse);
+  int st = dogbox(args);
+  char *err = out_text("err");
+  if (st != 3 || !strstr(err, "FAIL von Mises vs yield")) fail_msg("exit %d, stderr: %s", st, err);
+  free(err);
+}
+
 /* A wheel with dogs standing proud: meshed with them and driven through them. */
 static void fea_dog_gear(void **state) {
   (void)state;
@@ -551,6 +568,7 @@ int main(void) {
       cmocka_unit_test(gear_command),
       cmocka_unit_test(fea_command),
       cmocka_unit_test(fea_dog_gear),
+      cmocka_unit_test(fea_strict),
       cmocka_unit_test(failed_computation_exits_1),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

@@ -167,8 +167,28 @@ static void slider_rule_names_its_line(void **state) {
   assert_int_equal(access(lp, F_OK), -1);
 }
 
+/* A drum check that fails (a pressure-angle limit of 5° that no groove of
+ * the default car meets: its steepest is ~35°) is printed on stderr as FAIL
+ * and exits 0, or 3 under --strict with the files still written; the
+ * default drum passes with --strict. */
+static void strict_exits_3_on_a_failing_check(void **state) {
+  (void)state;
+  char args[512], p[256];
+  snprintf(args, sizeof args, "--set shiftdrum.pressure_angle_max_deg=5");
+  assert_int_equal(dogbox(args), 0);
+  char *e = out_text("err");
+  if (!strstr(e, "FAIL pressure_angle")) fail_msg("stderr: %s", e);
+  free(e);
+  snprintf(args, sizeof args, "--set shiftdrum.pressure_angle_max_deg=5 --strict --dxf %s/strict.dxf", tmp);
+  assert_int_equal(dogbox(args), 3);
+  snprintf(p, sizeof p, "%s/strict.dxf", tmp);
+  assert_int_equal(access(p, F_OK), 0);
+  assert_int_equal(dogbox("--strict"), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(strict_exits_3_on_a_failing_check),
       cmocka_unit_test(json_has_exactly_the_issue_keys),
       cmocka_unit_test(writes_the_files),
       cmocka_unit_test(refuses_bad_arrangements),

@@ -165,8 +165,39 @@ static void bad_inputs_exit_2(void **state) {
   }
 }
 
+/* The checks (S_H, S_F, life, width) are judged: the default car's pair 4
+ * at its maximum load and required revolutions, at 4 mm of face (18.7 mm
+ * needed), fails them, prints each FAIL on stderr and exits 0, or 3 under
+ * --strict; the JSON carries them; at 20 mm it passes (--strict exits 0). */
+static void strict_exits_3_on_a_failing_check(void **state) {
+  (void)state;
+  assert_int_equal(dogbox("--pair 4 --width-mm 4"), 0);
+  char *e = err_text();
+  if (!strstr(e, "FAIL pitting S_H") || !strstr(e, "FAIL face width")) fail_msg("stderr: %s", e);
+  free(e);
+  assert_int_equal(dogbox("--pair 4 --width-mm 4 --strict"), 3);
+  e = err_text();
+  assert_non_null(strstr(e, "(--strict: exit 3)"));
+  free(e);
+  assert_int_equal(dogbox("--pair 4 --width-mm 4 --json"), 0);
+  json_t *o = out_json();
+  json_t *c = json_object_get(json_object_get(o, "checks"), "pitting S_H");
+  assert_string_equal(json_string_value(json_object_get(c, "result")), "FAIL");
+  /* its text names the smallest S_H, the one the JSON has */
+  char want[32];
+  snprintf(want, sizeof want, "S_H %.3f", fmin(num(o, "S_H", 0), num(o, "S_H", 1)));
+  const char *t = json_string_value(json_object_get(c, "text"));
+  if (!t || strncmp(t, want, strlen(want))) fail_msg("text '%s', want '%s'", t ? t : "", want);
+  json_decref(o);
+  assert_int_equal(dogbox("--pair 4 --width-mm 20 --strict"), 0);
+  e = err_text();
+  if (strstr(e, "FAIL")) fail_msg("stderr: %s", e);
+  free(e);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(strict_exits_3_on_a_failing_check),
       cmocka_unit_test(json_has_the_issue_keys),
       cmocka_unit_test(spectrum_file_equals_life_h),
       cmocka_unit_test(width_required_meets_the_safeties),

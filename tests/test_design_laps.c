@@ -237,6 +237,25 @@ static void whole_design(void **state) {
         fail_msg("pair %zu: %.3g h at %.1f mm < %.3g h required", k + 1, rp->life_car.life_h,
                  b * 1e3, rp->life_car.spectrum_h);
     }
+    /* the engagement at each upshift is judged (issue 15): the window's time
+     * against the time the dogs need to slide in, dog height / fork speed.
+     * At the car's turn time (the 200 ms shift: a fork at ~23 mm/s) the
+     * dogs need ~220 ms against windows of 3-11 ms: FAIL; at a 0.1 ms turn
+     * (45 m/s) they need ~0.1 ms: PASS. Both far from the limit. */
+    for (int quick_fork = 0; quick_fork < 2; ++quick_fork) {
+      double keep = r->car.shiftdrum.turn_time;
+      if (quick_fork) r->car.shiftdrum.turn_time = 1e-4;
+      design_verdicts_of(r, vd);
+      size_t seen = 0;
+      for (size_t q = 0; q < vd->n; ++q)
+        if (!strncmp(vd->v[q].what, "dogs: engagement into gear", 26)) {
+          ++seen;
+          assert_false(vd->v[q].info);
+          if (vd->v[q].pass != quick_fork) fail_msg("%s: %s", vd->v[q].what, vd->v[q].detail);
+        }
+      assert_int_equal(seen, r->pairs.n - 1);
+      r->car.shiftdrum.turn_time = keep;
+    }
     free(vd);
     io_design_info info = {"car.yaml", NULL, 0, &car, ts.report_path, ts.report.track};
     io_drum_written w = {0};

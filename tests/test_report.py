@@ -5,7 +5,8 @@ fixture of tests/CMakeLists.txt with the optimiser and the FE on):
 
 - report.md opens with its summary and prints no nan or inf; the summary's PASS/FAIL count is the one
   results.json implies (the checks of every pair, the ISO 6336 safeties and
-  widths, the FE safeties, the drum's checks, recounted here);
+  widths, the FE safeties, the drum's checks, and results.json's verdicts of
+  the life, inspection, widths and dogs, recounted here);
 - the stages the header lists are meta.stages, and results.json has a key
   for each (the `lap` key among them);
 - the gear-usage table has one row per gear of the final gearbox, its shares
@@ -73,6 +74,14 @@ def expected_failures(r):
     n += sum(1 for c in r['drum']['checks'].values() if c['result'] != 'pass')
     total = sum(len(g['checks']) for g in r['gears']) + 3 * len(r['strength']) + len(r['fea']) + \
         len(r['drum']['checks'])
+    # and the verdicts the lists above do not hold (the life at the files'
+    # width, inspection, the width loop, the dogs), as io_design_checks adds them
+    for v in r['verdicts']['checks']:
+        w = v['what']
+        if v['result'] == 'INFO' or 'geometry' in w or w.startswith('FE ') or w.startswith('drum '):
+            continue
+        total += 1
+        n += v['result'] == 'FAIL'
     return n, total
 
 
@@ -219,7 +228,9 @@ def main():
     if os.path.exists(log):
         text = open(log, encoding='utf-8').read()
         check('\r' not in text and '\033' not in text, 'stderr of a log has no bar')
-        numbered = [x for x in stages if x in ('analytic', 'optimiser', 'gears', 'strength', 'fea', 'lap')]
+        # the gears and their strength are one stage: the width loop sizes
+        # both until the widths settle
+        numbered = [x for x in stages if x in ('analytic', 'optimiser', 'gears', 'fea', 'lap')]
         heads = re.findall(r'^\[(\d+)/(\d+)\] \S', text, re.M)
         check([(int(a), int(b)) for a, b in heads] == [(k + 1, len(numbered)) for k in range(len(numbered))],
               'one line [k/%d] per stage run: %s' % (len(numbered), heads))
