@@ -134,13 +134,7 @@ extern "C" dogbox_status cad_body_step(const char *path, const char *product,
     ShapeUpgrade_UnifySameDomain unify(solid, Standard_True, Standard_True, Standard_False);
     unify.Build();
     solid = unify.Shape();
-    made->solids = count(solid, TopAbs_SOLID);
-    made->shells = count(solid, TopAbs_SHELL);
-    made->faces = count(solid, TopAbs_FACE);
-    made->valid = BRepCheck_Analyzer(solid).IsValid() ? 1 : 0;
-    GProp_GProps g;
-    BRepGProp::VolumeProperties(solid, g, 1e-7);
-    made->volume = g.Mass() * 1e-9;
+    shape_info(solid, false, made);
     if (made->solids != 1 || !made->valid)
       return fail(err, DOGBOX_NUMERICAL,
                   std::string(product) + ": the solid is not one valid solid (" +

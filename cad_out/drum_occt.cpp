@@ -263,13 +263,7 @@ extern "C" dogbox_status cad_step_read_info(const char *path, cad_step_info *inf
     TopoDS_Shape s = r.OneShape();
     if (s.IsNull())
       return fail(err, DOGBOX_IO, std::string("STEP file ") + path + " holds no shape");
-    info->solids = count(s, TopAbs_SOLID);
-    info->shells = count(s, TopAbs_SHELL);
-    info->faces = count(s, TopAbs_FACE);
-    info->valid = BRepCheck_Analyzer(s).IsValid() ? 1 : 0;
-    GProp_GProps g;
-    BRepGProp::VolumeProperties(s, g, 1e-7);
-    info->volume = g.Mass() * 1e-9;
+    shape_info(s, true, info);
     return DOGBOX_OK;
   } catch (...) {
     return fail(err, DOGBOX_IO, std::string("OpenCASCADE failed reading ") + path);

@@ -5,6 +5,9 @@
 #ifndef DOGBOX_CAD_OCCT_UTIL_HXX
 #define DOGBOX_CAD_OCCT_UTIL_HXX
 
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <GProp_GProps.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
@@ -41,6 +44,21 @@ inline int count(const TopoDS_Shape &s, TopAbs_ShapeEnum t) {
   int n = 0;
   for (TopExp_Explorer e(s, t); e.More(); e.Next()) ++n;
   return n;
+}
+
+// what a shape holds: solids, shells, faces, BRepCheck_Analyzer's verdict
+// and its volume (BRepGProp, m³): adaptive to 1e-7 (the drum's swept
+// groove walls need it) or by BRepGProp's fixed Gauss rule, exact enough on
+// the planes and cylinders of an extruded outline and far cheaper
+inline void shape_info(const TopoDS_Shape &s, bool adaptive, cad_step_info *info) {
+  info->solids = count(s, TopAbs_SOLID);
+  info->shells = count(s, TopAbs_SHELL);
+  info->faces = count(s, TopAbs_FACE);
+  info->valid = BRepCheck_Analyzer(s).IsValid() ? 1 : 0;
+  GProp_GProps g;
+  if (adaptive) BRepGProp::VolumeProperties(s, g, 1e-7);
+  else BRepGProp::VolumeProperties(s, g);
+  info->volume = g.Mass() * 1e-9;
 }
 
 // the STEP file ends with END-ISO-10303-21; (and a line break)

@@ -141,29 +141,10 @@ int cmd_strength(int argc, char **argv) {
       goto out;
     }
   }
-  /* the checks: ISO 6336's safeties against the car's minimums, the life
-   * against the one required and the width against the one needed */
-  cli_check ck[4];
-  int nck = 0;
-  double sh = fmin(L.S_H[0], L.S_H[1]), sf = fmin(L.S_F[0], L.S_F[1]);
-  ck[nck] = (cli_check){"pitting S_H", sh >= in.S_Hmin * (1 - 1e-9), ""};
-  snprintf(ck[nck++].text, sizeof ck[0].text, "S_H %.3f (pinion %.3f, wheel %.3f) >= S_Hmin %.2f",
-           sh, L.S_H[0], L.S_H[1], in.S_Hmin);
-  ck[nck] = (cli_check){"bending S_F", sf >= in.S_Fmin * (1 - 1e-9), ""};
-  snprintf(ck[nck++].text, sizeof ck[0].text, "S_F %.3f (pinion %.3f, wheel %.3f) >= S_Fmin %.2f",
-           sf, L.S_F[0], L.S_F[1], in.S_Fmin);
-  ck[nck] = (cli_check){"life", !(L.life_h < L.spectrum_h * (1 - 1e-9)), ""};
-  snprintf(ck[nck++].text, sizeof ck[0].text, isfinite(L.life_h) ? "%.4g h >= %.4g h required (%s)"
-                                                                 : "endurance (%.4g) >= %.4g h required (%s)",
-           L.life_h, L.spectrum_h, L.limiting);
-  ck[nck] = (cli_check){"face width", !isnan(b_req) && b >= b_req * (1 - 1e-9), ""};
-  if (isnan(b_req))
-    snprintf(ck[nck++].text, sizeof ck[0].text, "more than strength.width_max_mm %.0f mm needed, %.2f mm given",
-             car.strength.width_max * 1e3, b * 1e3);
-  else
-    snprintf(ck[nck++].text, sizeof ck[0].text, "%.2f mm given >= %.2f mm needed", b * 1e3, b_req * 1e3);
   json_t *o = io_json_strength_pair(&res, &sp, nb, mat.notes);
-  json_object_set_new(o, "checks", cli_checks_json(ck, nck));
+  /* the checks (io_json_strength_checks: the binding's are the same) */
+  cli_check ck[8];
+  int nck = cli_checks_of(json_object_get(o, "checks"), ck, 8);
   if (best_x1) {
     json_object_set_new(o, "x1_best", io_json_number(xb));
     json_object_set_new(o, "x1_best_smallest_safety_ratio", io_json_number(xs));

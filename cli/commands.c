@@ -76,6 +76,12 @@
    .help = "Exits with status 3 when a check says FAIL; the files are still written and every " \
            "FAIL is printed on stderr."}
 #define EXIT_STRICT "\n3 a check said FAIL under --strict; the files are still written"
+/* the commands that judge nothing take it too, so that a script can give
+ * --strict to every command (issue 18: 0 means every check passed) */
+#define OPT_STRICT_NONE                                                                          \
+  {.name = "--strict", .kind = CLI_FLAG, .unit = "-", .def = "off", .range = "-",                 \
+   .help = "Accepted by every command; this one judges nothing (no PASS/FAIL check), so it "     \
+           "never exits 3."}
 
 #define EXIT_COMMON "0 done\n1 a computation failed\n2 bad input: options, car file, an output path that cannot be written; nothing is written"
 
@@ -133,6 +139,7 @@ const cli_command CLI_COMMANDS[] = {
           .def = "the car file's analytic.gears_min to analytic.gears_max", .max_n = 12,
           .examples = "4|3-6", .help = "Gearbox sizes to optimise."},
          OPT_JSON,
+         OPT_STRICT_NONE,
          OPT_SET,
      }},
     {.name = "ratios optimise",
@@ -181,6 +188,7 @@ const cli_command CLI_COMMANDS[] = {
           .help = "Also finds how far each ratio may move before the objective worsens by "
                   "optimiser.sensitivity_loss."},
          OPT_JSON,
+         OPT_STRICT_NONE,
          OPT_SET,
      }},
     {.name = "ratios procedure",
@@ -218,6 +226,7 @@ const cli_command CLI_COMMANDS[] = {
          {.name = "--sensitivity", .kind = CLI_FLAG, .unit = "-", .def = "off", .range = "-",
           .help = "Also the sensitivity of the final ratios."},
          OPT_JSON,
+         OPT_STRICT_NONE,
          OPT_SET,
      }},
     {.name = "ratios teeth",
@@ -249,6 +258,7 @@ const cli_command CLI_COMMANDS[] = {
          {.name = "--no-pair-check", .kind = CLI_FLAG, .unit = "-", .def = "off", .range = "-",
           .help = "Skips the §7.3 free-module design checks of each candidate pair."},
          OPT_JSON,
+         OPT_STRICT_NONE,
          OPT_SET,
      }},
     {.name = "gear",
@@ -336,6 +346,7 @@ const cli_command CLI_COMMANDS[] = {
           .help = "Writes every sample (lap.telemetry_rate_Hz) as CSV and its column "
                   "description as F.json."},
          OPT_JSON,
+         OPT_STRICT_NONE,
          OPT_SET,
      }},
     {.name = "accel",
@@ -349,6 +360,7 @@ const cli_command CLI_COMMANDS[] = {
      .options = {
          OPT_RATIOS("the car file's accel.ratios"),
          OPT_JSON,
+         OPT_STRICT_NONE,
          OPT_SET,
      }},
     {.name = "track generate",
@@ -384,6 +396,7 @@ const cli_command CLI_COMMANDS[] = {
           .help = "Keeps the first layout within the rules without driving it (no car file "
                   "then)."},
          OPT_JSON,
+         OPT_STRICT_NONE,
          OPT_SET,
      }},
     {.name = "strength",
@@ -525,6 +538,7 @@ const cli_command CLI_COMMANDS[] = {
           .help = "Prints the car as a commented YAML car file (a start for a new car)."},
          {.name = "--reference", .kind = CLI_FLAG, .unit = "-", .def = "off", .range = "-",
           .help = "Prints the car-file key reference (Markdown)."},
+         OPT_STRICT_NONE,
          OPT_SET,
      }},
 };

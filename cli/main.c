@@ -448,7 +448,7 @@ static int cmd_fea(int argc, char **argv) {
     printf(")\n");
   }
   if (!rc) { /* the body against yield (§7.4) */
-    cli_check ck = {"von Mises vs yield", g.safety_factor >= 1, ""};
+    cli_check ck = {"von Mises vs yield", g.safety_factor >= 1, "", ""};
     snprintf(ck.text, sizeof ck.text, "safety %.2f >= 1 (von Mises %.0f MPa, yield %.0f MPa)",
              g.safety_factor, g.result.max_von_mises / 1e6, g.yield / 1e6);
     rc = cli_checks_status("dogbox fea", &ck, 1, cli_flag(&a, "--strict"));

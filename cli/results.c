@@ -3,6 +3,7 @@
 #include "results.h"
 
 #include <stdio.h>
+#include <string.h>
 
 #include "input_error.h"
 
@@ -28,10 +29,18 @@ int cli_checks_status(const char *who, const cli_check *c, int n, int strict) {
   return failed && strict ? EXIT_CHECK_FAILED : 0;
 }
 
-json_t *cli_checks_json(const cli_check *c, int n) {
-  json_t *o = json_object();
-  for (int k = 0; k < n; ++k)
-    json_object_set_new(o, c[k].name, json_pack("{s:s,s:s}", "result", c[k].pass ? "pass" : "FAIL",
-                                                "text", c[k].text));
-  return o;
+int cli_checks_of(const json_t *checks, cli_check *c, int max) {
+  int n = 0;
+  const char *name;
+  json_t *v;
+  json_object_foreach((json_t *)checks, name, v) {
+    if (n >= max) break;
+    const char *r = json_string_value(json_object_get(v, "result"));
+    const char *t = json_string_value(json_object_get(v, "text"));
+    snprintf(c[n].own, sizeof c[n].own, "%s", name);
+    c[n].name = c[n].own, c[n].pass = r && !strcmp(r, "pass");
+    snprintf(c[n].text, sizeof c[n].text, "%s", t ? t : "");
+    ++n;
+  }
+  return n;
 }

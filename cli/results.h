@@ -16,13 +16,15 @@ typedef struct {
   const char *name;
   int pass;
   char text[320];
+  char own[64]; /* the name, when cli_checks_of copied it */
 } cli_check;
 
 /* The verdicts of a command's checks: every FAIL on stderr ("FAIL name:
  * text"), then "WHO: N checks FAIL"; returns 3 (EXIT_CHECK_FAILED) when any
  * failed and strict is set (the files are written by then), else 0. */
 int cli_checks_status(const char *who, const cli_check *c, int n, int strict);
-/* The checks as JSON: {name: {"result": "pass"|"FAIL", "text": ...}}. */
-json_t *cli_checks_json(const cli_check *c, int n);
+/* The checks of a JSON {name: {"result": "pass"|"FAIL", "text": ...}}
+ * (names copied); the count, at most max. */
+int cli_checks_of(const json_t *checks, cli_check *c, int max);
 
 #endif

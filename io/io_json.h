@@ -57,6 +57,10 @@ json_t *io_json_strength(const strength_input *in, const strength_result *r,
  * shifts, module, the load's levels and the width needed. */
 json_t *io_json_strength_pair(const design_strength_result *s, const design_pair *p,
                               size_t n_bins, const char *notes);
+/* Its checks, {name: {"result": "pass"|"FAIL", "text"}}: pitting S_H and
+ * bending S_F against S_Hmin and S_Fmin, the life against the required one,
+ * the face width against the one needed (part of io_json_strength_pair). */
+json_t *io_json_strength_checks(const design_strength_result *s);
 /* results.json's strength: one object per pair. */
 json_t *io_json_rating(const design_rating_result *r, const design_material *m);
 

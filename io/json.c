@@ -506,6 +506,39 @@ json_t *io_json_strength_pair(const design_strength_result *s, const design_pair
   json_object_set_new(o, "width_required_mm", isnan(s->width_required)
                                                   ? json_null()
                                                   : json_real(s->width_required * 1e3));
+  json_object_set_new(o, "checks", io_json_strength_checks(s));
+  return o;
+}
+
+/* ISO 6336's safeties against the car's minimums, the life against the one
+ * required and the width against the one needed (1e-9: the sizing stops on
+ * the limit) */
+json_t *io_json_strength_checks(const design_strength_result *s) {
+  const strength_life *L = &s->life;
+  double sh = fmin(L->S_H[0], L->S_H[1]), sf = fmin(L->S_F[0], L->S_F[1]), b = s->in.b;
+  char t[4][240];
+  int pass[4];
+  pass[0] = sh >= s->in.S_Hmin * (1 - 1e-9);
+  snprintf(t[0], sizeof t[0], "S_H %.3f (pinion %.3f, wheel %.3f) >= S_Hmin %.2f", sh, L->S_H[0],
+           L->S_H[1], s->in.S_Hmin);
+  pass[1] = sf >= s->in.S_Fmin * (1 - 1e-9);
+  snprintf(t[1], sizeof t[1], "S_F %.3f (pinion %.3f, wheel %.3f) >= S_Fmin %.2f", sf, L->S_F[0],
+           L->S_F[1], s->in.S_Fmin);
+  pass[2] = !(L->life_h < L->spectrum_h * (1 - 1e-9));
+  if (isfinite(L->life_h))
+    snprintf(t[2], sizeof t[2], "%.4g h >= %.4g h required (%s)", L->life_h, L->spectrum_h, L->limiting);
+  else
+    snprintf(t[2], sizeof t[2], "endurance >= %.4g h required (%s)", L->spectrum_h, L->limiting);
+  pass[3] = !isnan(s->width_required) && b >= s->width_required * (1 - 1e-9);
+  if (isnan(s->width_required))
+    snprintf(t[3], sizeof t[3], "more than strength.width_max_mm needed, %.2f mm given", b * 1e3);
+  else
+    snprintf(t[3], sizeof t[3], "%.2f mm given >= %.2f mm needed", b * 1e3, s->width_required * 1e3);
+  static const char *const NAME[4] = {"pitting S_H", "bending S_F", "life", "face width"};
+  json_t *o = json_object();
+  for (int k = 0; k < 4; ++k)
+    json_object_set_new(o, NAME[k], json_pack("{s:s,s:s}", "result", pass[k] ? "pass" : "FAIL",
+                                              "text", t[k]));
   return o;
 }
 

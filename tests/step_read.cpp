@@ -47,7 +47,7 @@ int main(int argc, char **argv) {
     return 1;
   }
   GProp_GProps g;
-  BRepGProp::VolumeProperties(s, g, 1e-7);
+  BRepGProp::VolumeProperties(s, g); // Gauss: exact enough on planes and cylinders
   Bnd_Box box;
   BRepBndLib::Add(s, box);
   double x0, y0, z0, x1, y1, z1;

@@ -47,6 +47,27 @@ static char *squeeze(const char *s) {
   return o;
 }
 
+/* Every command takes --strict (issue 18: exit 0 means every check
+ * passed): the ones that judge a design (design, gear, strength, fea, drum)
+ * list exit status 3; the others say they judge nothing and list no 3. */
+static void every_command_takes_strict(void **state) {
+  (void)state;
+  static const char *const JUDGE[] = {"design", "gear", "strength", "fea", "drum"};
+  for (int k = 0; k < CLI_N_COMMANDS; ++k) {
+    const cli_command *c = &CLI_COMMANDS[k];
+    const cli_option *o = NULL;
+    for (int j = 0; j < CLI_MAX_OPTIONS && c->options[j].name; ++j)
+      if (!strcmp(c->options[j].name, "--strict")) o = &c->options[j];
+    if (!o) fail_msg("%s takes no --strict", c->name);
+    assert_int_equal(o->kind, CLI_FLAG);
+    int judges = 0;
+    for (size_t j = 0; j < sizeof JUDGE / sizeof *JUDGE; ++j) judges |= !strcmp(c->name, JUDGE[j]);
+    int three = strstr(c->exits, "\n3 ") != NULL;
+    if (judges != three) fail_msg("%s: exit status 3 %s", c->name, three ? "listed" : "missing");
+    if (!judges && !strstr(o->help, "judges nothing")) fail_msg("%s: --strict help", c->name);
+  }
+}
+
 static void every_entry_is_documented(void **state) {
   (void)state;
   assert_true(CLI_N_COMMANDS >= 13);
@@ -563,6 +584,7 @@ static void progress_lines(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(every_entry_is_documented),
+      cmocka_unit_test(every_command_takes_strict),
       cmocka_unit_test(examples_parse),
       cmocka_unit_test(help_prints_every_option),
       cmocka_unit_test(source_options_are_in_the_table),
