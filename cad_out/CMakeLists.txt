@@ -3,9 +3,10 @@ add_library(cad_out OBJECT arcfit.c dxf.c svg.c mesh.c tmpfile.c fe_files.c)
 target_include_directories(cad_out PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cad_out PUBLIC geartooth fea PkgConfig::ASSIMP ${MATH_LIB})
 
-# The shift drum's files. drum_occt.cpp, the one C++ file (OpenCASCADE behind
-# extern "C"), is the module dogbox-occt.so, loaded by occt_module.c only when
-# a drum is built or a STEP file read: linked in, OpenCASCADE's libraries cost
+# The shift drum's and the bodies' STEP solids. drum_occt.cpp and body_occt.cpp,
+# the C++ files (OpenCASCADE behind extern "C"), are the module dogbox-occt.so,
+# loaded by occt_module.c only when a drum or a STEP solid is built or a STEP
+# file read: linked in, OpenCASCADE's libraries cost
 # every process 145 M instructions of relocation before main.
 # DataExchange's targets name the Visualization and ApplicationFramework ones, so those are found too.
 find_package(OpenCASCADE REQUIRED COMPONENTS FoundationClasses ModelingData ModelingAlgorithms
@@ -21,9 +22,9 @@ target_compile_definitions(cad_out PRIVATE DOGBOX_MODULE_BUILD_DIR="${DOGBOX_MOD
                            DOGBOX_MODULE_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/dogbox"
                            DOGBOX_MODULE_FROM_BIN="${DOGBOX_MODULE_FROM_BIN}")
 
-# the module: drum_occt.cpp and its own copy of core (dogbox_fail, the file
-# sync; no state), exporting one symbol (occt_module.map)
-add_library(dogbox_occt MODULE drum_occt.cpp $<TARGET_OBJECTS:core>)
+# the module: drum_occt.cpp, body_occt.cpp and its own copy of core
+# (dogbox_fail, the file sync; no state), exporting one symbol (occt_module.map)
+add_library(dogbox_occt MODULE drum_occt.cpp body_occt.cpp $<TARGET_OBJECTS:core>)
 set_target_properties(dogbox_occt PROPERTIES PREFIX "" OUTPUT_NAME dogbox-occt
                       LIBRARY_OUTPUT_DIRECTORY ${DOGBOX_MODULE_DIR})
 target_include_directories(dogbox_occt PRIVATE $<TARGET_PROPERTY:cad_out,INCLUDE_DIRECTORIES>)

@@ -17,11 +17,12 @@
 // ("the resulting surface is then being offset evenly to both directions").
 // Lengths are mm inside OpenCASCADE (the STEP unit), m at the API.
 //
-// This file is built into the module dogbox-occt.so, which cad_out loads
-// (occt_module.c) only when a drum is built or a STEP file read: the
-// OpenCASCADE libraries are 3/4 of the dynamic loader's work at the start
-// of every process (145 M of 194 M instructions), and most commands never
-// touch them. The module exports one symbol, dogbox_occt_module.
+// This file and body_occt.cpp are built into the module dogbox-occt.so,
+// which cad_out loads (occt_module.c) only when a drum or a STEP solid is
+// built or a STEP file read: the OpenCASCADE libraries are 3/4 of the
+// dynamic loader's work at the start of every process (145 M of 194 M
+// instructions), and most commands never touch them. The module exports one
+// symbol, dogbox_occt_module.
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
@@ -66,26 +67,15 @@
 
 #include "cad_out.h"
 #include "occt_module.h"
+#include "occt_util.hxx"
+
+using namespace cad_occt;
 
 struct cad_drum {
   TopoDS_Shape shape;
 };
 
 namespace {
-
-constexpr double MM = 1e3;
-
-// dogbox_fail for the messages built as std::string here
-dogbox_status fail(dogbox_error *err, dogbox_status st, const std::string &what) {
-  return dogbox_fail(err, st, "%s", what.c_str());
-}
-
-// OpenCASCADE prints progress and warnings to stdout through its default
-// messenger; the CLI's stdout carries JSON, so it is silenced once per call.
-void quiet() {
-  const Handle(Message_Messenger) &m = Message::DefaultMessenger();
-  if (!m.IsNull()) m->RemovePrinters(STANDARD_TYPE(Message_Printer));
-}
 
 TopoDS_Shape groove_tool(const shiftdrum_design *d, int f, const Handle(Geom_CylindricalSurface) &surf,
                          const TopoDS_Face &support) {
@@ -133,12 +123,6 @@ void trimesh_release(cad_trimesh *m) {
   std::free(m->xyz);
   std::free(m->tri);
   std::memset(m, 0, sizeof *m);
-}
-
-int count(const TopoDS_Shape &s, TopAbs_ShapeEnum t) {
-  int n = 0;
-  for (TopExp_Explorer e(s, t); e.More(); e.Next()) ++n;
-  return n;
 }
 
 }  // namespace
@@ -199,47 +183,9 @@ static double occt_drum_volume(const cad_drum *d) {
   }
 }
 
-/* the STEP file ends with END-ISO-10303-21; (and a line break) */
-static bool step_whole(const char *p) {
-  FILE *f = std::fopen(p, "rb");
-  if (!f) return false;
-  char tail[64] = {0};
-  bool ok = std::fseek(f, -(long)(sizeof tail - 1), SEEK_END) == 0 &&
-            std::fread(tail, 1, sizeof tail - 1, f) == sizeof tail - 1;
-  std::fclose(f);
-  return ok && std::strstr(tail, "END-ISO-10303-21;") != nullptr;
-}
-
 static dogbox_status occt_drum_write_step(const cad_drum *d, const char *path,
                                              dogbox_error *err) {
-  std::string tmp = std::string(path) + ".tmp";
-  try {
-    quiet();
-    STEPControl_Writer w;
-    Interface_Static::SetCVal("write.step.schema", "AP214IS");
-    Interface_Static::SetCVal("write.step.unit", "MM");
-    Interface_Static::SetCVal("write.step.product.name", "dogbox shift drum");
-    if (w.Transfer(d->shape, STEPControl_ManifoldSolidBrep) != IFSelect_RetDone)
-      return fail(err, DOGBOX_IO, std::string("cannot convert the drum to STEP for ") + path);
-    if (w.Write(tmp.c_str()) != IFSelect_RetDone) {
-      unlink(tmp.c_str());
-      return fail(err, DOGBOX_IO, std::string("cannot write ") + path);
-    }
-    /* OpenCASCADE does not see a short write: a whole file ends with the
-     * exchange structure's last line (ISO 10303-21 clause 5) */
-    if (!step_whole(tmp.c_str()) || dogbox_file_sync(tmp.c_str(), NULL) != DOGBOX_OK) {
-      unlink(tmp.c_str());
-      return fail(err, DOGBOX_IO, std::string("cannot write ") + path + " (the file was cut short)");
-    }
-    if (std::rename(tmp.c_str(), path) != 0) {
-      unlink(tmp.c_str());
-      return fail(err, DOGBOX_IO, std::string("cannot write ") + path);
-    }
-    return DOGBOX_OK;
-  } catch (...) {
-    unlink(tmp.c_str());
-    return fail(err, DOGBOX_IO, std::string("OpenCASCADE failed writing ") + path);
-  }
+  return write_step(d->shape, path, "dogbox shift drum", err);
 }
 
 static dogbox_status occt_drum_triangulate(const cad_drum *d, double deflection,
@@ -332,13 +278,7 @@ static dogbox_status occt_step_read_info(const char *path, cad_step_info *info,
     TopoDS_Shape s = r.OneShape();
     if (s.IsNull())
       return fail(err, DOGBOX_IO, std::string("STEP file ") + path + " holds no shape");
-    info->solids = count(s, TopAbs_SOLID);
-    info->shells = count(s, TopAbs_SHELL);
-    info->faces = count(s, TopAbs_FACE);
-    info->valid = BRepCheck_Analyzer(s).IsValid() ? 1 : 0;
-    GProp_GProps g;
-    BRepGProp::VolumeProperties(s, g, 1e-7);
-    info->volume = g.Mass() * 1e-9;
+    shape_info(s, true, info);
     return DOGBOX_OK;
   } catch (...) {
     return fail(err, DOGBOX_IO, std::string("OpenCASCADE failed reading ") + path);
@@ -348,6 +288,6 @@ static dogbox_status occt_step_read_info(const char *path, cad_step_info *info,
 extern "C" __attribute__((visibility("default"))) const cad_occt_api *dogbox_occt_module(void) {
   static const cad_occt_api api = {CAD_OCCT_ABI,          sizeof(cad_occt_api), occt_drum_build,
                                    occt_drum_free,        occt_drum_volume,     occt_drum_write_step,
-                                   occt_drum_triangulate, occt_step_read_info};
+                                   occt_drum_triangulate, occt_step_read_info,  occt_body_step};
   return &api;
 }

@@ -1,4 +1,5 @@
-/* occt_module.c — cad_out.h's drum entry points (cad_drum_*, cad_step_read_info)
+/* occt_module.c — cad_out.h's OpenCASCADE entry points (cad_drum_*,
+ * cad_step_read_info, cad_body_step)
  * through the OpenCASCADE module dogbox-occt.so, loaded on the first call.
  *
  * Why a module: linked into libdogbox, OpenCASCADE's 16 libraries (bound at
@@ -135,4 +136,29 @@ dogbox_status cad_step_read_info(const char *path, cad_step_info *info, dogbox_e
   memset(info, 0, sizeof *info);
   const cad_occt_api *m = module();
   return m ? m->step_read_info(path, info, err) : unavailable(err);
+}
+
+/* The outline's contours are fitted here, as dxf.c fits them, and the module
+ * only builds the solid from the arcs: the STEP file's edges are the ones
+ * the wire cuts. */
+dogbox_status cad_body_step(const char *path, const char *product, const geartooth_outline *o,
+                            double width, double dog_height, int dog_faces, double tol,
+                            cad_step_info *made, dogbox_error *err) {
+  memset(made, 0, sizeof *made);
+  const cad_occt_api *m = module();
+  if (!m) return unavailable(err);
+  cad_body_contour *c = calloc(o->n ? o->n : 1, sizeof *c);
+  if (!c) return dogbox_fail(err, DOGBOX_NO_MEMORY, "STEP of %s: out of memory", product);
+  dogbox_status st = DOGBOX_OK;
+  size_t n = 0;
+  for (; n < o->n && !st; ++n) {
+    cad_fit_stats fs = {0, 0, 0};
+    st = cad_fit_arcs(&o->contour[n], tol, &c[n].arcs, &fs, err);
+    c[n].hole = o->contour[n].hole;
+    c[n].dog = strcmp(o->contour[n].layer, "DOGS") == 0;
+  }
+  if (!st) st = m->body_step(path, product, c, o->n, width, dog_height, dog_faces, made, err);
+  for (size_t k = 0; k < n; ++k) cad_arcpath_free(&c[k].arcs);
+  free(c);
+  return st;
 }

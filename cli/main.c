@@ -1,6 +1,7 @@
 /* main.c — the `dogbox` command: argument parsing and dispatch, and the
  * commands design, ratios analytic, config, gear and fea. Exit status: 0
- * success, 1 a computation failed, 2 bad input (usage or car file).
+ * success, 1 a computation failed, 2 bad input (usage or car file), 3 a
+ * design check failed under --strict (the files are still written).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <jansson.h>
 #include <math.h>
@@ -17,6 +18,7 @@
 #include "cmd_track.h"
 #include "cli_value.h"
 #include "input_error.h"
+#include "io_sheet.h"
 #include "results.h"
 #include "signals.h"
 #include "cli_table.h"
@@ -77,8 +79,8 @@ static int cmd_design(int argc, char **argv) {
   const char *out = cli_text(&a, "-o") ? cli_text(&a, "-o") : "out";
   dogbox_ctx ctx;
   cli_log log;
-  /* analytic, [optimiser], gears, strength, [FE], laps */
-  cli_ctx_init(&ctx, &log, 4 + car.optimiser.in_design + car.fea.in_design);
+  /* analytic, [optimiser], gears with their widths, [FE], laps */
+  cli_ctx_init(&ctx, &log, 3 + car.optimiser.in_design + car.fea.in_design);
   char text[DOGBOX_PLACE_MAX + DOGBOX_MSG_MAX + 700];
   io_outdir od; /* first, so that a bad folder fails before any computation */
   io_track_set tracks;
@@ -112,6 +114,15 @@ static int cmd_design(int argc, char **argv) {
   }
   design_run_in in = {lo, hi, &tracks.tracks, &tracks.report, db};
   st = design_run(&ctx, &car, &in, r);
+  int failed_checks = 0;
+  if (!st) {
+    /* every FAIL also on stderr (the report and results.json hold them all) */
+    design_verdicts v;
+    design_verdicts_of(r, &v);
+    failed_checks = v.failed;
+    for (size_t k = 0; k < v.n; ++k)
+      if (!v.v[k].pass) fprintf(stderr, "FAIL %s: %s\n", v.v[k].what, v.v[k].detail);
+  }
   if (!st) {
     cli_progress_note(&log, "writing %s: plots, results.json, report.md, report.html", out);
     io_design_info info = {where.source, a.sets, a.n_sets, &car, tracks.report_path,
@@ -125,7 +136,7 @@ static int cmd_design(int argc, char **argv) {
     io_outdir_abort(&od);
   }
   /* a drum the car file's arrangement cannot make is bad input */
-  int drum = st && r->failed && !strcmp(r->failed, "drum") &&
+  int drum = st && r->failed && (!strcmp(r->failed, "drum") || !strcmp(r->failed, "arrangement")) &&
              (st == DOGBOX_BAD_INPUT || st == DOGBOX_NO_SOLUTION);
   int sig = cli_signals_release(); /* one that came during the commit's renames */
   design_result_free(r);
@@ -142,7 +153,11 @@ static int cmd_design(int argc, char **argv) {
     return drum ? EXIT_INPUT : cli_exit_status(st);
   }
   print_written("dogbox design", &od, stderr);
-  return 0;
+  int strict = cli_flag(&a, "--strict");
+  if (failed_checks)
+    fprintf(stderr, "dogbox design: %d check%s FAIL%s\n", failed_checks, failed_checks > 1 ? "s" : "",
+            strict ? " (--strict: exit 3)" : "");
+  return failed_checks && strict ? EXIT_CHECK_FAILED : 0;
 }
 
 static const char *start_text(sim_start_case c) {
@@ -239,6 +254,7 @@ static int cmd_gear(int argc, char **argv) {
   int rc;
   if ((rc = cli_parse(cli_command_named("gear"), argc, argv, &a)) != CLI_GO) return rc;
   const char *dxf = cli_text(&a, "--dxf"), *stl = cli_text(&a, "--stl"), *svg = cli_text(&a, "--svg");
+  const char *step = cli_text(&a, "--step");
   double pair_k = cli_arg_number(&a, "--pair", 0), m = cli_arg_number(&a, "--m", NAN);
   double z1 = cli_arg_number(&a, "--z1", 0), z2 = cli_arg_number(&a, "--z2", 0);
   double x1 = cli_arg_number(&a, "--x1", 0), x2 = cli_arg_number(&a, "--x2", 0);
@@ -299,18 +315,30 @@ static int cmd_gear(int argc, char **argv) {
   const char *dx[2] = {NULL, NULL}, *st[2] = {NULL, NULL};
   if (dxf) numbered(dxf, 1, d1, sizeof d1), numbered(dxf, 2, d2, sizeof d2), dx[0] = d1, dx[1] = d2;
   if (stl) numbered(stl, 1, s1, sizeof s1), numbered(stl, 2, s2, sizeof s2), st[0] = s1, st[1] = s2;
-  if (io_pair_files(&car, &sp, dx, svg, st, &e) != 0) {
+  char p1[1100], p2[1100];
+  const char *sp_[2] = {NULL, NULL};
+  if (step) numbered(step, 1, p1, sizeof p1), numbered(step, 2, p2, sizeof p2), sp_[0] = p1, sp_[1] = p2;
+  int bad = io_pair_files(&car, &sp, dx, svg, st, &e) != 0;
+  if (!bad && io_pair_step(&car, &sp, pair_k > 0 ? (size_t)pair_k : 0, sp_, &e) != 0) {
+    const char *made[5] = {dx[0], dx[1], st[0], st[1], svg}; /* nothing half-written */
+    for (int i = 0; i < 5; ++i)
+      if (made[i]) remove(made[i]);
+    bad = 1;
+  }
+  if (bad) {
     fprintf(stderr, "dogbox gear: %s\n", dogbox_error_text(&e, err, sizeof err));
     design_pair_free(&sp);
     return 1;
   }
   int json = cli_flag(&a, "--json");
-  if ((rc = cli_json("dogbox gear", io_json_pair(&sp), 12, json))) {
+  json_t *gj = io_json_pair(&sp);
+  if (gj) json_object_set_new(gj, "tolerances", io_json_sheet(&car, &sp));
+  if ((rc = cli_json("dogbox gear", gj, 12, json))) {
     design_pair_free(&sp);
     return rc;
   }
-  const char *wrote[5] = {dx[0], dx[1], st[0], st[1], svg};
-  cli_print_written("dogbox gear", wrote, 5);
+  const char *wrote[7] = {dx[0], dx[1], st[0], st[1], sp_[0], sp_[1], svg};
+  cli_print_written("dogbox gear", wrote, 7);
   if (!json) {
     const geartooth_pair *p = &sp.pair;
     printf("pair z %d:%d  m %.5f mm  a %.4f mm  alpha_wt %.4f deg  eps_alpha %.4f  k %.4f\n",
@@ -329,9 +357,21 @@ static int cmd_gear(int argc, char **argv) {
     printf("checks:\n");
     for (int k = 0; k < GEARTOOTH_N_CHECKS; ++k)
       printf("  %-22s %s  %s\n", p->checks[k].name, p->checks[k].pass ? "pass" : "FAIL", p->checks[k].text);
+    for (int i = 0; i < 2; ++i) { /* the data sheet, as on the DXF's layer DATA */
+      char lines[IO_SHEET_LINES][IO_SHEET_LINE];
+      size_t nl = io_sheet_lines(&car, &sp, i, lines);
+      printf("gear %d data sheet:\n", i + 1);
+      for (size_t l = 1; l < nl; ++l) printf("  %s\n", lines[l]);
+    }
+  }
+  int failed = !sp.pair.all_pass;
+  if (failed) {
+    for (int k = 0; k < GEARTOOTH_N_CHECKS; ++k)
+      if (!sp.pair.checks[k].pass)
+        fprintf(stderr, "FAIL %s: %s\n", sp.pair.checks[k].name, sp.pair.checks[k].text);
   }
   design_pair_free(&sp);
-  return 0;
+  return failed && cli_flag(&a, "--strict") ? EXIT_CHECK_FAILED : 0;
 }
 
 static int cmd_fea(int argc, char **argv) {
@@ -406,6 +446,12 @@ static int cmd_fea(int argc, char **argv) {
            r->solver == FEA_SOLVER_PCG ? "PCG" : "direct CHOLMOD");
     if (r->solver == FEA_SOLVER_PCG) printf(", %d iterations to a relative residual of %.1e", r->iterations, r->relres);
     printf(")\n");
+  }
+  if (!rc) { /* the body against yield (§7.4) */
+    cli_check ck = {"von Mises vs yield", g.safety_factor >= 1, "", ""};
+    snprintf(ck.text, sizeof ck.text, "safety %.2f >= 1 (von Mises %.0f MPa, yield %.0f MPa)",
+             g.safety_factor, g.result.max_von_mises / 1e6, g.yield / 1e6);
+    rc = cli_checks_status("dogbox fea", &ck, 1, cli_flag(&a, "--strict"));
   }
   design_body_free(&g);
   design_pair_free(&sp);

@@ -35,6 +35,21 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
   g->drive = feature == GEARTOOTH_BODY_POCKETS ? FEA_DRIVE_POCKETS
              : feature == GEARTOOTH_BODY_DOGS  ? FEA_DRIVE_DOGS
                                                : FEA_DRIVE_BORE;
+  /* A sliding gear's dogs carry the torque of the gear they engage, not its
+   * own pair's (in first gear the slider next to gear 1 on the output shaft
+   * carries gear 1's wheel torque): the largest over its engagements. */
+  g->engaged = 0;
+  for (size_t s = 0; g->drive == FEA_DRIVE_DOGS && s < car->shiftdrum.n_sliders; ++s) {
+    const design_drum_slider *sl = &car->shiftdrum.sliders[s];
+    if (sl->ring || sl->gear != pair + 1 || sl->shaft != gear) continue;
+    for (size_t e = 0; e < sl->engages_len; ++e) {
+      int t = sl->engages[e] - 1;
+      if (t < 0 || (size_t)t >= car->gears.n_pairs) continue;
+      const int *zt = car->gears.pairs[t].teeth;
+      double Tt = gear == 0 ? Tp : Tp * zt[1] / zt[0];
+      if (!g->engaged || Tt > g->torque) g->torque = Tt, g->engaged = t + 1;
+    }
+  }
   const strength_material *mat = &material->mat;
   snprintf(g->material, sizeof g->material, "%s", mat->name);
   g->yield = mat->yield;
@@ -82,6 +97,7 @@ dogbox_status design_body_summary_of(const design_body_model *g, int z, design_b
   memset(s, 0, sizeof *s);
   const fea_result *r = &g->result;
   s->pair = g->pair, s->gear = g->gear, s->z = z, s->torque = g->torque, s->drive = g->drive;
+  s->engaged = g->engaged;
   s->yield = g->yield, s->safety_factor = g->safety_factor;
   s->nodes = g->model.mesh.n_nodes, s->elements = g->model.mesh.n_elements, s->dofs = r->dofs;
   s->max_von_mises = r->max_von_mises, s->body_max = g->body_max;
@@ -113,25 +129,39 @@ dogbox_status design_body_summary_of(const design_body_model *g, int z, design_b
   return DOGBOX_OK;
 }
 
+/* a body that is made: gear `gear` of pair `pair` (the stock pair is not
+ * made, design_pairs_drawn) */
+typedef struct {
+  size_t pair;
+  int gear;
+} body_ref;
+
+static size_t bodies_made(const design_pairs_result *p, body_ref *ref) {
+  size_t n = 0;
+  for (size_t k = 0; k < p->n; ++k)
+    for (int i = 0; i < 2 && !p->pair[k].stock; ++i) ref[n].pair = k, ref[n++].gear = i;
+  return n;
+}
+
 /* one body's model, solve and summary on its own context (its error) */
 static dogbox_status one_body(dogbox_ctx *bctx, const design_car *car, const design_bodies_in *in,
-                              size_t b, design_body_summary *s) {
-  size_t k = b / 2;
-  int i = (int)(b % 2);
+                              body_ref r, design_body_summary *s) {
   design_body_model g;
-  dogbox_status st = design_body(bctx, car, &in->pairs->pair[k], in->material, (int)k, i, &g);
+  dogbox_status st =
+      design_body(bctx, car, &in->pairs->pair[r.pair], in->material, (int)r.pair, r.gear, &g);
   if (!st) {
-    st = design_body_summary_of(&g, in->pairs->pair[k].pair.g[i].z, s, &bctx->error);
+    st = design_body_summary_of(&g, in->pairs->pair[r.pair].pair.g[r.gear].z, s, &bctx->error);
     design_body_free(&g);
   }
   return st;
 }
 
-static void body_done(dogbox_ctx *ctx, const design_bodies_result *out, size_t b, size_t total) {
+static void body_done(dogbox_ctx *ctx, const design_bodies_result *out, size_t b, size_t total,
+                      body_ref r) {
   const design_body_summary *s = &out->body[b];
   dogbox_progress(ctx, "bodies", (long)(b + 1), (long)total,
                   "gear body %zu of %zu (pair %zu, gear %d): %zu dofs, %.0f MPa, %.2f s", b + 1,
-                  total, b / 2 + 1, (int)(b % 2) + 1, s->dofs, s->max_von_mises / 1e6,
+                  total, r.pair + 1, r.gear + 1, s->dofs, s->max_von_mises / 1e6,
                   s->mesh_s + s->assemble_s + s->solve_s);
 }
 
@@ -146,18 +176,19 @@ static void body_done(dogbox_ctx *ctx, const design_bodies_result *out, size_t b
 dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design_bodies_in *in,
                             design_bodies_result *out) {
   memset(out, 0, sizeof *out);
-  size_t total = 2 * in->pairs->n;
+  body_ref ref[2 * DESIGN_MAX_PAIRS];
+  size_t total = bodies_made(in->pairs, ref);
   int nt = car->fea.solver_pcg ? par_threads(ctx->threads, (long)total) : 1;
   if (nt <= 1) {
     for (size_t b = 0; b < total; ++b) {
       dogbox_status st = design_check_cancel(ctx, "a gear body");
-      if (!st) st = one_body(ctx, car, in, b, &out->body[b]);
+      if (!st) st = one_body(ctx, car, in, ref[b], &out->body[b]);
       if (st) {
         design_bodies_free(out);
         return st;
       }
       out->n = b + 1;
-      body_done(ctx, out, b, total);
+      body_done(ctx, out, b, total, ref[b]);
     }
     return DOGBOX_OK;
   }
@@ -172,14 +203,14 @@ dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design
     dogbox_ctx_init(&bctx);
     bctx.threads = 1;
     st_of[b] = design_check_cancel(ctx, "a gear body");
-    if (!st_of[b]) st_of[b] = one_body(&bctx, car, in, b, &out->body[b]);
+    if (!st_of[b]) st_of[b] = one_body(&bctx, car, in, ref[b], &out->body[b]);
     if (st_of[b] && st_of[b] != DOGBOX_CANCELLED) dogbox_error_copy(&err_of[b], &bctx.error);
     else if (st_of[b]) dogbox_error_copy(&err_of[b], &ctx->error);
     atomic_store(&done[b], 1); /* after st_of[b] and the summary: they are published */
     if (omp_get_thread_num() == 0) { /* the calling thread: the bodies done so far, in order */
       for (;;) {
         if (!atomic_load(&done[reported]) || st_of[reported]) break;
-        body_done(ctx, out, reported, total);
+        body_done(ctx, out, reported, total, ref[reported]);
         if (++reported == total) break;
       }
     }
@@ -192,7 +223,7 @@ dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design
       memset(out, 0, sizeof *out);
       return st_of[b];
     }
-  for (; reported < total; ++reported) body_done(ctx, out, reported, total);
+  for (; reported < total; ++reported) body_done(ctx, out, reported, total, ref[reported]);
   out->n = total;
   return DOGBOX_OK;
 }
@@ -201,6 +232,12 @@ void design_body_summary_free(design_body_summary *s) {
   fea_mesh2d_free(&s->plane);
   free(s->von_mises_2d);
   s->von_mises_2d = NULL;
+}
+
+size_t design_pairs_drawn(const design_pairs_result *p) {
+  size_t n = 0;
+  for (size_t k = 0; k < p->n; ++k) n += !p->pair[k].stock;
+  return n;
 }
 
 void design_bodies_free(design_bodies_result *r) {

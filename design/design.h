@@ -52,6 +52,8 @@ typedef struct {
 design_stage_clock design_stage_start(void);
 design_stage_time design_stage_since(const char *stage, design_stage_clock c);
 
+#define DESIGN_WIDTH_ROUNDS 12
+
 typedef struct {
   design_car car; /* the car as designed: the gearbox the optimiser chose is in it */
   int optimised;  /* optimiser.in_design: the optimiser, teeth and usage ran */
@@ -62,7 +64,13 @@ typedef struct {
   design_usage_result usage;
   design_material material;
   design_pairs_result pairs;
+  design_arrangement_result arrangement;
   design_rating_result rating;
+  /* the width loop: every pair sized, rounded up to strength.width_step_mm,
+   * x1 chosen again at that width, until no width changes */
+  int width_rounds;                                     /* rounds it took */
+  double width_history[DESIGN_WIDTH_ROUNDS][DESIGN_MAX_PAIRS]; /* the widths each round started with, m */
+  int width_converged;                                  /* 0: stopped at the last round */
   design_drum_result drum;
   int have_bodies; /* fea.in_design */
   design_bodies_result bodies;
@@ -76,6 +84,23 @@ typedef struct {
 dogbox_status design_run(dogbox_ctx *ctx, const design_car *car, const design_run_in *in,
                          design_result *out);
 void design_result_free(design_result *r);
+
+/* The verdicts of a design: one line per pair and per check (geometry,
+ * inspection, ISO 6336 at the files' width, the width loop, the dogs'
+ * arrangement, FE, drum), each PASS or FAIL with its margin. */
+#define DESIGN_MAX_VERDICTS 64
+typedef struct {
+  char what[64];
+  int pass;
+  int info; /* a figure beside the checks (pass 1), not a check */
+  char detail[700];
+} design_verdict;
+typedef struct {
+  size_t n;
+  int failed; /* how many fail */
+  design_verdict v[DESIGN_MAX_VERDICTS];
+} design_verdicts;
+void design_verdicts_of(const design_result *r, design_verdicts *out);
 
 DOGBOX_END_DECLS
 

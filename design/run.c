@@ -1,6 +1,8 @@
 /* run.c — the whole design in the order of the flow; see design.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 
@@ -22,6 +24,12 @@ design_stage_clock design_stage_start(void) {
 design_stage_time design_stage_since(const char *stage, design_stage_clock c) {
   design_stage_time t = {stage, design_now() - c.wall, cpu_now() - c.cpu};
   return t;
+}
+
+/* a stage that runs in rounds: what this round took, added to t */
+static void stage_add(design_stage_time *t, design_stage_clock c) {
+  design_stage_time d = design_stage_since(t->stage, c);
+  t->wall_s += d.wall_s, t->cpu_s += d.cpu_s;
 }
 
 void design_stage_end(design_result *r, const char *stage, design_stage_clock c) {
@@ -69,6 +77,26 @@ static dogbox_status optimum(dogbox_ctx *ctx, const design_run_in *in, design_re
   return DOGBOX_OK;
 }
 
+/* The pairs again with the arrangement's pockets and dogs, at the x1 they
+ * were given (the car's rows keep `auto`, so the next round chooses again). */
+static dogbox_status reoutline(dogbox_ctx *ctx, const design_car *car, design_pairs_result *pr) {
+  design_car *c = malloc(sizeof *c);
+  if (!c) return dogbox_fail(&ctx->error, DOGBOX_NO_MEMORY, "out of memory");
+  *c = *car;
+  for (size_t k = 0; k < pr->n; ++k) c->gears.pairs[k].x1 = pr->shift[k].x1;
+  dogbox_status st = DOGBOX_OK;
+  for (size_t k = 0; k < pr->n && !st; ++k) {
+    design_pair_free(&pr->pair[k]);
+    st = design_pair_from_car(&ctx->error, c, (int)k, &pr->pair[k]);
+  }
+  if (st) {
+    for (size_t k = 0; k < pr->n; ++k) design_pair_free(&pr->pair[k]);
+    pr->n = 0;
+  }
+  free(c);
+  return st;
+}
+
 dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design_run_in *in,
                          design_result *r) {
   memset(r, 0, sizeof *r);
@@ -100,24 +128,104 @@ dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design
   c = design_stage_start();
   if ((st = design_material_resolve(ctx, car, in->materials, NULL, &r->material))) return st;
   design_stage_end(r, "material", c);
-  /* the ISO 6336 profile shift of every auto pair, on the load just found */
-  r->failed = "pairs";
-  c = design_stage_start();
-  dogbox_progress(ctx, "pairs", 0, 1, "%zu gear pairs: ISO 6336 profile shift, geometry, checks",
-                  car->gears.n_pairs);
+  /* Widths that meet the life (§7.3): the pairs (x1 for strength at their
+   * widths), the arrangement of dogs and pockets on them, the rating, every
+   * width sized and rounded up to the step; again until nothing changes.
+   * Its stage times add up the rounds: "pairs" (pairs, arrangement,
+   * outlines) and "rating". */
   t0 = design_now();
-  design_pairs_in pi = {&r->material, r->optimised ? &r->usage : NULL, 1};
-  if ((st = design_pairs(ctx, car, &pi, &r->pairs))) return st;
-  design_stage_end(r, "pairs", c);
-  dogbox_progress(ctx, "pairs", 1, 1, "%.3f s", design_now() - t0);
-  r->failed = "rating";
-  c = design_stage_start();
-  dogbox_progress(ctx, "rating", 0, 1, "ISO 6336 strength, width and life per pair");
-  t0 = design_now();
-  design_rating_in ri = {&r->pairs, &r->material, r->optimised ? &r->usage : NULL};
-  if ((st = design_rating(ctx, car, &ri, &r->rating))) return st;
-  design_stage_end(r, "rating", c);
-  dogbox_progress(ctx, "rating", 1, 1, "%.3f s", design_now() - t0);
+  design_stage_time tp = {"pairs", 0, 0}, tr = {"rating", 0, 0};
+  int from_car = 0;
+  char car_refusal[sizeof r->arrangement.car_refusal] = "";
+  for (r->width_rounds = 0; r->width_rounds < DESIGN_WIDTH_ROUNDS; ++r->width_rounds) {
+    int round = r->width_rounds;
+    for (size_t k = 0; k < car->gears.n_pairs; ++k)
+      r->width_history[round][k] = car->gears.pairs[k].face_width;
+    design_pairs_free(&r->pairs);
+    r->failed = "pairs";
+    if (round == 0)
+      dogbox_progress(ctx, "pairs", 0, 1,
+                      "%zu gear pairs: ISO 6336 profile shift, arrangement, width for the life, "
+                      "until the widths settle", car->gears.n_pairs);
+    c = design_stage_start();
+    design_pairs_in pi = {&r->material, r->optimised ? &r->usage : NULL, 1};
+    if ((st = design_pairs(ctx, car, &pi, &r->pairs))) return st;
+    r->failed = "arrangement";
+    design_arrangement_in ain = {&r->pairs};
+    if ((st = design_arrangement(ctx, car, &ain, &r->arrangement))) return st;
+    design_arrangement_adopt(&r->arrangement, car);
+    if (round == 0) { /* later rounds start from this round's arrangement */
+      from_car = r->arrangement.from_car;
+      snprintf(car_refusal, sizeof car_refusal, "%s", r->arrangement.car_refusal);
+    } else {
+      r->arrangement.from_car = from_car;
+      snprintf(r->arrangement.car_refusal, sizeof r->arrangement.car_refusal, "%s", car_refusal);
+    }
+    if (round == 0) {
+      char t[1200];
+      design_arrangement_describe(&r->arrangement, t, sizeof t);
+      if (r->arrangement.car_refusal[0])
+        dogbox_progress(ctx, "arrangement", 0, 0, "the car file's arrangement is refused: %s",
+                        r->arrangement.car_refusal);
+      if (!r->arrangement.found)
+        dogbox_progress(ctx, "arrangement", 0, 0, "FAIL: %s", r->arrangement.none_reason);
+      else
+        dogbox_progress(ctx, "arrangement", 0, 0, "arrangement%s: %s",
+                        r->arrangement.from_car ? " (the car file's)" : " chosen", t);
+    }
+    if ((st = reoutline(ctx, car, &r->pairs))) return st;
+    stage_add(&tp, c);
+    r->failed = "rating";
+    c = design_stage_start();
+    design_rating_in ri = {&r->pairs, &r->material, r->optimised ? &r->usage : NULL};
+    if ((st = design_rating(ctx, car, &ri, &r->rating))) return st;
+    stage_add(&tr, c);
+    int changed = 0;
+    for (size_t k = 0; k < r->rating.n; ++k) {
+      design_gear_pair *cp = &car->gears.pairs[k];
+      if (cp->stock) continue; /* the stock pair keeps its width */
+      const design_rating_pair *rp = &r->rating.pair[k];
+      double step = car->strength.width_step;
+      double b = rp->sized ? fmax(rp->width, car->strength.width_min) : car->strength.width_max;
+      double w = fmin(ceil(b / step - 1e-9) * step, car->strength.width_max);
+      if (fabs(w - cp->face_width) > 1e-9) cp->face_width = w, changed = 1;
+    }
+    {
+      char t[400];
+      size_t q = 0;
+      for (size_t k = 0; k < car->gears.n_pairs && q < sizeof t; ++k)
+        q += (size_t)snprintf(t + q, sizeof t - q, "%s%.1f", k ? ", " : "",
+                              car->gears.pairs[k].face_width * 1e3);
+      dogbox_progress(ctx, "pairs", 0, 0, "round %d: widths %s mm%s", round + 1, t,
+                      changed ? "" : " (settled)");
+    }
+    if (!changed) {
+      r->width_converged = 1;
+      ++r->width_rounds;
+      break;
+    }
+  }
+  if (!r->width_converged) {
+    /* the last round's widths are the files': rate the pairs at them */
+    c = design_stage_start();
+    design_pairs_free(&r->pairs);
+    design_pairs_in pi = {&r->material, r->optimised ? &r->usage : NULL, 1};
+    if ((st = design_pairs(ctx, car, &pi, &r->pairs))) return st;
+    design_arrangement_in ain = {&r->pairs};
+    if ((st = design_arrangement(ctx, car, &ain, &r->arrangement))) return st;
+    design_arrangement_adopt(&r->arrangement, car);
+    r->arrangement.from_car = from_car;
+    snprintf(r->arrangement.car_refusal, sizeof r->arrangement.car_refusal, "%s", car_refusal);
+    if ((st = reoutline(ctx, car, &r->pairs))) return st;
+    stage_add(&tp, c);
+    c = design_stage_start();
+    design_rating_in ri = {&r->pairs, &r->material, r->optimised ? &r->usage : NULL};
+    if ((st = design_rating(ctx, car, &ri, &r->rating))) return st;
+    stage_add(&tr, c);
+  }
+  if (r->n_times + 2 <= DESIGN_MAX_STAGE_TIMES) r->times[r->n_times++] = tp, r->times[r->n_times++] = tr;
+  dogbox_progress(ctx, "pairs", 1, 1, "widths in %d round%s, %.3f s", r->width_rounds,
+                  r->width_rounds == 1 ? "" : "s", design_now() - t0);
   r->failed = "drum";
   c = design_stage_start();
   dogbox_progress(ctx, "drum", 0, 1, "shift drum (§7.2): grooves");
@@ -129,8 +237,8 @@ dogbox_status design_run(dogbox_ctx *ctx, const design_car *car_in, const design
   if (car->fea.in_design) {
     r->failed = "bodies";
     c = design_stage_start();
-    dogbox_progress(ctx, "bodies", 0, (long)(2 * r->pairs.n),
-                    "FE check of %zu gear bodies (thesis §7.4)", 2 * r->pairs.n);
+    size_t nb = 2 * design_pairs_drawn(&r->pairs); /* the stock pair is not made */
+    dogbox_progress(ctx, "bodies", 0, (long)nb, "FE check of %zu gear bodies (thesis §7.4)", nb);
     design_bodies_in bi = {&r->pairs, &r->material};
     if ((st = design_bodies(ctx, car, &bi, &r->bodies))) return st;
     design_stage_end(r, "bodies", c);

@@ -145,6 +145,88 @@ double geartooth_thickness_at(const geartooth_gear *g, double dy);
 double geartooth_x_sum_from_a(double m, int z1, int z2, double alpha, double a);
 double geartooth_a_from_x_sum(double m, int z1, int z2, double alpha, double x_sum);
 
+/* ---------------------------------------------- tolerances and inspection */
+
+/* Tooth thickness allowances of DIN 3967:1978: a designation is a deviation
+ * series (a, ab, b, bc, c, cd, d, e, f, g, h: the upper allowance A_sne) and a
+ * tolerance series (21..30: T_sn, so A_sni = A_sne − T_sn), both tabulated
+ * over the reference diameter (Tables 1 and 2). Designation k (0 ..
+ * GEARTOOTH_DIN3967_N − 1) is named "a21" .. "h30" (KISSsoft's spelling,
+ * "cd25"); geartooth_din3967_parse also takes DIN's "25cd" and returns the
+ * index or −1. geartooth_din3967 gives the normal allowances (m, <= 0) at
+ * reference diameter d (m); it refuses k outside and d beyond 10 m. */
+#define GEARTOOTH_DIN3967_N 110
+const char *geartooth_din3967_name(int k);
+int geartooth_din3967_parse(const char *designation);
+dogbox_status geartooth_din3967(int k, double d, double *upper, double *lower, dogbox_error *err);
+
+/* The ISO 1328-1:1995 tolerances of accuracy grade Q (1..12) for a gear of
+ * reference diameter d, module m and face width b (m): the standard's
+ * formulas at the geometric mean of the table range each value falls in,
+ * times 2^((Q−5)/2), rounded as its tables are. All in m. */
+typedef struct {
+  int grade;
+  double f_pt;     /* single pitch deviation */
+  double F_p;      /* total cumulative pitch deviation */
+  double F_alpha;  /* total profile deviation */
+  double f_falpha; /* profile form deviation */
+  double f_Halpha; /* profile slope deviation */
+  double F_beta;   /* total helix deviation */
+  double f_Hbeta;  /* helix slope deviation */
+} geartooth_iso1328_tolerances;
+void geartooth_iso1328(double d, double m, double b, int Q, geartooth_iso1328_tolerances *t);
+
+/* One gear as the inspection formulas need it (helix allowed, so that the
+ * published helical reports can be checked; dogbox's gears are spur):
+ * normal module, normal pressure angle, helix angle at d (rad), teeth,
+ * profile shift of the nominal tooth. */
+typedef struct {
+  double m_n, alpha_n, beta;
+  int z;
+  double x;
+} geartooth_measure_gear;
+/* Gear `gear` of a pair in those terms. */
+geartooth_measure_gear geartooth_measure_of(const geartooth_pair *p, int gear);
+
+/* Span measurement (base tangent length, DIN 3960 / ISO 21771): the number
+ * of teeth k spanned so that the anvils touch near d + 2 x m_n, and W_k over
+ * k teeth with the normal thickness allowance A_sn (m, 0: the nominal tooth;
+ * W_k moves by A_sn cos α_n). NAN / 0 on a gear out of range. */
+int geartooth_span_teeth(const geartooth_measure_gear *g);
+double geartooth_span(const geartooth_measure_gear *g, int k, double A_sn);
+
+/* Dimension over two balls M_dK (ISO 21771; for spur gears the same over
+ * two pins): the ball of diameter D_M in two spaces opposite (half a pitch
+ * off for an odd count), with the normal allowance A_sn; contact_diameter
+ * (may be NULL) receives the diameter the ball touches the flanks on. The
+ * theoretical ball touches on d + 2 x m_n (geartooth_ball_diameter); a
+ * shop takes the next ball it has. NAN on a gear out of range. */
+double geartooth_ball_diameter(const geartooth_measure_gear *g);
+double geartooth_over_balls(const geartooth_measure_gear *g, double D_M, double A_sn,
+                            double *contact_diameter);
+
+/* Backlash on the operating pitch circle from the allowances (DIN 3967):
+ * A_sn[gear][0] upper, [1] lower (normal, m, <= 0); A_a[0] upper, [1] lower
+ * centre-distance allowance (m). jt: circumferential (transverse) backlash,
+ * jn = jt cos α_n cos β the normal backlash, each [0] least (the thickest
+ * teeth at the shortest centre distance) and [1] most. */
+typedef struct {
+  double jt[2], jn[2];
+} geartooth_backlash;
+void geartooth_backlash_of(double alpha_n, double beta, double alpha_t, double alpha_wt,
+                           const double A_sn[2][2], const double A_a[2], geartooth_backlash *out);
+/* The same for a spur pair of geartooth. */
+void geartooth_pair_backlash(const geartooth_pair *p, const double A_sn[2][2], const double A_a[2],
+                             geartooth_backlash *out);
+
+/* The pair as it is cut with normal thickness allowances A_sn[gear] (<= 0):
+ * each tooth generated at x_E = x + A_sn / (2 m tan α), so thinner by
+ * |A_sn| at d with its root and fillet deeper, its tip circle unchanged; the
+ * checks and operating data stay the nominal pair's (ISO 6336 rates the
+ * nominal tooth). Profiles and outlines made from it are the cut gear. */
+dogbox_status geartooth_pair_thinned(const geartooth_pair *nominal, const double A_sn[2],
+                                     geartooth_pair *cut, dogbox_error *err);
+
 /* ---------------------------------------------------------- tooth profile */
 
 /* The half profile of one tooth in polar form around its centre line:
@@ -189,7 +271,7 @@ typedef struct {
 } geartooth_seg;
 
 typedef struct {
-  char layer[32]; /* TEETH, BORE, POCKETS, DOGS */
+  char layer[32]; /* TEETH (a ring: OUTER), BORE, POCKETS, DOGS */
   geartooth_seg *seg;
   size_t n;
   int hole; /* 1: material outside (clockwise) */
@@ -212,6 +294,9 @@ typedef struct {
   int feature_count;           /* pockets or dogs around the gear */
   double feature_angle;        /* angular width of one pocket/dog, rad */
   double corner_radius;        /* pocket/dog corner radius (>= 4 mm) */
+  /* the radial band of the pockets or dogs (a ring and its mate share one),
+   * m; 0: from hub_min and rim_min. It must lie within those. */
+  double feature_r_in, feature_r_out;
 } geartooth_body_params;
 
 typedef struct {
@@ -219,9 +304,18 @@ typedef struct {
   geartooth_contour *contour;
   size_t n;
   double area; /* exact area of the material, m² */
+  double dogs_area; /* exact area of all its dogs (layer DOGS), m² */
   double feature_r_in, feature_r_out; /* radial extent of pockets or dogs, m */
   double rim, hub;                    /* as built, m */
 } geartooth_outline;
+
+/* The band between hub and rim that pockets or dogs of gear `gear` may use
+ * (m): r_in = bore or spline radius + hub_min, r_out = root radius − rim_min. */
+void geartooth_feature_band(const geartooth_pair *pair, int gear, const geartooth_body_params *b,
+                            double *r_in, double *r_out);
+/* 1 if n pockets or dogs of angular width beta with corner radius rc fit in
+ * the band r_in..r_out (the corners 2 rc radially, each side straight). */
+int geartooth_features_fit(double r_in, double r_out, int n, double beta, double rc);
 
 /* Builds the closed outlines of gear `gear` of the pair: the toothed
  * contour (counter-clockwise), the bore or spline and the pockets (clockwise
@@ -233,6 +327,13 @@ dogbox_status geartooth_outline_make(const geartooth_pair *pair, int gear,
                                      const geartooth_body_params *b, geartooth_outline *out,
                                      dogbox_error *err);
 void geartooth_outline_free(geartooth_outline *o);
+/* A separate dog ring (thesis §7.2): the circle r_outer (layer OUTER), the
+ * spline or bore of bp (BORE, a hole) and bp->feature_count dogs of
+ * bp->feature_angle in the band bp->feature_r_in..feature_r_out (DOGS; a
+ * ring carries them on both faces). Fails if the dogs do not fit between
+ * hub_min and rim_min. area: the ring's, without the dogs. */
+dogbox_status geartooth_ring_outline_make(double r_outer, const geartooth_body_params *bp,
+                                          geartooth_outline *out, dogbox_error *err);
 
 /* Point and unit tangent (direction of travel) of a segment at fraction u in [0, 1]. */
 void geartooth_seg_eval(const geartooth_seg *s, double u, double p[2], double tangent[2]);

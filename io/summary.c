@@ -5,6 +5,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -70,6 +71,25 @@ int io_design_checks(const design_result *d, io_check *out, int max) {
     const shiftdrum_check *ch = &d->drum.d.checks[c];
     add(out, max, &n, "shift drum", ch->name, ch->pass, "%.95s", ch->text);
   }
+  /* the verdicts of design_verdicts_of that the checks above do not hold
+   * (the life at the files' width, inspection, the width loop, the dogs):
+   * the same lines decide `--strict` and go to stderr */
+  design_verdicts *v = malloc(sizeof *v);
+  if (!v) return n;
+  design_verdicts_of(d, v);
+  for (size_t k = 0; k < v->n; ++k) {
+    const design_verdict *e = &v->v[k];
+    if (e->info || strstr(e->what, "geometry") || !strncmp(e->what, "FE ", 3) ||
+        !strncmp(e->what, "drum ", 5))
+      continue;
+    const char *name = strstr(e->what, "ISO 6336") ? "life at the files' width"
+                       : strstr(e->what, "inspection") ? "M_dK measurable"
+                       : !strncmp(e->what, "dogs: ", 6) ? e->what + 6
+                                                         : e->what;
+    add(out, max, &n, !strncmp(e->what, "dogs", 4) ? "dogs" : e->what, name, e->pass, "%.95s",
+        e->detail);
+  }
+  free(v);
   return n;
 }
 

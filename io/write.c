@@ -11,6 +11,8 @@
 #include "cad_out.h"
 #include "io_json.h"
 #include "io_plot.h"
+#include "io_rings.h"
+#include "io_sheet.h"
 #include "io_report.h"
 #include "io_summary.h"
 #include "io_telemetry.h"
@@ -45,6 +47,29 @@ static dogbox_status unwrite(written_files *w, dogbox_status st) {
   return st;
 }
 
+double io_gear_volume(const design_car *car, const design_pair *p, int gear) {
+  const geartooth_outline *o = &p->outline[gear];
+  return o->area * p->face_width + o->dogs_area * car->gear_body.dog_height;
+}
+
+dogbox_status io_pair_step(const design_car *car, const design_pair *s, size_t k,
+                           const char *step[2], dogbox_error *err) {
+  for (int i = 0; i < 2; ++i) {
+    if (!step || !step[i]) continue;
+    char product[64];
+    snprintf(product, sizeof product, "dogbox gear %zu-%d", k, i + 1);
+    cad_step_info made;
+    dogbox_status st = cad_body_step(step[i], product, &s->outline[i], s->face_width,
+                                     car->gear_body.dog_height, 1, car->gears.dxf_tolerance,
+                                     &made, err);
+    if (st) {
+      if (i && step[0]) remove(step[0]);
+      return st;
+    }
+  }
+  return DOGBOX_OK;
+}
+
 dogbox_status io_pair_files(const design_car *car, const design_pair *s, const char *dxf[2],
                             const char *svg, const char *stl[2], dogbox_error *err) {
   dogbox_status st;
@@ -52,14 +77,20 @@ dogbox_status io_pair_files(const design_car *car, const design_pair *s, const c
   for (int i = 0; i < 2; ++i) {
     cad_fit_stats fs;
     if (dxf && dxf[i]) {
-      if ((st = cad_dxf_write(dxf[i], &s->outline[i], car->gears.dxf_tolerance, &fs, err)))
+      /* the gear's data sheet as text on the layer DATA beside it */
+      char lines[IO_SHEET_LINES][IO_SHEET_LINE];
+      const char *lp[IO_SHEET_LINES];
+      size_t nl = io_sheet_lines(car, s, i, lines);
+      for (size_t l = 0; l < nl; ++l) lp[l] = lines[l];
+      if ((st = cad_dxf_write_sheet(dxf[i], &s->outline[i], car->gears.dxf_tolerance, lp, nl, &fs,
+                                    err)))
         return unwrite(&w, st);
       wrote(&w, dxf[i]);
     }
     cad_mesh_stats ms;
     if (stl && stl[i]) {
-      if ((st = cad_mesh_write(stl[i], "stlb", &s->outline[i], s->face_width,
-                               car->gears.dxf_tolerance, &ms, err)))
+      if ((st = cad_mesh_write_dogs(stl[i], "stlb", &s->outline[i], s->face_width,
+                                    car->gear_body.dog_height, car->gears.dxf_tolerance, &ms, err)))
         return unwrite(&w, st);
       wrote(&w, stl[i]);
     }
@@ -188,7 +219,9 @@ json_t *io_results_json(const design_result *d, const io_design_info *info,
   json_object_set_new(dj, "step_volume_mm3", io_json_number(w->step_volume * 1e9));
   json_object_set_new(dj, "stl_volume_mm3", io_json_number(w->mesh_volume * 1e9));
   json_object_set_new(dj, "estimated_volume_mm3", io_json_number(w->estimate_volume * 1e9));
+  json_object_set_new(dj, "dog_rings", io_json_rings(d)); /* parts cut like the gears */
   json_object_set_new(root, "drum", dj);
+  json_object_set_new(root, "verdicts", io_json_verdicts(d));
   /* the laps of the report track with the final gearbox (meta.stages' lap) */
   json_t *lap = io_json_lap(&d->laps.r), *lf = json_array();
   json_object_set_new(lap, "track", json_string(info->report_track_path));
@@ -231,6 +264,7 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
   }
   /* every pair's shop files */
   for (size_t k = 0; k < d->pairs.n; ++k) {
+    if (d->pairs.pair[k].stock) continue; /* the stock pair is not redrawn (§7.1) */
     const char *dxf[2] = {file(od, p[0], "gear%zu-1.dxf", k + 1),
                           file(od, p[1], "gear%zu-2.dxf", k + 1)};
     const char *stl[2] = {file(od, p[3], "gear%zu-1.stl", k + 1),
@@ -238,7 +272,12 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
     if ((st = io_pair_files(car, &d->pairs.pair[k], dxf, file(od, p[2], "pair%zu.svg", k + 1), stl,
                             err)))
       return st;
+    const char *step[2] = {file(od, p[0], "gear%zu-1.step", k + 1),
+                           file(od, p[1], "gear%zu-2.step", k + 1)};
+    if ((st = io_pair_step(car, &d->pairs.pair[k], k + 1, step, err))) return st;
   }
+  /* the separate dog rings: parts the shop cuts, like the gears */
+  if ((st = io_rings_write(d, od, err))) return st;
   /* the drum's files */
   io_drum_files df = {file(od, p[0], "drum.step"), file(od, p[1], "drum.stl"),
                       file(od, p[2], "drum.dxf"), file(od, p[3], "drum_control_points.csv"),

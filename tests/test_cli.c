@@ -136,34 +136,81 @@ static void design_writes_a_complete_folder(void **state) {
                  json_real_value(rule));
       assert_true(fabs(json_real_value(json_object_get(ps, "x1")) -
                        json_real_value(json_array_get(json_object_get(g, "x"), 0))) < 1e-12);
+    } else if (json_is_true(json_object_get(g, "stock"))) {
+      /* the stock pair keeps the x1 the car file states (§7.1) */
+      assert_string_equal(src, "car file");
+      json_t *row = json_array_get(json_object_get(car_gears, "pairs"), 0);
+      assert_true(fabs(json_real_value(json_array_get(json_object_get(g, "x"), 0)) -
+                       json_real_value(json_object_get(row, "x1"))) < 1e-12);
     } else {
       assert_non_null(strstr(json_string_value(json_object_get(ps, "note")), "undercut rule"));
     }
+    /* the files are the gears as cut (their x_E and deeper roots, the tip
+     * unchanged); measured back at the reference circle, tooth + mate's
+     * tooth leave the backlash the allowances give (at the free module the
+     * reference circle is the operating pitch circle) */
+    json_t *tol = json_object_get(g, "tolerances");
+    assert_non_null(tol);
+    if (json_is_true(json_object_get(g, "stock"))) {
+      assert_int_equal(json_array_size(json_object_get(g, "files")), 0);
+      snprintf(p, sizeof p, "%s/gear%zu-1.dxf", dir, k + 1);
+      struct stat sst;
+      assert_int_not_equal(stat(p, &sst), 0);
+      continue;
+    }
+    double s_mean[2] = {0, 0};
     for (int i = 0; i < 2; ++i) {
-      char cmd[2048];
+      char cmd[2048], res[1400];
+      snprintf(res, sizeof res, "%s/../check%zu-%d.json", dir, k + 1, i + 1);
+      double d_mm = json_real_value(json_array_get(json_object_get(g, "d_mm"), i));
       snprintf(cmd, sizeof cmd,
                "/usr/bin/python3 %s/tests/check_dxf.py %s/gear%zu-%d.dxf --m %.17g --z %d --x %.17g "
-               "--alpha %.17g --rack %.17g,%.17g,%.17g --da %.17g --df %.17g --tol 1 --pockets %d >/dev/null",
+               "--alpha %.17g --rack %.17g,%.17g,%.17g --da %.17g --df %.17g --tol 1 --pockets %d "
+               "--measure-d %.17g >%s",
                DOGBOX_SOURCE_DIR, dir, k + 1, i + 1,
                json_real_value(json_object_get(g, "module_mm")),
                (int)json_integer_value(json_array_get(json_object_get(g, "teeth"), i)),
-               json_real_value(json_array_get(json_object_get(g, "x"), i)),
+               json_real_value(json_array_get(json_object_get(tol, "x_as_cut"), i)),
                json_real_value(json_object_get(car_gears, "pressure_angle_deg")),
                json_real_value(json_object_get(car_gears, "rack_addendum")),
                json_real_value(json_object_get(car_gears, "rack_dedendum")),
                json_real_value(json_object_get(car_gears, "rack_root_radius")),
                json_real_value(json_array_get(json_object_get(g, "da_mm"), i)),
-               json_real_value(json_array_get(json_object_get(g, "df_mm"), i)),
+               json_real_value(json_array_get(json_object_get(tol, "df_as_cut_mm"), i)),
                !strcmp(json_string_value(json_array_get(json_object_get(g, "body"), i)), "pockets")
                    ? 5
-                   : 0);
+                   : 0,
+               d_mm, res);
       int st = system(cmd);
       if (st != 0) fail_msg("check_dxf refused gear%zu-%d.dxf", k + 1, i + 1);
+      json_t *cj = json_load_file(res, 0, &je);
+      assert_non_null(cj);
+      json_t *th = json_object_get(cj, "thickness_mm");
+      size_t nt = json_array_size(th);
+      assert_int_equal(nt, json_integer_value(json_array_get(json_object_get(g, "teeth"), i)));
+      for (size_t t = 0; t < nt; ++t) s_mean[i] += json_real_value(json_array_get(th, t)) / (double)nt;
+      /* the data sheet is on the DXF's layer DATA */
+      json_t *dl = json_object_get(cj, "data_lines");
+      assert_true(json_array_size(dl) >= 10);
+      int has_span = 0;
+      for (size_t l = 0; l < json_array_size(dl); ++l)
+        has_span |= strstr(json_string_value(json_array_get(dl, l)), "span W_k") != NULL;
+      assert_true(has_span);
+      json_decref(cj);
       snprintf(p, sizeof p, "%s/gear%zu-%d.stl", dir, k + 1, i + 1);
       struct stat sst;
       assert_int_equal(stat(p, &sst), 0);
       assert_true(sst.st_size > 84 + 50 * 100);
     }
+    double m = json_real_value(json_object_get(g, "module_mm"));
+    double jt = M_PI * m - s_mean[0] - s_mean[1]; /* mm, on the reference circle */
+    double want = json_real_value(json_object_get(tol, "backlash_as_cut_circumferential_um"));
+    /* 4 µm: each flank's arcs lie within 1 µm of the profile (2 flanks × 2
+     * gears); measured on the default car 0.3..0.9 µm off, against 150..180
+     * µm of backlash (the files before the allowances left none) */
+    if (!(jt > 0 && fabs(jt * 1e3 - want) < 4))
+      fail_msg("pair %zu: the DXFs leave %.3f µm of backlash at the reference circle, the "
+               "allowances %.3f µm", k + 1, jt * 1e3, want);
   }
   json_decref(r);
 
@@ -171,8 +218,39 @@ static void design_writes_a_complete_folder(void **state) {
   snprintf(p, sizeof p, "%s/results.json", dir);
   r = json_load_file(p, 0, &je);
   json_t *fea = json_object_get(r, "fea");
-  assert_int_equal(json_array_size(fea), 10);
-  for (size_t k = 0; k < 10; ++k) {
+  /* two bodies per pair but the stock pair's (not made: §7.1) */
+  size_t made = 0;
+  json_t *gs = json_object_get(r, "gears");
+  for (size_t k = 0; k < json_array_size(gs); ++k)
+    made += json_is_true(json_object_get(json_array_get(gs, k), "stock")) ? 0 : 2;
+  assert_int_equal(made, 8); /* the default car's first pair is stock */
+  assert_int_equal(json_array_size(fea), made);
+  /* the verdicts: the stock pair's ISO 6336 line (wherever the chosen
+   * gearbox puts the pair: the eq. 208 launch gear may come below it) fails
+   * exactly when its life at its own width is short of the required */
+  json_t *vd = json_object_get(r, "verdicts");
+  int stock_lines = 0;
+  for (size_t k = 0; k < json_array_size(json_object_get(vd, "checks")); ++k) {
+    json_t *c = json_array_get(json_object_get(vd, "checks"), k);
+    int n;
+    if (sscanf(json_string_value(json_object_get(c, "what")), "pair %d ISO 6336 (stock", &n) != 1 ||
+        !strstr(json_string_value(json_object_get(c, "what")), "ISO 6336 (stock)"))
+      continue;
+    json_t *sp = json_array_get(json_object_get(r, "strength"), (size_t)n - 1);
+    json_t *lj = json_object_get(sp, "life_h_at_car_width");
+    double life = json_is_null(lj) ? INFINITY : json_real_value(lj); /* null: endurance */
+    double need = json_real_value(json_object_get(sp, "required_h"));
+    assert_string_equal(json_string_value(json_object_get(c, "result")), life >= need ? "PASS" : "FAIL");
+    ++stock_lines;
+  }
+  assert_int_equal(stock_lines, 1);
+  if (json_integer_value(json_object_get(vd, "failed")) > 0) {
+    int fails = 0;
+    for (size_t k = 0; k < json_array_size(json_object_get(vd, "checks")); ++k)
+      fails += !strcmp(json_string_value(json_object_get(json_array_get(json_object_get(vd, "checks"), k), "result")), "FAIL");
+    assert_int_equal(fails, json_integer_value(json_object_get(vd, "failed")));
+  }
+  for (size_t k = 0; k < made; ++k) {
     json_t *o = json_array_get(fea, k);
     double sf = json_real_value(json_object_get(o, "safety_factor"));
     double vm = json_real_value(json_object_get(o, "max_von_mises_MPa"));
@@ -201,6 +279,18 @@ static void design_writes_a_complete_folder(void **state) {
   /* a second run replaces the folder's files and leaves no staging folder */
   snprintf(args, sizeof args, "design -o %s --set fea.in_design=no --set optimiser.in_design=no", dir);
   assert_int_equal(dogbox(args), 0);
+  /* --strict: a failing check (the stock pair's life) exits 3, the files
+   * still written, every FAIL on stderr */
+  snprintf(args, sizeof args, "design -o %s --strict --set fea.in_design=no --set optimiser.in_design=no", dir);
+  assert_int_equal(dogbox(args), 3);
+  {
+    char *e = out_text("err");
+    assert_non_null(strstr(e, "FAIL pair 1 ISO 6336 (stock)"));
+    free(e);
+    snprintf(p, sizeof p, "%s/results.json", dir);
+    struct stat rs;
+    assert_int_equal(stat(p, &rs), 0);
+  }
   snprintf(p, sizeof p, "%s/runs", tmp);
   DIR *d = opendir(p);
   struct dirent *de;
@@ -335,7 +425,7 @@ static void gear_command(void **state) {
   assert_non_null(o);
   static const char *keys[] = {"module_mm", "centre_distance_mm", "alpha_wt_deg", "x", "d_mm",
                                "db_mm", "da_mm", "df_mm", "dw_mm", "dFf_mm", "dNf_mm", "s_a_mm",
-                               "eps_alpha", "checks"};
+                               "eps_alpha", "checks", "tolerances"};
   assert_int_equal(json_object_size(o), sizeof keys / sizeof *keys);
   for (size_t j = 0; j < sizeof keys / sizeof *keys; ++j)
     if (!json_object_get(o, keys[j])) fail_msg("key %s missing", keys[j]);
@@ -423,6 +513,23 @@ static void fea_command(void **state) {
   }
 }
 
+/* fea judges the body against yield: the default body passes (--strict
+ * exits 0); behind a 5:300 primary (60 instead of 2.375, so 25 times the
+ * torque) it fails: FAIL on stderr and exit 3 under --strict. */
+static void fea_strict(void **state) {
+  (void)state;
+  char args[512];
+  const char *coarse = "--set fea.mesh_size_mm=10 --set fea.root_size_mm=4 --set fea.layers=2";
+  snprintf(args, sizeof args, "fea --gear 2 --strict %s", coarse);
+  assert_int_equal(dogbox(args), 0);
+  snprintf(args, sizeof args, "fea --gear 2 --strict %s --set driveline.primary_driving_teeth=5 "
+           "--set driveline.primary_driven_teeth=300", coarse);
+  int st = dogbox(args);
+  char *err = out_text("err");
+  if (st != 3 || !strstr(err, "FAIL von Mises vs yield")) fail_msg("exit %d, stderr: %s", st, err);
+  free(err);
+}
+
 /* A wheel with dogs standing proud: meshed with them and driven through them. */
 static void fea_dog_gear(void **state) {
   (void)state;
@@ -461,6 +568,7 @@ int main(void) {
       cmocka_unit_test(gear_command),
       cmocka_unit_test(fea_command),
       cmocka_unit_test(fea_dog_gear),
+      cmocka_unit_test(fea_strict),
       cmocka_unit_test(failed_computation_exits_1),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

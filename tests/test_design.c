@@ -203,6 +203,7 @@ static void pairs_and_profile_shift(int c, design_car *car, dogbox_ctx *ctx) {
     const design_profile_shift *s = &p->shift[k];
     assert_true(fabs(s->x1 - g->g[0].x) < 1e-12);
     if (!strcmp(s->source, "strength")) assert_true(s->safety >= s->safety_rule - 1e-12);
+    else if (p->pair[k].stock) assert_string_equal(s->source, "car file"); /* its own x1 */
     else assert_string_equal(s->source, "undercut rule");
     if (!g->all_pass) fail_msg("%s, pair %zu fails a check", CAR_NAME[c], k + 1);
   }
@@ -225,6 +226,140 @@ static void pair_refusal_names_the_row(void **state) {
   assert_int_equal(design_pair_from_car(&e, &car, 0, &pr), DOGBOX_BAD_INPUT);
   assert_string_equal(e.place, "gears.pairs[0]");
   assert_non_null(strstr(e.msg, "bore diameter"));
+}
+
+/* ------------------------------------------------- tolerances, stock */
+
+/* The stock pair (§7.1) keeps its own x1 and x2 (1e-12) and its width; the
+ * allowances of every gear are DIN 3967's unless a row states its own; the
+ * backlash by hand from DIN 3967 for a spur pair at the free module
+ * (α_wt = α): j_t = −(A_sn1 + A_sn2) + 2 A_a tan α, least from the upper
+ * allowances and the lower centre allowance, most from the others, j_n =
+ * j_t cos α (1e-12 m); the files are cut at the middle of the band. */
+static void tolerances_and_stock(void **state) {
+  (void)state;
+  io_override ov[1] = {{"gears.pairs=[{teeth: [14, 36], x1: 0.25, x2: -0.25, face_width_mm: "
+                        "12, body1: none, body2: pockets, stock: yes}, {teeth: [18, 27], x1: auto, "
+                        "face_width_mm: 12, body1: none, body2: pockets, thickness_allowance_um: "
+                        "[-40, -80, -50, -100]}, {teeth: [18, 24], x1: auto, face_width_mm: 12, "
+                        "body1: none, body2: pockets}, {teeth: [22, 26], x1: auto, face_width_mm: "
+                        "12, body1: none, body2: dogs}, {teeth: [29, 26], x1: auto, "
+                        "face_width_mm: 12, body1: pockets, body2: dogs}]"}};
+  design_car car;
+  dogbox_ctx ctx;
+  test_car(0, ov, 1, &car, &ctx);
+  design_material mat;
+  material(&ctx, &car, &mat);
+  design_pairs_result *p = pairs_of(&ctx, &car, &mat, PAIRS_STEP_STRENGTH);
+  const design_pair *st = &p->pair[0];
+  assert_true(st->stock);
+  assert_true(fabs(st->pair.g[0].x - 0.25) < 1e-12 && fabs(st->pair.g[1].x + 0.25) < 1e-12);
+  assert_false(p->pair[1].stock);
+  /* the row's own allowances, cut in the middle */
+  assert_true(fabs(p->pair[1].sheet[0].A_sn[0] + 40e-6) < 1e-12);
+  assert_true(fabs(p->pair[1].sheet[1].A_sn[1] + 100e-6) < 1e-12);
+  assert_true(fabs(p->pair[1].sheet[0].A_cut + 60e-6) < 1e-12);
+  assert_true(fabs(p->pair[1].sheet[1].A_cut + 75e-6) < 1e-12);
+  assert_string_equal(p->pair[1].sheet[0].source, "gears.pairs[1]");
+  assert_non_null(strstr(p->pair[2].sheet[0].source, "DIN 3967 cd25"));
+  for (size_t k = 0; k < p->n; ++k) {
+    const design_pair *dp = &p->pair[k];
+    double ta = tan(dp->pair.p.rack.alpha), ca = cos(dp->pair.p.rack.alpha);
+    const design_gear_sheet *s = dp->sheet;
+    double least = -(s[0].A_sn[0] + s[1].A_sn[0]) + 2 * dp->A_a[1] * ta;
+    double most = -(s[0].A_sn[1] + s[1].A_sn[1]) + 2 * dp->A_a[0] * ta;
+    if (fabs(dp->backlash.jt[0] - least) > 1e-12 || fabs(dp->backlash.jt[1] - most) > 1e-12)
+      fail_msg("pair %zu: j_t %g..%g µm, by hand %g..%g", k + 1, dp->backlash.jt[0] * 1e6,
+               dp->backlash.jt[1] * 1e6, least * 1e6, most * 1e6);
+    assert_true(fabs(dp->backlash.jn[0] - least * ca) < 1e-12);
+    assert_true(least > 0); /* the least backlash is still backlash */
+    /* js7 at 62.5 mm: ±15 µm (ISO 286-1 IT7 = 30 µm over 50..80 mm) */
+    assert_true(fabs(dp->A_a[0] - 15e-6) < 1e-12 && fabs(dp->A_a[1] + 15e-6) < 1e-12);
+    /* the cut teeth: thinner by the cut allowance at d, the tip unchanged */
+    for (int i = 0; i < 2; ++i) {
+      double s_nom = geartooth_thickness_at(&dp->pair.g[i], dp->pair.g[i].d);
+      double s_cut = geartooth_thickness_at(&dp->cut.g[i], dp->cut.g[i].d);
+      assert_true(fabs(s_nom - s_cut + s[i].A_cut) < 1e-12);
+      assert_true(fabs(dp->cut.g[i].da - dp->pair.g[i].da) < 1e-15);
+    }
+  }
+  free_pairs(p);
+  /* refusals: upper below lower; a stock pair with an auto x1 */
+  static const char *const BAD[2][2] = {
+      {"gears.pairs=[{teeth: [14, 36], x1: auto, face_width_mm: 12, body1: none, body2: none, "
+       "thickness_allowance_um: [-80, -40, -50, -100]}]",
+       "upper allowance must be at or above its lower"},
+      {"gears.pairs=[{teeth: [14, 36], x1: auto, face_width_mm: 12, body1: none, body2: none, "
+       "stock: yes}]",
+       "is stock: give its own x1"}};
+  for (int b = 0; b < 2; ++b) {
+    io_override o[1] = {{BAD[b][0]}};
+    io_car_errors errs;
+    assert_int_equal(io_car_load(NULL, o, 1, &car, NULL, &errs), DOGBOX_BAD_INPUT);
+    if (!strstr(errs.lines[0], BAD[b][1])) fail_msg("%s", errs.lines[0]);
+  }
+}
+
+/* The dogs' arrangement (§7.2): on the default car the file's (a slider on
+ * the 18-tooth input pinion) is refused because 5 pockets of 36 + 18° with
+ * 4 mm corners do not fit between its hub and rim, and the search engages
+ * every gear exactly once with rings whose band fits every part they touch;
+ * pockets are the window wider than the dogs. With 12 mm corners nothing
+ * fits: no arrangement, and the reason says so. */
+static void dog_arrangement(void **state) {
+  (void)state;
+  for (int c = 0; c < 2; ++c) {
+    /* the car's rows with plain bodies (the arrangement places pockets and
+     * dogs) and corners too large for any ring */
+    io_override big[2] = {{"gear_body.corner_radius_mm=12"},
+                          {"gears.pairs=[{teeth: [14, 36], x1: 0.25, face_width_mm: 12, body1: "
+                           "none, body2: none, stock: yes}, {teeth: [18, 27], x1: auto, "
+                           "face_width_mm: 12, body1: none, body2: none}, {teeth: [18, 24], x1: "
+                           "auto, face_width_mm: 12, body1: none, body2: none}, {teeth: [22, "
+                           "26], x1: auto, face_width_mm: 12, body1: none, body2: none}, {teeth: "
+                           "[29, 26], x1: auto, face_width_mm: 12, body1: none, body2: none}]"}};
+    design_car car;
+    dogbox_ctx ctx;
+    test_car(0, big, 2 * c, &car, &ctx);
+    design_material mat;
+    material(&ctx, &car, &mat);
+    design_pairs_result *p = pairs_of(&ctx, &car, &mat, PAIRS_STEP);
+    design_arrangement_result *a = calloc(1, sizeof *a);
+    assert_non_null(a);
+    design_arrangement_in in = {p};
+    CHECK_OK(&ctx, design_arrangement(&ctx, &car, &in, a));
+    if (c == 1) {
+      assert_false(a->found);
+      assert_non_null(strstr(a->none_reason, "no arrangement"));
+    } else {
+      assert_true(a->found);
+      assert_false(a->from_car);
+      assert_non_null(strstr(a->car_refusal, "cannot carry its dogs between hub and rim"));
+      int engaged[DESIGN_MAX_PAIRS + 1] = {0};
+      for (size_t s = 0; s < a->n_sliders; ++s) {
+        const design_drum_slider *sl = &a->sliders[s];
+        for (size_t e = 0; e < sl->engages_len; ++e) ++engaged[sl->engages[e]];
+        double b[2] = {a->slider_band[s][0], a->slider_band[s][1]};
+        double dog = car.gear_body.feature_angle, pocket = dog + car.gear_body.engagement_window;
+        assert_true(geartooth_features_fit(b[0], b[1], car.gear_body.feature_count, pocket,
+                                           car.gear_body.corner_radius));
+      }
+      for (size_t g = 1; g <= p->n; ++g)
+        if (engaged[g] != 1) fail_msg("gear %zu engaged %d times", g, engaged[g]);
+      /* adopted: the engaged gears carry pockets of dog + window */
+      design_car c2 = car;
+      design_arrangement_adopt(a, &c2);
+      for (size_t s = 0; s < a->n_sliders; ++s) {
+        int g = a->sliders[s].engages[0] - 1, h = a->sliders[s].shaft;
+        assert_int_equal(c2.gears.pairs[g].body[h], GEARTOOTH_BODY_POCKETS);
+        geartooth_body_params bp = design_car_gear_body(&c2, g, h);
+        assert_true(fabs(bp.feature_angle - c2.gear_body.feature_angle -
+                         c2.gear_body.engagement_window) < 1e-15);
+      }
+    }
+    free(a);
+    free_pairs(p);
+  }
 }
 
 /* -------------------------------------------------------------- rating */
@@ -362,6 +497,22 @@ static void bodies(int c, design_car *car, dogbox_ctx *ctx) {
     assert_string_equal(fea_drive_name(b.drive), T[k].name);
     const geartooth_pair *g = &p->pair[T[k].pair].pair;
     double torque = T[k].gear ? T0 * g->g[1].z / g->g[0].z : T0;
+    if (T[k].drive == FEA_DRIVE_DOGS) {
+      /* a slider's dogs carry the torque of the gear they engage: the
+       * largest of its engagements on its shaft (issue 15; on the default
+       * car slider 4 engages gears 3 and 1, so first gear's 296 N·m) */
+      torque = 0;
+      for (size_t q = 0; q < car->shiftdrum.n_sliders; ++q) {
+        const design_drum_slider *sl = &car->shiftdrum.sliders[q];
+        if (sl->ring || sl->gear != T[k].pair + 1 || sl->shaft != T[k].gear) continue;
+        for (size_t e = 0; e < sl->engages_len; ++e) {
+          const int *zt = car->gears.pairs[sl->engages[e] - 1].teeth;
+          torque = fmax(torque, T[k].gear ? T0 * zt[1] / zt[0] : T0);
+        }
+      }
+      assert_true(torque > 0 && b.engaged > 0);
+      if (c == 0) assert_true(fabs(b.torque - T0 * 36 / 14) < 1e-9);
+    }
     assert_true(rel_diff(b.torque, torque) < 1e-12);
     assert_true(rel_diff(b.safety_factor, mat.mat.yield / b.result.max_von_mises) < 1e-12);
     assert_true(b.body_max <= b.result.max_von_mises);
@@ -431,6 +582,7 @@ int main(void) {
       PER_CAR(analytic_optimum, NULL, 0),      cmocka_unit_test(analytic_refuses_sizes),
       PER_CAR(tooth_counts, NULL, 0),          cmocka_unit_test(tooth_count_refusals),
       PER_CAR(pairs_and_profile_shift, NULL, 0), cmocka_unit_test(pair_refusal_names_the_row),
+      cmocka_unit_test(tolerances_and_stock), cmocka_unit_test(dog_arrangement),
       PER_CAR(rating, NULL, 0),                PER_CAR(drum, NULL, 0),
       cmocka_unit_test(drum_refusal_names_the_slider), PER_CAR(bodies, coarse, 3),
       PER_CAR(bodies_on_the_context_threads, pcg, 1),
