@@ -69,6 +69,11 @@
   {.name = "--width-mm", .kind = CLI_NUMBER, .value = "B", .unit = "mm", .def = DEF,             \
    .lim = CLI_WIDTH_MM, .examples = "12|20", .help = "Face width b."}
 
+/* a pair as gear and strength take it: a row of the car file, or explicit */
+#define OPT_PAIR_GEOMETRY                                                                        \
+  OPT_PAIR, OPT_M, OPT_Z(1, "pinion", "14|17"), OPT_Z(2, "wheel", "36|40"), OPT_X1, OPT_X2,      \
+      OPT_A, OPT_ALPHA, OPT_RACK, OPT_WIDTH("the pair's face_width_mm (an explicit pair: 12)")
+
 /* every command that judges a design (a check that says PASS or FAIL) */
 #define OPT_STRICT                                                                               \
   {.name = "--strict", .kind = CLI_FLAG, .unit = "-",                                             \
@@ -281,16 +286,7 @@ const cli_command CLI_COMMANDS[] = {
                   "dogbox gear --m 2.5 --z1 14 --z2 36 --x1 0.3 --x2 -0.3 --json"},
      .exits = EXIT_COMMON EXIT_STRICT,
      .options = {
-         OPT_PAIR,
-         OPT_M,
-         OPT_Z(1, "pinion", "14|17"),
-         OPT_Z(2, "wheel", "36|40"),
-         OPT_X1,
-         OPT_X2,
-         OPT_A,
-         OPT_ALPHA,
-         OPT_RACK,
-         OPT_WIDTH("the pair's face_width_mm (an explicit pair: 12)"),
+         OPT_PAIR_GEOMETRY,
          {.name = "--dxf", .kind = CLI_OUT_FILE, .value = "F.dxf", .unit = "mm (in the file)",
           .def = "not written", .range = "a path in a folder that takes a file",
           .examples = "gear.dxf|out/pair1.dxf",
@@ -416,16 +412,7 @@ const cli_command CLI_COMMANDS[] = {
                   "dogbox strength --pair 1 --width-mm 20 --life-h 40 --json"},
      .exits = EXIT_COMMON EXIT_STRICT,
      .options = {
-         OPT_PAIR,
-         OPT_M,
-         OPT_Z(1, "pinion", "14|17"),
-         OPT_Z(2, "wheel", "36|40"),
-         OPT_X1,
-         OPT_X2,
-         OPT_A,
-         OPT_ALPHA,
-         OPT_RACK,
-         OPT_WIDTH("the pair's face_width_mm (an explicit pair: 12)"),
+         OPT_PAIR_GEOMETRY,
          {.name = "--torque-Nm", .kind = CLI_NUMBER, .value = "T", .unit = "N·m (pinion)",
           .def = "the engine's largest torque at the input shaft", .lim = CLI_TORQUE_NM,
           .examples = "80|115", .help = "Torque of the load level."},
