@@ -290,18 +290,32 @@ int cmd_lap(int argc, char **argv) {
 int cmd_accel(int argc, char **argv) {
   lap_args a;
   int rc;
-  if ((rc = parse(argc, argv, "", &a))) return rc;
+  if ((rc = parse(argc, argv, "m", &a))) return rc;
   session s = {0};
+  if (a.telemetry && (rc = telemetry_writable(a.telemetry))) return rc;
   if ((rc = prepare(&a, "acceleration_75m", 0, &s))) {
     session_free(&s);
     return rc;
   }
+  sbuf tel = {0};
+  if (a.telemetry) sb_printf(&tel, "%s", TEL_HEADER);
   sim_lap_result r;
   sim_error e;
-  if (sim_lap_accel(s.ws, s.track, s.car.accel_distance, &r, NULL, NULL, &e)) {
+  if (sim_lap_accel(s.ws, s.track, s.car.accel_distance, &r, a.telemetry ? tel_row : NULL, &tel,
+                    &e)) {
     fprintf(stderr, "dogbox accel: %s\n", e.msg);
+    free(tel.buf);
     session_free(&s);
     return 1;
+  }
+  if (a.telemetry) { /* the same columns as `dogbox lap --telemetry` */
+    int bad_write = tel.oom || write_file_atomic(a.telemetry, tel.buf, tel.len);
+    free(tel.buf);
+    if (bad_write) {
+      fprintf(stderr, "dogbox accel: cannot write %s\n", a.telemetry);
+      session_free(&s);
+      return 1;
+    }
   }
   if (a.json) {
     json_t *o = json_object();

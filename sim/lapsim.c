@@ -171,6 +171,10 @@ static void init_state(sim_lap *w, car_state *c, double u0) {
   c->bs_zone = SIZE_MAX;
   c->bs_t = -1e9;
   c->w_rear = u0 / w->R;
+  /* a standing start (the acceleration event, lap 1 of an endurance run) is
+   * a launch under launch control (§2.2 list, §3.3): throttle open, the
+   * clutch slipping at n_start, the wheels at the traction limit */
+  c->launch_ctl = !(u0 > 0);
   if (u0 > 0) {
     /* a flying start (constant-radius runs): the gear whose speed is in range */
     c->mode = MODE_ENGAGED;

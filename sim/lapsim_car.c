@@ -197,6 +197,20 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
   c->brake = fmin(fmax(c->brake + dbrk, 0.0), 1.0);
 
   double F_drive = c->throttle * F_full;
+  if (c->launch_ctl && c->mode == MODE_LAUNCH && c->drv == DRV_ACCEL && !w->ideal_drive) {
+    /* Launch control, thesis §2.2 (the starting strategy) and §3.3: the
+     * throttle is open from the first instant and the engine held at n_start
+     * (eq. 27) by the slipping clutch, which passes the torque the rear tyres
+     * carry at the event's traction limit (eq. 132 with eq. 207's load
+     * transfer as it builds up), at most what the engine gives at n_start.
+     * Without it the pedal law of eq. (129) (Table 8: 3/s, 0.3 s) took 1.2 s
+     * to open the throttle. The clutch locks when the car reaches the speed of
+     * n_start in first gear (lapsim_shifting); the driver model then takes
+     * over with the pedal where the clutch left the torque. */
+    c->throttle = 1.0;
+    F_drive = fmin(F_full, Facc_max);
+    c->launch_share = F_full > 0 ? F_drive / F_full : 1.0;
+  }
   if (F_drive > Frear_max) F_drive = Frear_max; /* §3.1: force limited by the tyres */
   double F_brake = c->brake * Fbr_max;
   io->F_drive = F_drive, io->F_brake = F_brake;

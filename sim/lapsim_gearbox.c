@@ -141,6 +141,12 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
       double E0 = kinetic(w, c);
       c->mode = MODE_ENGAGED, c->gear = 0; /* the clutch closes: the engine is coupled */
       c->E_shift += E0 - kinetic(w, c);
+      if (c->launch_ctl) {
+        /* launch control ends: the pedal takes over at the clutch's torque
+         * share, so the wheel torque goes on from the traction limit */
+        c->launch_ctl = 0;
+        c->throttle = fmin(fmax(c->launch_share, 0.0), 1.0);
+      }
     }
     return;
   }

@@ -35,6 +35,8 @@ typedef struct {
   double throttle, brake; /* pedal positions, eq. (129) */
   double steer, I_steer, be_prev; /* steering-wheel angle, PID integral, last β_e */
   int gear, mode;
+  int launch_ctl;       /* the standing start's launch control (§2.2, §3.3) until the clutch locks */
+  double launch_share;  /* its clutch torque as a share of T(n_start), for the pedal at lock-up */
   double shift_end, last_shift;
   double K[4], ta[4], Fx[4], Fy[4], Fz[4]; /* ta: tan of the slip angle */
   double w_rear;        /* common rear wheel speed of the locked diff, rad/s */

@@ -42,6 +42,32 @@ static void exact_keys(json_t *o, const char *const *keys, size_t n) {
   }
 }
 
+/* a telemetry file of `lap` or `accel`: the header with every column, 25
+ * columns in each row, more than min_rows rows, no temporary left */
+static void check_telemetry(const char *tel, size_t min_rows) {
+  char *t = test_slurp(tel);
+  assert_non_null(t);
+  assert_non_null(strstr(t, "t_s,s_m,x_m,y_m,speed_m_per_s,ax_m_per_s2,ay_m_per_s2,gear,"
+                            "engine_rpm,throttle,brake,steering_wheel_deg,Fz1_N,Fz2_N,Fz3_N,"
+                            "Fz4_N,K1,K2,K3,K4,alpha1_deg,alpha2_deg,alpha3_deg,alpha4_deg,"
+                            "deviation_m"));
+  size_t rows = 0, commas_bad = 0;
+  for (char *p = t, *nl; (nl = strchr(p, '\n')); p = nl + 1) {
+    if (*p == '#' || *p == 't') continue;
+    ++rows;
+    size_t c = 0;
+    for (char *q = p; q < nl; ++q) c += *q == ',';
+    commas_bad += c != 24;
+  }
+  free(t);
+  assert_int_equal(commas_bad, 0);
+  if (rows <= min_rows) fprintf(stderr, "%s: %zu rows\n", tel, rows);
+  assert_true(rows > min_rows);
+  char tmpf[160];
+  snprintf(tmpf, sizeof tmpf, "%s.tmp", tel);
+  assert_false(exists(tmpf));
+}
+
 static void lap_json_has_exactly_its_keys(void **state) {
   (void)state;
   char args[512], tel[128];
@@ -74,26 +100,7 @@ static void lap_json_has_exactly_its_keys(void **state) {
   assert_true(json_integer_value(json_object_get(j, "shifts")) > 0);
   json_decref(j);
   /* telemetry: header with every column, one row per 10 ms */
-  char *t = test_slurp(tel);
-  assert_non_null(t);
-  assert_non_null(strstr(t, "t_s,s_m,x_m,y_m,speed_m_per_s,ax_m_per_s2,ay_m_per_s2,gear,"
-                            "engine_rpm,throttle,brake,steering_wheel_deg,Fz1_N,Fz2_N,Fz3_N,"
-                            "Fz4_N,K1,K2,K3,K4,alpha1_deg,alpha2_deg,alpha3_deg,alpha4_deg,"
-                            "deviation_m"));
-  size_t rows = 0, commas_bad = 0;
-  for (char *p = t, *nl; (nl = strchr(p, '\n')); p = nl + 1) {
-    if (*p == '#' || *p == 't') continue;
-    ++rows;
-    size_t c = 0;
-    for (char *q = p; q < nl; ++q) c += *q == ',';
-    commas_bad += c != 24;
-  }
-  free(t);
-  assert_int_equal(commas_bad, 0);
-  assert_true(rows > 8000); /* 4 laps of ~22 s at 100 Hz */
-  char tmpf[160];
-  snprintf(tmpf, sizeof tmpf, "%s.tmp", tel);
-  assert_false(exists(tmpf));
+  check_telemetry(tel, 8000); /* 4 laps of ~22 s at 100 Hz */
 }
 
 static void lap_with_ratios_and_laps(void **state) {
@@ -169,6 +176,12 @@ static void accel_json_has_exactly_its_keys(void **state) {
   j = out_json();
   assert_int_equal(json_integer_value(json_object_get(j, "gear_at_finish")), 1);
   json_decref(j);
+  /* --telemetry: the columns of `lap`, ~4.5 s at 100 Hz */
+  char args[256], tel[128];
+  snprintf(tel, sizeof tel, "%s/accel.csv", tmp);
+  snprintf(args, sizeof args, "accel --telemetry %s", tel);
+  assert_int_equal(dogbox(args), 0);
+  check_telemetry(tel, 400);
 }
 
 /* bad input: exit 2, a message with the needle, no telemetry file */

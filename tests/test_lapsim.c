@@ -513,6 +513,69 @@ static void accel_event_75m(void **state) {
   assert_true(r.distance >= 75);
 }
 
+/* §2.2 list, §3.3, eq. (27): launch control. From the first instant the
+ * throttle is open and the slipping clutch passes what the rear tyres carry
+ * at the event's traction limit x = 0.8 (eq. 132 at the loads of that step),
+ * at most i_1 T(n_start), until the car reaches n_start in first gear. The
+ * acceleration must reach the traction limit within 0.05 s of the start (the
+ * pedal law of eq. 129, 3/s, took 1.2 s) and then stay on
+ * min(traction limit, engine at n_start) within 1 % until the clutch locks. */
+typedef struct {
+  double t[3000], ax[3000], u[3000], w[3000], thr[3000], Fz3[3000], Fz4[3000];
+  int n;
+} launch_trace;
+static void keep_launch(const sim_lap_sample *s, void *ctx) {
+  launch_trace *tr = ctx;
+  if (tr->n < 3000)
+    tr->t[tr->n] = s->t, tr->ax[tr->n] = s->ax, tr->u[tr->n] = s->speed, tr->w[tr->n] = s->w_engine,
+    tr->thr[tr->n] = s->throttle, tr->Fz3[tr->n] = s->Fz[2], tr->Fz4[tr->n++] = s->Fz[3];
+}
+static void launch_at_the_traction_limit(void **state) {
+  (void)state;
+  sim_engine_params ep = fixture_engine();
+  sim_vehicle_params v = fixture_lap_vehicle();
+  sim_driver_params d = fixture_lap_driver();
+  sim_lap_settings st;
+  sim_lap_settings_default(&st);
+  st.telemetry_dt = 0; /* every step */
+  sim_engine *e;
+  sim_lap *w;
+  sim_error err;
+  assert_int_equal(sim_engine_create(&ep, &e, &err), 0);
+  assert_int_equal(sim_lap_create(e, &v, &d, &st, &w, &err), 0);
+  const double i3[3] = {13.3, 9.37, 7.13};
+  assert_int_equal(sim_lap_set_gears(w, 3, i3, &err), 0);
+  sim_track *straight = make_straight(200, 2.5);
+  launch_trace *tr = calloc(1, sizeof *tr);
+  sim_lap_result r;
+  assert_int_equal(sim_lap_accel(w, straight, 75, &r, keep_launch, tr, &err), 0);
+  assert_true(tr->n > 100);
+  const double R = v.tyre.rolling_radius, me = v.mass + v.wheel_inertia / (R * R);
+  const double w_start = tr->w[0];
+  double t_reach = NAN, worst = 0;
+  int k;
+  for (k = 0; k < tr->n && fabs(tr->w[k] - w_start) < 1e-9 * w_start; ++k) {
+    double FD = 0.5 * v.air_density * v.drag_area * tr->u[k] * tr->u[k];
+    double Fx = d.traction_x_accel_event * (sim_tyre_friction_x(&v.tyre, tr->Fz3[k]) * tr->Fz3[k] +
+                                            sim_tyre_friction_x(&v.tyre, tr->Fz4[k]) * tr->Fz4[k]);
+    double Fe = i3[0] * sim_engine_torque(e, w_start) / R;
+    double a_lim = (fmin(Fx, Fe) - FD) / me;
+    assert_float_equal(tr->thr[k], 1.0, 0); /* the throttle open from the first instant */
+    if (isnan(t_reach) && tr->ax[k] >= 0.99 * a_lim) t_reach = tr->t[k];
+    if (!isnan(t_reach)) worst = fmax(worst, fabs(tr->ax[k] / a_lim - 1));
+  }
+  fprintf(stderr, "launch: traction limit reached at %.3f s, clutch locks at %.3f s (%.2f m/s), "
+                  "largest departure after %.2f %%\n",
+          t_reach, k < tr->n ? tr->t[k] : NAN, k < tr->n ? tr->u[k] : NAN, 100 * worst);
+  assert_true(k > 50 && k < tr->n); /* the clutch slipped, and then locked */
+  assert_true(t_reach <= 0.05);
+  assert_true(worst < 0.01);
+  free(tr);
+  sim_track_free(&straight);
+  sim_lap_free(&w);
+  sim_engine_free(&e);
+}
+
 /* eq. (182)–(189): the gains put the closed loop's characteristic polynomial
  * (eq. 182) on the desired one (eq. 183, λ = 1: τ_1 = A), and it is stable */
 static void steering_gains_give_eq183(void **state) {
@@ -643,6 +706,7 @@ int main(void) {
       cmocka_unit_test(shifts_do_not_chatter),
       cmocka_unit_test(downshift_speeds_follow_eq123),
       cmocka_unit_test(accel_event_75m),
+      cmocka_unit_test(launch_at_the_traction_limit),
       cmocka_unit_test(steering_gains_give_eq183),
       cmocka_unit_test(bad_tracks_are_refused),
       cmocka_unit_test(racing_line_inside_the_track),
