@@ -128,7 +128,7 @@ int sim_lap_create(const sim_engine *e, const sim_vehicle_params *v, const sim_d
 void sim_lap_free(sim_lap **ws) {
   if (!ws || !*ws) return;
   sim_lap *w = *ws;
-  free(w->umax), free(w->vb), free(w->zone_end), free(w->zp), free(w->learned), free(w->zscale), free(w->hist), free(w->tel);
+  free(w->umax), free(w->vb), free(w->zone_end), free(w->zp), free(w->learned), free(w->zscale), free(w->zslope), free(w->hist), free(w->tel);
   free(w->zlist), free(w->znext), free(w->zorder);
   if (w->gl) gsl_integration_glfixed_table_free(w->gl);
   free(w);
@@ -225,8 +225,9 @@ static int run(sim_lap *w, const run_spec *rs, sim_lap_result *res, sim_lap_tele
     /* ---- the driver's braking decision (§3.6) */
     double U = speed_of(&c);
     if (c.drv == DRV_ACCEL && !rs->event_accel) {
-      size_t zone = lapsim_brake_choice(w, &c, U);
-      if (zone != SIZE_MAX) lapsim_start_braking(w, &c, zone, U);
+      double t_start = c.t;
+      size_t zone = lapsim_brake_choice(w, &c, U, &t_start);
+      if (zone != SIZE_MAX) lapsim_start_braking(w, &c, zone, U, t_start);
     }
     if (c.drv == DRV_BRAKE) {
       double half = 0.5 * (lerp_at(w, w->room_l, c.s) + lerp_at(w, w->room_r, c.s));
@@ -240,8 +241,19 @@ static int run(sim_lap *w, const run_spec *rs, sim_lap_result *res, sim_lap_tele
       /* the attempt ends at the corner speed of its braking end s_be, or
        * beyond s_be at the local one */
       double zs = c.bs_zone != SIZE_MAX ? w->zp[c.bs_zone].uscale : 1.0;
-      if (U <= w->umax[c.bs_zone] * zs || (past && U <= umax_here * zs)) {
-        /* braking ends: judge the attempt (eq. 153–158) */
+      double aim = c.bs_zone != SIZE_MAX ? w->umax[c.bs_zone] * zs : 0.0;
+      if (U <= aim || (past && U <= umax_here * zs)) {
+        /* braking ends: judge the attempt (eq. 153–158) at the point where
+         * the speed crossed the aim, located inside the last step (the
+         * judgement is then continuous in the braking point, not in steps
+         * of dt) */
+        c.bs_t_end = c.t, c.bs_s_end = c.s_total, c.bs_u_end = U;
+        if (U <= aim && c.U_last > aim && c.t_last >= c.bs_t && c.U_last > U) {
+          double phi = (c.U_last - aim) / (c.U_last - U);
+          c.bs_t_end = c.t_last + phi * (c.t - c.t_last);
+          c.bs_s_end = c.s_last + phi * (c.s_total - c.s_last);
+          c.bs_u_end = aim;
+        }
         c.drv = DRV_ACCEL;
         int judged = lapsim_retry_braking(w, &c, 0);
         if (judged == 1) continue;
@@ -252,6 +264,11 @@ static int run(sim_lap *w, const run_spec *rs, sim_lap_result *res, sim_lap_tele
           zb->done_t = c.t;
           double sb = c.bs_s - (c.s_total - c.s);
           if (w->closed) sb = fmod(sb + 2 * w->lL, w->lL);
+          if (judged == 0 && zb->tries == 0 && !isnan(w->learned[c.bs_zone]) && zb->next_ds != 0) {
+            /* a kept point moves by the Newton step of this lap's attempt */
+            double sl = w->learned[c.bs_zone] + zb->next_ds;
+            w->learned[c.bs_zone] = w->closed ? fmod(sl + 2 * w->lL, w->lL) : sl;
+          }
           if (judged == 2) w->learned[c.bs_zone] = NAN;
           else if (isnan(w->learned[c.bs_zone]) || zb->tries > 0) w->learned[c.bs_zone] = sb;
         }
@@ -260,6 +277,7 @@ static int run(sim_lap *w, const run_spec *rs, sim_lap_result *res, sim_lap_tele
     lapsim_shifting(w, &c);
     step_io io = {0};
     double ux0 = c.ux, uy0 = c.uy, sprev = c.s_total;
+    c.t_last = c.t, c.s_last = c.s_total, c.U_last = speed_of(&c);
     int g = c.gear;
     int rc = lapsim_step(w, &c, &io);
     if (rc == 2) {
@@ -271,6 +289,7 @@ static int run(sim_lap *w, const run_spec *rs, sim_lap_result *res, sim_lap_tele
     int spun = fabs(c.beta) > 0.52 && speed_of(&c) > 3.0;
     if (rc == 1 || c.sn > lim_l + 0.5 || -c.sn > lim_r + 0.5 || spun) {
       /* the last braking point was too late: the car could not make the corner */
+      c.bs_t_end = c.t, c.bs_s_end = c.s_total, c.bs_u_end = speed_of(&c);
       if (c.t - c.bs_t < 3.5 && lapsim_retry_braking(w, &c, 1) == 1) continue;
       /* the braking point is as good as it gets: the corner speed u_max of
        * eq. (148) is a steady-state speed the car cannot reach in the

@@ -59,47 +59,90 @@ static double brake_shift(double s_gap, double u_pbs, double u_max, double a1, d
 /* Judges a braking attempt that ended (or failed: the car left the track)
  * and, if its braking point must move, rewinds the run to the new point:
  * eq. (152)–(158) with relaxation. Returns 1 when it rewound *c, 0 when the
- * attempt was good, 2 when it was not but no further try is allowed. */
+ * attempt was good, 2 when it was not but no further try is allowed.
+ *
+ * Why no tolerance window: the search used to accept any attempt that ended
+ * within 2 m before s_be or reached it less than 3 % above u_max with the
+ * filters of eq. (149)–(151) quiet. Which point inside that window a corner
+ * kept depended on the path of the search, so a 1e-5 change of a ratio
+ * could move a braking point by tens of ms and the lap by 0.4 % (issue 14).
+ * Now the attempt is measured where the speed crossed the aim (inside the
+ * step), eq. (158) gives the shift Δt_1 of the braking point, and the point
+ * is accepted when |Δt_1| <= dt: the point is the root of a continuous
+ * function, whatever the path to it. */
 int lapsim_retry_braking(sim_lap *w, car_state *c, int force_late) {
   if (c->bs_zone == SIZE_MAX) return 0;
   brake_plan *bp = &w->zp[c->bs_zone];
   if (bp->lap != c->lap) return 0;
-  double U = speed_of(c), tb = c->t - c->bs_t;
+  double tb = c->bs_t_end - c->bs_t;
   if (tb <= 0.02) return 0;
-  double ds_line = w->ls[1] - w->ls[0];
-  double umax_be = w->umax[c->bs_zone] * bp->uscale;
-  double a2u = (U - c->bs_u) / tb;                                  /* eq. (153) */
-  double a2s = 2 * (c->s_total - c->bs_s - c->bs_u * tb) / (tb * tb); /* eq. (154) */
-  /* what the search tolerates: 3 % above u_max at s_be, braking done 2 m
-   * early. Tighter, it chases the chaotic edge of a hairpin from lap to lap
-   * (laps 2–4 then differ by 1 % on FSI); looser, it gives away time. */
-  int late = force_late || (!isnan(c->bs_u_at_be) && c->bs_u_at_be > umax_be * 1.03 && c->bs_filter);
-  int early = !late && c->s_total < c->bs_zone_total - fmax(2.0, 2 * ds_line);
-  if (!late && !early) return 0;
   if (bp->final) return 2;
-  if (late) bp->t_late = fmin(bp->t_late, c->bs_t);
-  else bp->t_early = fmax(bp->t_early, c->bs_t);
+  double umax_be = w->umax[c->bs_zone] * bp->uscale;
+  double a2u = (c->bs_u_end - c->bs_u) / tb;                                  /* eq. (153) */
+  double a2s = 2 * (c->bs_s_end - c->bs_s - c->bs_u * tb) / (tb * tb);         /* eq. (154) */
+  double dt1;
+  if (a2u < -0.5)
+    dt1 = brake_shift(c->bs_zone_total - c->bs_s, c->bs_u, umax_be, c->bs_a1, a2u, a2s);
+  else /* the attempt had hardly begun to slow the car */
+    dt1 = (!isnan(c->bs_u_at_be) && c->bs_u_at_be > umax_be) ? -0.3 : 0.0;
+  if (force_late && dt1 > -0.1) dt1 = -0.1; /* a car that left the track must brake earlier */
+  /* converged: the root within dt. A point an earlier lap found is kept
+   * while it is within 10 ms of this lap's root (the approach differs a
+   * little from lap to lap; a search each lap would double the run time and
+   * change a lap time by well under 1e-4) */
+  /* A point an earlier lap found is not searched again while this lap's
+   * Δt_1 stays within 3 ms: it moves by the Newton step −Δt_1 / (dΔt_1/dt_b)
+   * (the slope its search measured; eq. 158 overshoots the root 2-5 times
+   * near it) for the next lap, without a rewind. A search in every lap
+   * would cost 30 % more run time; keeping points within a wider tolerance
+   * (10 ms) made the lap time step by up to 1e-4 with the ratios wherever
+   * one lap searched and its neighbour did not (a braking point 1 ms off
+   * its root costs ~0.7 ms). At 3 ms such a step is below 2e-5. */
+  int kept = bp->tries == 0 && !isnan(w->learned[c->bs_zone]);
+  bp->next_ds = 0;
+  if (kept && !force_late && fabs(dt1) <= 0.003) {
+    double sl = w->zslope[c->bs_zone];
+    if (!(sl < -1.0 && sl > -6.0)) sl = -3.0;
+    bp->next_ds = c->bs_u * (-dt1 / sl);
+#ifdef SIM_LAP_TRACE
+    fprintf(stderr, "KEPT t=%.3f lap=%d zone=%zu dt1=%.4f slope=%.2f ds=%.3f\n", c->t, c->lap, c->bs_zone, dt1, sl, bp->next_ds);
+#endif
+    return 0;
+  }
+  if (!force_late && !(fabs(dt1) > w->st.dt)) {
+    /* converged: the root within dt; keep the slope of the bracket */
+    if (isfinite(bp->t_early) && isfinite(bp->t_late) && isfinite(bp->g_late) &&
+        bp->t_late > bp->t_early)
+      w->zslope[c->bs_zone] = (bp->g_late - bp->g_early) / (bp->t_late - bp->t_early);
+    return 0;
+  }
+  int late = dt1 < 0;
+  if (late && c->bs_t <= bp->t_late) bp->t_late = c->bs_t, bp->g_late = force_late ? NAN : dt1;
+  if (!late && c->bs_t >= bp->t_early) bp->t_early = c->bs_t, bp->g_early = dt1;
   int bracket = isfinite(bp->t_early) && isfinite(bp->t_late);
-  /* out of tries, or the point known to 10 ms: settle on the last start
-   * found early (safe); one more run from there, accepted as it is. Without
-   * a start known to be early, a late one keeps moving back (twice the tries) */
-  int out = bracket ? bp->tries >= w->st.brake_iterations : bp->tries >= 2 * w->st.brake_iterations;
-  if (out || (bracket && bp->t_late - bp->t_early < 0.01)) {
+  /* out of tries, or the bracket within dt: settle on the last start found
+   * early (safe); one more run from there, accepted as it is */
+  if (bp->tries >= 2 * w->st.brake_iterations || (bracket && bp->t_late - bp->t_early <= w->st.dt)) {
     if (!late || !isfinite(bp->t_early)) return 2;
     bp->final = 1;
   }
-  double dt1;
-  if (a2u < -0.5) dt1 = brake_shift(c->bs_zone_total - c->bs_s, c->bs_u, umax_be, c->bs_a1, a2u, a2s);
-  else dt1 = late ? -0.3 : 0.0; /* the attempt had hardly begun to slow the car */
   if (fabs(dt1) > 0.05) dt1 *= w->st.brake_relaxation; /* relaxation (§3.6) */
-  if (early && dt1 < 0) dt1 = 0;
-  if (late && dt1 > -0.02) dt1 = -0.02; /* a car that left the track must brake earlier */
-  if (force_late && dt1 > -0.1) dt1 = -0.1;
-  /* with a bracket, bisect (the secant of eq. 158 alone can cycle) */
-  if (bracket) dt1 = 0.5 * (bp->t_early + bp->t_late) - c->bs_t;
-  if (bp->final) dt1 = bp->t_early - c->bs_t;
-  if (!(fabs(dt1) > w->st.dt)) return 0; /* converged */
   double tnew = c->bs_t + dt1;
+  /* Inside a bracket: eq. (158)'s shift Δt_1(t_b) is a continuous function
+   * of the start t_b with its root at the braking point, so regula falsi on
+   * it between the two ends (kept off the ends by a tenth of the bracket);
+   * bisection without a measured late end (the car left the track). Eq.
+   * (158) alone, relaxed, approaches the root from alternate sides in 5-8
+   * tries; this takes 2-4. */
+  if (bracket) {
+    double wb = bp->t_late - bp->t_early;
+    if (isfinite(bp->g_late) && bp->g_early - bp->g_late > 0)
+      tnew = bp->t_early + wb * bp->g_early / (bp->g_early - bp->g_late);
+    else
+      tnew = 0.5 * (bp->t_early + bp->t_late);
+    tnew = fmin(fmax(tnew, bp->t_early + 0.1 * wb), bp->t_late - 0.1 * wb);
+  }
+  if (bp->final) tnew = bp->t_early;
   /* A start inside the braking for the corner before changes nothing (the
    * brake is on already, and this corner's braking can only begin when that
    * one ends), so the search would stand still: a late attempt moves to just
@@ -120,8 +163,8 @@ int lapsim_retry_braking(sim_lap *w, car_state *c, int force_late) {
   const car_state *snap = lapsim_hist_find(w, fmin(tnew, c->bs_t), &back);
   if (!snap) return 2;
 #ifdef SIM_LAP_TRACE
-  fprintf(stderr, "RETRY t=%.3f zone=%zu late=%d early=%d force=%d dt1=%.3f u_at_be=%.2f umax=%.2f filt=%d\n", c->t,
-          c->bs_zone, late, early, force_late, dt1, c->bs_u_at_be, umax_be, c->bs_filter);
+  fprintf(stderr, "RETRY t=%.3f zone=%zu late=%d force=%d dt1=%.4f u_at_be=%.2f umax=%.2f filt=%d\n", c->t,
+          c->bs_zone, late, force_late, dt1, c->bs_u_at_be, umax_be, c->bs_filter);
 #endif
   int tries = bp->tries + 1, retries = c->retries + 1;
   w->pending = c->bs_zone;
@@ -155,6 +198,7 @@ static brake_plan *zone_plan(sim_lap *w, size_t zone, int lap) {
     zp->lap = lap, zp->tries = 0, zp->forced_t = NAN, zp->final = 0;
     zp->uscale = w->zscale[zone], zp->lowered = 0;
     zp->t_early = -INFINITY, zp->t_late = INFINITY, zp->done_t = NAN;
+    zp->g_early = zp->g_late = NAN, zp->next_ds = 0;
   }
   return zp;
 }
@@ -172,11 +216,17 @@ static double dist_ahead(const sim_lap *w, double s, size_t k) {
  * passed, the farthest: its braking covers the nearer ones); or, for a
  * corner met the first time, the point where the speed exceeds the braking
  * curve at the look-ahead. A corner whose attempt ended in this lap is done. */
-size_t lapsim_brake_choice(sim_lap *w, const car_state *c, double U) {
+size_t lapsim_brake_choice(sim_lap *w, const car_state *c, double U, double *t_start) {
+  const double dt = w->st.dt;
+  *t_start = c->t;
   if (w->nz == 0) return SIZE_MAX;
+  /* a retried start (eq. 158) lies anywhere in time: braking begins in the
+   * step that contains it, for the rest of that step */
   if (w->pending != SIZE_MAX && w->zp[w->pending].lap == c->lap &&
-      c->t >= w->zp[w->pending].forced_t - 1e-12)
+      c->t + dt > w->zp[w->pending].forced_t + 1e-12) {
+    *t_start = fmax(c->t, w->zp[w->pending].forced_t);
     return w->pending;
+  }
   size_t i0, i1;
   double f;
   line_at(w, c->s, &i0, &i1, &f);
@@ -193,16 +243,21 @@ size_t lapsim_brake_choice(sim_lap *w, const car_state *c, double U) {
     brake_plan *zp = zone_plan(w, z, c->lap);
     if (!isnan(zp->done_t)) continue;
     if (isfinite(zp->forced_t)) {
-      if (c->t >= zp->forced_t - 1e-12) best = z;
+      if (c->t + dt > zp->forced_t + 1e-12) best = z, *t_start = fmax(c->t, zp->forced_t);
       continue;
     }
     if (isnan(w->learned[z])) continue;
     /* an earlier lap found this corner's braking point: brake there (the
-     * attempt is judged again, and searched again if it now fails) */
+     * attempt is judged again, and searched again if it now fails), from
+     * where the car passes it inside the coming step */
     double d_now = dist_ahead(w, c->s, z), d_l = dist_ahead(w, w->learned[z], z);
-    if (d_now <= d_l) best = z;
+    if (d_now - U * dt < d_l) {
+      best = z;
+      *t_start = c->t + (U > 0 && d_now > d_l ? (d_now - d_l) / U : 0.0);
+    }
   }
   if (best != SIZE_MAX) return best;
+  *t_start = c->t;
   /* the pedal needs about Δt_driver to build up: look that far ahead */
   line_at(w, c->s + U * w->d.reaction_time, &i0, &i1, &f);
   size_t zone = w->zone_end[i1];
@@ -214,10 +269,13 @@ size_t lapsim_brake_choice(sim_lap *w, const car_state *c, double U) {
 }
 
 /* Begins the braking attempt for the corner of braking end `zone`. */
-void lapsim_start_braking(sim_lap *w, car_state *c, size_t zone, double U) {
+void lapsim_start_braking(sim_lap *w, car_state *c, size_t zone, double U, double t_start) {
   if (zone == w->pending) w->pending = SIZE_MAX;
   c->drv = DRV_BRAKE;
-  c->bs_t = c->t, c->bs_s = c->s_total, c->bs_u = U, c->bs_a1 = c->ax_prev; /* eq. (152) */
+  double lead = fmin(fmax(t_start - c->t, 0.0), w->st.dt); /* the start inside the step */
+  c->pedal_frac = 1.0 - lead / w->st.dt;
+  c->bs_t = c->t + lead, c->bs_s = c->s_total + U * lead, c->bs_u = U, c->bs_a1 = c->ax_prev; /* eq. (152) */
+  c->bs_t_end = c->bs_s_end = c->bs_u_end = NAN;
   c->bs_filter = 0;
   c->bs_zone = zone;
   c->bs_zone_total = c->s_total + dist_ahead(w, c->s, zone);

@@ -189,11 +189,16 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
   else dthr = (target - c->throttle) * dt / tau;
   if (dthr > rate) dthr = rate;
   if (dthr < -rate) dthr = -rate;
-  c->throttle = fmin(fmax(c->throttle + dthr, 0.0), 1.0);
   double dbrk = tau > 0 ? (brk_cmd - c->brake) * dt / tau : brk_cmd - c->brake;
   if (brk_cmd >= 1.0 || brk_cmd <= 0.0) dbrk = brk_cmd - c->brake;
   if (dbrk > rate) dbrk = rate;
   if (dbrk < -rate) dbrk = -rate;
+  /* a braking attempt that starts inside this step moves the pedals for the
+   * rest of the step only: the pedal ramps, and so the lap time, are
+   * continuous in the braking point instead of stepping with dt */
+  if (c->pedal_frac > 0 && c->pedal_frac < 1) dthr *= c->pedal_frac, dbrk *= c->pedal_frac;
+  c->pedal_frac = 1.0;
+  c->throttle = fmin(fmax(c->throttle + dthr, 0.0), 1.0);
   c->brake = fmin(fmax(c->brake + dbrk, 0.0), 1.0);
 
   double F_drive = c->throttle * F_full;

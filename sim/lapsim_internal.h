@@ -50,6 +50,10 @@ typedef struct {
   int bs_filter;        /* one of eq. (149)–(151) held during the attempt */
   int bs_late;          /* passed s_be above u_max */
   double bs_u_at_be;
+  double bs_t_end, bs_s_end, bs_u_end; /* where the attempt reached its aim (inside the step) */
+  double pedal_frac;    /* share of the next step the pedals move in (a braking start inside
+                         * the step); 0 is read as 1 */
+  double t_last, s_last, U_last; /* the state one step ago, for events inside the step */
   /* results */
   int lap;
   double lap_start; /* the lap times are in the workspace: a rewind never goes back past a
@@ -68,6 +72,8 @@ typedef struct {
   double forced_t; /* brake at this time (NaN: at the planned point) */
   int tries;
   double t_early, t_late; /* latest start found too early, earliest found too late */
+  double g_early, g_late; /* eq. (158)'s shift Δt_1 measured from those two starts */
+  double next_ds;         /* m: move of the learned point for the next lap (0: none) */
   int final;              /* the last try: accept what it gives */
   double uscale;          /* share of u_max aimed at (lowered when the car cannot make it) */
   int lowered;            /* how often it was lowered in this lap */
@@ -107,6 +113,7 @@ struct sim_lap {
   size_t pending;  /* the corner whose retried braking point is still ahead (SIZE_MAX: none) */
   double *learned; /* per braking end: line position where its accepted braking began, NaN */
   double *zscale;  /* per braking end: the lowered share of u_max, kept for later laps */
+  double *zslope;  /* per braking end: dΔt_1/dt_b measured by its last search (NaN: none) */
   car_state *hist;
   size_t hist_cap, hist_len, hist_head;
   sim_lap_sample *tel;
@@ -210,8 +217,9 @@ void lapsim_hist_drop(sim_lap *w, size_t back);
 /* Judges a braking attempt (eq. 152–158); 1 rewound, 0 good, 2 no further try. */
 int lapsim_retry_braking(sim_lap *w, car_state *c, int force_late);
 /* The corner the driver starts braking for now, or SIZE_MAX. */
-size_t lapsim_brake_choice(sim_lap *w, const car_state *c, double U);
+size_t lapsim_brake_choice(sim_lap *w, const car_state *c, double U, double *t_start);
 /* Begins the braking attempt for the corner of braking end `zone`. */
-void lapsim_start_braking(sim_lap *w, car_state *c, size_t zone, double U);
+/* t_start: the braking start inside the coming step [t, t + dt] */
+void lapsim_start_braking(sim_lap *w, car_state *c, size_t zone, double U, double t_start);
 
 #endif

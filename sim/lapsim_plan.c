@@ -89,9 +89,10 @@ int lapsim_plan(sim_lap *w) {
     w->zlist = malloc(n * sizeof *w->zlist), w->znext = malloc(n * sizeof *w->znext);
     w->zorder = malloc(n * sizeof *w->zorder);
     w->zp = malloc(n * sizeof *w->zp);
-    free(w->learned), free(w->zscale);
+    free(w->learned), free(w->zscale), free(w->zslope);
     w->learned = malloc(n * sizeof *w->learned), w->zscale = malloc(n * sizeof *w->zscale);
-    if (!w->umax || !w->vb || !w->zone_end || !w->zp || !w->learned || !w->zscale || !w->zlist ||
+    w->zslope = malloc(n * sizeof *w->zslope);
+    if (!w->umax || !w->vb || !w->zone_end || !w->zp || !w->learned || !w->zscale || !w->zslope || !w->zlist ||
         !w->znext || !w->zorder) {
       w->n_plan = 0;
       return -1;
@@ -100,7 +101,7 @@ int lapsim_plan(sim_lap *w) {
   }
   /* nothing carries over from an earlier run: same input, same output */
   for (size_t k = 0; k < n; ++k) w->zp[k].lap = -1, w->zp[k].active = 0, w->learned[k] = NAN,
-                                w->zscale[k] = 1.0;
+                                w->zscale[k] = 1.0, w->zslope[k] = NAN;
   double cap = fmin(w->v_top, w->u_limit);
   for (size_t k = 0; k < n; ++k) {
     double kap = fabs(w->lk[k]);
