@@ -83,6 +83,26 @@ static int prepare(const cli_args *a, const char *track, int closed, session *s)
   return 0;
 }
 
+/* writes the kept telemetry and its sidecar for `lap` and `accel` alike and frees it;
+ * returns 0, or 1 after saying why on stderr */
+static int write_telemetry(const char *who, const char *path, io_telemetry *tel, double length_m,
+                           int laps, const char *track) {
+  char side[1100];
+  dogbox_error e;
+  io_telemetry_sidecar(path, side, sizeof side);
+  dogbox_status st = tel->oom ? dogbox_fail(&e, DOGBOX_NO_MEMORY, "out of memory")
+                              : io_telemetry_write(path, side, tel->s, tel->n, length_m, laps,
+                                                   track, &e);
+  io_telemetry_free(tel);
+  if (st) {
+    fprintf(stderr, "%s: %s\n", who, e.msg);
+    return 1;
+  }
+  const char *wrote[2] = {path, side};
+  cli_print_written(who, wrote, 2);
+  return 0;
+}
+
 /* ------------------------------------------------------------------ lap */
 
 int cmd_lap(int argc, char **argv) {
@@ -107,21 +127,12 @@ int cmd_lap(int argc, char **argv) {
     session_free(&s);
     return 1;
   }
-  if (telemetry) {
-    char side[1100];
-    io_telemetry_sidecar(telemetry, side, sizeof side);
-    dogbox_status st = tel.oom ? dogbox_fail(&e, DOGBOX_NO_MEMORY, "out of memory")
-                               : io_telemetry_write(telemetry, side, tel.s, tel.n,
-                                                    sim_track_length(s.track), r.laps, track, &e);
-    io_telemetry_free(&tel);
-    if (st) {
-      fprintf(stderr, "dogbox lap: %s\n", e.msg);
-      session_free(&s);
-      return 1;
-    }
-    const char *wrote[2] = {telemetry, side};
-    cli_print_written("dogbox lap", wrote, 2);
+  if (telemetry && write_telemetry("dogbox lap", telemetry, &tel, sim_track_length(s.track), r.laps,
+                                    track)) {
+    session_free(&s);
+    return 1;
   }
+  io_telemetry_free(&tel);
   if ((rc = cli_json("dogbox lap", io_json_lap(&r), 0, cli_flag(&a, "--json")))) {
     session_free(&s);
     return rc;
@@ -165,21 +176,13 @@ int cmd_accel(int argc, char **argv) {
     session_free(&s);
     return 1;
   }
-  if (telemetry) { /* issue 14: the same columns as `dogbox lap --telemetry` */
-    char side[1100];
-    io_telemetry_sidecar(telemetry, side, sizeof side);
-    dogbox_status st = tel.oom ? dogbox_fail(&e, DOGBOX_NO_MEMORY, "out of memory")
-                               : io_telemetry_write(telemetry, side, tel.s, tel.n,
-                                                    s.car.accel_distance, 1, s.track_path, &e);
-    io_telemetry_free(&tel);
-    if (st) {
-      fprintf(stderr, "dogbox accel: %s\n", e.msg);
-      session_free(&s);
-      return 1;
-    }
-    const char *wrote[2] = {telemetry, side};
-    cli_print_written("dogbox accel", wrote, 2);
+  /* issue 14: the same columns as `dogbox lap --telemetry` */
+  if (telemetry && write_telemetry("dogbox accel", telemetry, &tel, s.car.accel_distance, 1,
+                                   s.track_path)) {
+    session_free(&s);
+    return 1;
   }
+  io_telemetry_free(&tel);
   if ((rc = cli_json("dogbox accel", io_json_accel(&r), 0, cli_flag(&a, "--json")))) {
     session_free(&s);
     return rc;

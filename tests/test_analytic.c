@@ -26,6 +26,18 @@ static sim_analytic_params default_params(double Tr) {
 
 static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(b), 1e-300); }
 
+/* the fixture car and engine, and T_r,max at the thesis' traction limit 0.8 */
+static double thesis_car_at_traction_limit(sim_vehicle_params *v, sim_engine_params *ep,
+                                           sim_engine **e) {
+  *v = fixture_vehicle();
+  *ep = fixture_engine();
+  assert_int_equal(sim_engine_create(ep, e, NULL), 0);
+  double Tr;
+  dogbox_error err;
+  assert_int_equal(sim_wheel_torque_max(v, 0.8, &Tr, &err), 0);
+  return Tr;
+}
+
 /* eq. (7) exactly as printed, n in rpm; dw/dt = (π/30) dn/dt. */
 static void f_matches_eq7_in_rpm(void **state) {
   (void)state;
@@ -222,13 +234,11 @@ static void gradient_matches_finite_differences(void **state) {
  * for the analytic optimiser's own issue. */
 static void optimum_properties(void **state) {
   (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  sim_engine_params ep = fixture_engine();
+  sim_vehicle_params v;
+  sim_engine_params ep;
   sim_engine *e;
   dogbox_error err;
-  assert_int_equal(sim_engine_create(&ep, &e, NULL), 0);
-  double Tr;
-  assert_int_equal(sim_wheel_torque_max(&v, 0.8, &Tr, &err), 0);
+  double Tr = thesis_car_at_traction_limit(&v, &ep, &e);
   for (int obj = 0; obj < 2; ++obj) {
     sim_analytic_params p = default_params(Tr);
     p.objective = obj ? SIM_OBJECTIVE_ACCEL_TIME : SIM_OBJECTIVE_DELTA_T;
@@ -266,13 +276,11 @@ static void optimum_properties(void **state) {
  * onto the constraint of eq. (197); at the thesis' 100 km/h none does. */
 static void steps_on_ratio_crit_say_why(void **state) {
   (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  sim_engine_params ep = fixture_engine();
+  sim_vehicle_params v;
+  sim_engine_params ep;
   sim_engine *e;
   dogbox_error err;
-  assert_int_equal(sim_engine_create(&ep, &e, NULL), 0);
-  double Tr;
-  assert_int_equal(sim_wheel_torque_max(&v, 0.8, &Tr, &err), 0);
+  double Tr = thesis_car_at_traction_limit(&v, &ep, &e);
   sim_analytic_params p = default_params(Tr);
   sim_analytic_result r;
   assert_int_equal(sim_analytic_optimum(e, &v, &p, 5, &r, &err), 0);
