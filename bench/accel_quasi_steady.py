@@ -291,12 +291,12 @@ def main():
             if [l for l, _ in ours] != [l for l, _ in theirs]:
                 bad.append("segments differ: %s against %s" % ([l for l, _ in theirs], [l for l, _ in ours]))
             else:
-                # the launch and the shifts; the gears' own segments are
-                # printed, not judged: where each upshift falls is eq. (14)
-                # in both, but on a table-fitted curve the two place it up
-                # to ~200 rpm apart (MUR 2014: 13 055 against 12 879 rpm)
+                # every segment: the launch, each gear and each shift (the
+                # gears were only printed while dogbox upshifted at n_max
+                # wherever its analytic evaluation failed; MUR 2014's gear 1
+                # took 1.207 s against 1.051 s)
                 bad += ["%s %.3f s against %.3f s" % (l, d, q) for (l, q), (_, d) in zip(ours, theirs)
-                        if not l.startswith("gear") and not abs(d - q) <= tol]
+                        if not abs(d - q) <= tol]
             if not abs(t_dogbox - full["time"]) <= tol:
                 bad.append("75 m in %.3f s against %.3f s" % (t_dogbox, full["time"]))
             if bad:

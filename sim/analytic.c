@@ -159,6 +159,31 @@ static int upshift_speed(const sim_engine *e, double r, double w_lo, double *w2,
   return 0;
 }
 
+dogbox_status sim_analytic_shift_speeds(const sim_engine *e, double wheel_torque_max, int gears,
+                                        const double *ratio, double *w_start,
+                                        sim_start_case *start_case, double *w_upshift,
+                                        int *upshift_eq14, dogbox_error *err) {
+  if (gears < 1 || gears > SIM_MAX_GEARS) {
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "gears must be 1 to %d (got %d)", SIM_MAX_GEARS, gears);
+  }
+  sim_start_case sc;
+  if (start_speed(e, wheel_torque_max, ratio[0], w_start, &sc) != 0) {
+    return dogbox_fail(err, DOGBOX_NUMERICAL, "eq. (27): cannot solve for n_start");
+  }
+  if (start_case) *start_case = sc;
+  double lo = *w_start;
+  for (int k = 0; k < gears - 1; ++k) {
+    double r = ratio[k + 1] / ratio[k];
+    int eq14;
+    if (upshift_speed(e, r, lo, &w_upshift[k], &eq14) != 0) {
+      return dogbox_fail(err, DOGBOX_NUMERICAL, "eq. (14): root solver failed in gear %d", k + 1);
+    }
+    if (upshift_eq14) upshift_eq14[k] = eq14;
+    lo = r * w_upshift[k]; /* eq. (11) */
+  }
+  return 0;
+}
+
 /* Launch: constant rear-wheel torque (the clutch slips with the engine held
  * at n_start) from standstill to the speed where the engine turns at n_start
  * in first gear. Rotating inertias are neglected, as in eq. (4). With
@@ -219,9 +244,10 @@ static int evaluate_ws(gsl_integration_workspace *ws, const sim_engine *e,
   out->gears = m;
   memcpy(out->ratio, ratio, (size_t)m * sizeof *ratio);
 
-  if (start_speed(e, p->wheel_torque_max, ratio[0], &out->w_start, &out->start_case) != 0) {
-    return dogbox_fail(err, DOGBOX_NUMERICAL, "eq. (27): cannot solve for n_start");
-  }
+  dogbox_status sst = sim_analytic_shift_speeds(e, p->wheel_torque_max, m, ratio, &out->w_start,
+                                                &out->start_case, out->w_upshift,
+                                                out->upshift_eq14, err);
+  if (sst) return sst;
   double w_top = p->u_max * ratio[m - 1] / R; /* engine speed at U_max in the last gear */
   if (w_top > ep->w_max * (1.0 + 1e-9)) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT,
@@ -234,12 +260,8 @@ static int evaluate_ws(gsl_integration_workspace *ws, const sim_engine *e,
   double lo[SIM_MAX_GEARS], hi[SIM_MAX_GEARS];
   lo[0] = out->w_start;
   for (int k = 0; k < m - 1; ++k) {
-    double r = ratio[k + 1] / ratio[k];
-    if (upshift_speed(e, r, lo[k], &out->w_upshift[k], &out->upshift_eq14[k]) != 0) {
-      return dogbox_fail(err, DOGBOX_NUMERICAL, "eq. (14): root solver failed in gear %d", k + 1);
-    }
     hi[k] = out->w_upshift[k];
-    lo[k + 1] = r * hi[k]; /* eq. (11) */
+    lo[k + 1] = ratio[k + 1] / ratio[k] * hi[k]; /* eq. (11) */
   }
   hi[m - 1] = w_top;
   if (lo[m - 1] > w_top) {

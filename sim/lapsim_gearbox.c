@@ -57,24 +57,32 @@ dogbox_status sim_lap_set_gears(sim_lap *w, int gears, const double *ratios, dog
   memcpy(w->ratio, ratios, (size_t)gears * sizeof *ratios);
   w->v_top = ep->w_max * w->R / ratios[gears - 1];
   /* upshift speeds (eq. 14, 15) and n_start (eq. 27) from the analytical
-   * module, for the lap and for the acceleration-event traction */
+   * module, for the lap and for the acceleration-event traction (§3.5: "the
+   * speeds n_2,k calculated from eq. (14) are used as upshift engine
+   * speeds"). They come from eq. (14) alone: taken from the whole analytic
+   * evaluation, they fell back to n_max for every gear whenever that failed,
+   * and it fails for any box whose last gear cannot reach v_top against the
+   * drag (MUR 2014's 12.85/10.29/8.46/7.13 upshifted at 13 142 rpm instead
+   * of eq. (14)'s 12 879, and its gear 1 took 1.207 s instead of 1.051 s in
+   * the 75 m; bench/accel_quasi_steady.py). The last pass (the event's
+   * traction) sets w_up; the upshift speeds do not depend on the traction
+   * unless n_start lies above a root of eq. (14). */
   for (int pass = 0; pass < 2; ++pass) {
     double tr = pass ? w->d.traction_x_accel_event : w->d.traction_x_accel, Tmax;
-    sim_analytic_params ap = {SIM_OBJECTIVE_ACCEL_TIME, 0, w->v_top, 1.0};
-    sim_analytic_eval ev;
     dogbox_error e2;
     double ws = sim_engine_w_torque_peak(w->e);
-    if (sim_wheel_torque_max(&w->v, tr, &Tmax, &e2) == 0) {
-      ap.wheel_torque_max = Tmax;
-      if (sim_analytic_evaluate(w->e, &w->v, &ap, gears, ratios, &ev, NULL, &e2) == 0) {
-        ws = ev.w_start;
-        for (int k = 0; k + 1 < gears; ++k) w->w_up[k] = ev.w_upshift[k];
-      } else {
-        for (int k = 0; k + 1 < gears; ++k) w->w_up[k] = ep->w_max;
-      }
-    } else {
-      return dogbox_error_copy(err, &e2);
+    if (sim_wheel_torque_max(&w->v, tr, &Tmax, &e2)) return dogbox_error_copy(err, &e2);
+    if (sim_analytic_shift_speeds(w->e, Tmax, gears, ratios, &ws, NULL, w->w_up, NULL, &e2)) {
+      ws = sim_engine_w_torque_peak(w->e);
+      for (int k = 0; k + 1 < gears; ++k) w->w_up[k] = ep->w_max;
+#ifdef SIM_LAP_TRACE
+      fprintf(stderr, "UPSHIFT pass %d: eq. (14) not solved (%s): n_max\n", pass, e2.msg);
+#endif
     }
+#ifdef SIM_LAP_TRACE
+    for (int k = 0; k + 1 < gears; ++k)
+      fprintf(stderr, "UPSHIFT pass %d gear %d: %.1f rpm\n", pass, k + 1, w->w_up[k] / SIM_RPM_TO_RAD_S);
+#endif
     if (pass) w->w_start_accel = ws;
     else w->w_start_lap = ws;
   }

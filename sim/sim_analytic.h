@@ -71,6 +71,20 @@ dogbox_status sim_analytic_evaluate(const sim_engine *e, const sim_vehicle_param
                                     const sim_analytic_params *p, int gears, const double *ratios,
                                     sim_analytic_eval *out, double *grad, dogbox_error *err);
 
+/* The shift speeds alone: n_start of eq. (27) (with its two edge cases) for
+ * the wheel torque T_r,max, and the upshift speeds n_2,k of eq. (14) with
+ * condition (15) (n_max where it has no root), each searched from the gear's
+ * entry speed (n_start, then eq. 11). Eq. (14) holds the wheel force across
+ * the shift and involves neither drag nor U_max (§2.2: "the selection of
+ * shift speeds becomes independent from the aerodynamic drag"), so these
+ * exist for a gearbox whose last gear cannot reach U_max, where
+ * sim_analytic_evaluate fails; the lap simulator upshifts at them (§3.5).
+ * w_upshift[gears-1] is left alone. */
+dogbox_status sim_analytic_shift_speeds(const sim_engine *e, double wheel_torque_max, int gears,
+                                        const double *ratios, double *w_start,
+                                        sim_start_case *start_case, double *w_upshift,
+                                        int *upshift_eq14, dogbox_error *err);
+
 /* The speed–time history of an evaluated run, for plots: n points spread
  * over the launch and each gear (vertical steps at the shifts are implied by
  * consecutive points of equal time). t in s, u in m/s, w engine speed rad/s.

@@ -137,6 +137,57 @@ static void upshift_at_n_max_unless_step_near_one(void **state) {
   sim_engine_free(&e);
 }
 
+/* The shift speeds alone (what the lap simulator upshifts at, §3.5): equal to
+ * the full evaluation's where that succeeds, and found where it fails because
+ * the last gear cannot reach U_max against the drag. The lap simulator took
+ * them from the full evaluation and fell back to n_max for every gear there
+ * (MUR 2014's 12.85/10.29/8.46/7.13 in the 75 m: 13 142 rpm against eq. (14)'s
+ * 12 879). Checked against eq. (14)'s residual (zero within 1e-9 N·m) and
+ * condition (15) on a 5 rad/s grid below the root. */
+static void shift_speeds_without_u_max(void **state) {
+  (void)state;
+  sim_vehicle_params v = fixture_vehicle();
+  sim_engine_params ep = fixture_engine();
+  sim_engine *e;
+  assert_int_equal(sim_engine_create(&ep, &e, NULL), 0);
+  sim_analytic_params p = default_params(561.0);
+  double im = sim_analytic_last_ratio(e, &v, &p);
+  const double good[3] = {im * 1.04, im * 1.02, im}; /* steps near one: eq. (14) roots */
+  sim_analytic_eval ev;
+  assert_int_equal(sim_analytic_evaluate(e, &v, &p, 3, good, &ev, NULL, NULL), 0);
+  double ws, up[SIM_MAX_GEARS];
+  int eq14[SIM_MAX_GEARS];
+  sim_start_case sc;
+  assert_int_equal(sim_analytic_shift_speeds(e, 561.0, 3, good, &ws, &sc, up, eq14, NULL), 0);
+  assert_true(ws == ev.w_start && sc == ev.start_case);
+  for (int k = 0; k < 2; ++k) assert_true(up[k] == ev.w_upshift[k] && eq14[k] == ev.upshift_eq14[k]);
+  assert_int_equal(eq14[1], 1);
+  /* the same steps, the box scaled down 40 %: its last gear turns n_max at
+   * 1.7 U_max, which the drag does not let the car reach */
+  double slow[3];
+  for (int k = 0; k < 3; ++k) slow[k] = 0.6 * good[k];
+  sim_analytic_params pv = p;
+  pv.u_max = ep.w_max * v.tyre.rolling_radius / slow[2];
+  dogbox_error err;
+  assert_int_not_equal(sim_analytic_evaluate(e, &v, &pv, 3, slow, &ev, NULL, &err), 0);
+  assert_int_equal(sim_analytic_shift_speeds(e, 561.0, 3, slow, &ws, &sc, up, eq14, &err), 0);
+  int saw_eq14 = 0;
+  for (int k = 0; k < 2; ++k) {
+    double r = slow[k + 1] / slow[k], w2 = up[k];
+    if (!eq14[k]) {
+      assert_true(w2 == ep.w_max);
+      continue;
+    }
+    saw_eq14 = 1;
+    assert_true(w2 < ep.w_max);
+    assert_true(fabs(sim_engine_torque(e, w2) - r * sim_engine_torque(e, r * w2)) < 1e-9);
+    for (double w = k ? r * up[k - 1] : ws; w < w2 - 1.0; w += 5.0) /* condition (15) */
+      assert_true(sim_engine_torque(e, w) > r * sim_engine_torque(e, r * w));
+  }
+  assert_true(saw_eq14);
+  sim_engine_free(&e);
+}
+
 /* n_start: eq. (27) in the band, n_max above it, n_Tmax below it. */
 static void start_speed_cases(void **state) {
   (void)state;
@@ -429,6 +480,7 @@ int main(void) {
       cmocka_unit_test(delta_t_closed_form_without_drag),
       cmocka_unit_test(delta_t_closed_form_with_drag),
       cmocka_unit_test(upshift_at_n_max_unless_step_near_one),
+      cmocka_unit_test(shift_speeds_without_u_max),
       cmocka_unit_test(start_speed_cases),
       cmocka_unit_test(gradient_matches_finite_differences),
       cmocka_unit_test(optimum_properties),
