@@ -436,6 +436,8 @@ static int run(sim_lap *w, const run_spec *rs, sim_lap_result *res, sim_lap_tele
                 c.s, c.lap + 1, c.sn, c.sn > 0 ? lim_l : lim_r);
     }
 #ifdef SIM_LAP_TRACE
+    if (getenv("DOGBOX_TRACE_P"))
+      fprintf(stderr, "P %.4f %d %.10e %.10e %.10e %.10e %.10e %.10e %.10e %d %d %.10e\n", c.t, c.lap, c.s, c.ux, c.uy, c.r, c.throttle, c.steer, c.sn, c.gear, c.mode, c.diff_sg);
     if (((long)llround(c.t / dt)) % 10 == 0)
       fprintf(stderr, "T %.3f %d %.2f %.3f %.3f %.3f %.4f %.4f %d %d %.3f %.3f %.4f %.0f %.0f %.0f %.0f %.4f %.4f %.4f %.4f %.4f %.4f %.4f %.4f %.5f %.1f\n",
               c.t, c.lap, c.s, speed_of(&c), c.uy, c.r, c.beta, c.sn, c.drv, c.gear, c.throttle,

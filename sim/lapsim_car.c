@@ -3,6 +3,8 @@
  * pedals and the PID steering, integrated by semi-implicit Euler.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 
 #include "lapsim_internal.h"
 
@@ -88,6 +90,10 @@ static void rear_axle(sim_lap *w, car_state *c, double T_in, double Fb, const do
   /* slipping, eq. (99): the wheel that needed more torque to stay locked
    * falls behind (it is the slower output) and receives the larger share */
   double sg = (F3 > F4) ? 1.0 : -1.0; /* sign(ω4 − ω3) */
+#ifdef SIM_LAP_TRACE
+  if (getenv("DOGBOX_TRACE_P"))
+    fprintf(stderr, "SLIP t=%.4f ok=%d dT=%.4f bias=%.4f Ftot=%.3f F3=%.3f F4=%.3f slope=%.4g\n", c->t, ok, dT, bias, Ftot, F3, F4, slope);
+#endif
   diff_slipping(w, c, T_in, Fb, bias, sg, vl, mf);
   c->diff_sg = sg;
 }
@@ -241,6 +247,12 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
        * lap time jumpier in the ratios (test_lapsim's scan: 1.9e-4 against
        * 8.1e-5), so the driver lifts at once, as u_limit does */
       if (w->zone_end[i1] == SIZE_MAX && U > ua) thr_cmd = 0;
+#ifdef SIM_LAP_TRACE
+      int lifting = w->zone_end[i1] == SIZE_MAX && U > ua;
+      if (lifting != c->trace_lift)
+        fprintf(stderr, "LIFT%s t=%.4f lap=%d s=%.3f U=%.4f ua=%.4f thr=%.4f\n", lifting ? "on" : "off", c->t, c->lap, c->s, U, ua, c->throttle);
+      c->trace_lift = lifting;
+#endif
     }
   }
   double rate = w->d.throttle_rate_max * dt, tau = w->d.reaction_time;

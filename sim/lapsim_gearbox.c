@@ -174,17 +174,25 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
     /* eq. (119): ignition cut, engine decoupled for Δt_shift */
     double E0 = kinetic(w, c);
     c->mode = MODE_UPSHIFT, c->shift_end = c->t + dt_shift, c->last_shift = c->t;
+#ifdef SIM_LAP_TRACE
+    fprintf(stderr, "UP t=%.4f lap=%d s=%.3f gear=%d we=%.3f\n", c->t, c->lap, c->s, c->gear + 1, we);
+#endif
     c->E_shift += E0 - kinetic(w, c);
     c->shifts++;
     return;
   }
-  /* eq. (120) §3.3: no downshift at part throttle. Off the throttle means
-   * below 5 %, not exactly 0: the pedal touches 0 only where the pedal law
-   * clamps it, so whether a downshift after braking happened hung on a pedal
-   * at 0.000 or 0.006 (gen_endurance_3, 582 m: 50 ms in a lap, laps 2-4
-   * 0.1 % apart, a step of 3e-4 in the scan of the ratios) */
-  int part = c->throttle > 0.05 && c->throttle < 1 - 1e-9;
-  if (c->gear > 0 && we <= w->w_down[c->gear] && !part && can) {
+  /* §3.3: "the shifting system performs a gear change when the engine speed
+   * reaches a lower or upper limit", whatever the pedal does. A rule of no
+   * downshift at part throttle (here until now, not the thesis') made the
+   * gear hang on the order of two crossings after braking: the rising pedal
+   * passing 5 % and the engine falling through the downshift speed. Where
+   * the two fell within a few ms, a 1e-4 change of a ratio decided whether
+   * the car downshifted then or stayed in the higher gear until the pedal
+   * reached 100 % (gen_endurance_2, 723 m: 5th gear kept, 55 ms in each lap,
+   * a step of 8.5e-4 in the scan of r5 at +0.5 %). Eq. (123)'s downshift
+   * speed already keeps a downshift from being undone at once (eq. 124), and
+   * `can` keeps Δt_shift between shifts. */
+  if (c->gear > 0 && we <= w->w_down[c->gear] && can) {
     /* eq. (120): momentum of car, wheels and engine kept */
     const sim_engine_params *ep = sim_engine_params_of(w->e);
     double R2 = w->R * w->R, ik = w->ratio[c->gear], ip = w->ratio[c->gear - 1];
@@ -193,6 +201,9 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
     double dnm = w->m + (ip * ip * ep->inertia + w->v.wheel_inertia) / R2;
     c->ux *= num / dnm;
     c->gear -= 1, c->last_shift = c->t;
+#ifdef SIM_LAP_TRACE
+    fprintf(stderr, "DOWN t=%.4f lap=%d s=%.3f gear=%d we=%.3f thr=%.4f\n", c->t, c->lap, c->s, c->gear + 1, we, c->throttle);
+#endif
     c->down_into[c->gear]++;
     c->E_shift += E0 - kinetic(w, c);
     c->shifts++;
@@ -203,5 +214,8 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
     double E0 = kinetic(w, c);
     c->mode = MODE_LAUNCH;
     c->E_shift += E0 - kinetic(w, c);
+#ifdef SIM_LAP_TRACE
+    fprintf(stderr, "RELAUNCH t=%.4f lap=%d s=%.3f\n", c->t, c->lap, c->s);
+#endif
   }
 }

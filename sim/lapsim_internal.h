@@ -72,6 +72,9 @@ typedef struct {
   double gear_d[SIM_MAX_GEARS], gear_t[SIM_MAX_GEARS];
   double W_trac, W_drag, W_brake, W_slip, E_shift;
   int low_armed;
+#ifdef SIM_LAP_TRACE
+  int trace_lift;
+#endif
 } car_state;
 
 typedef struct {

@@ -353,7 +353,11 @@ static void laps_agree_on_every_fs_track(void **state) {
  * ±0.05 % in steps of 0.01 % (the spacing of bench/bench_ratio_scan's
  * 201 points over ±1 %): neighbours may differ by less than 1e-4 of the
  * objective, a least-squares parabola through the points must leave
- * residuals below 1e-4, and laps 2–4 agree within 0.1 %. */
+ * residuals below 1e-4, and laps 2–4 agree within 0.1 %. The same over
+ * r5 = 7.127 (1.005 ± 0.05 %), where the box downshifted 5 -> 4 at 723 m or
+ * not depending on whether the rising pedal had passed 5 % when the engine
+ * fell through the downshift speed (a step of 55 ms, 8.5e-4, between
+ * r5 (1 + 0.0049) and (1 + 0.0050) in bench_ratio_scan's full scan). */
 static double parabola_residual(const double *x, const double *y, int n) {
   gsl_matrix *X = gsl_matrix_alloc((size_t)n, 3), *cov = gsl_matrix_alloc(3, 3);
   gsl_vector *Y = gsl_vector_alloc((size_t)n), *c = gsl_vector_alloc(3);
@@ -373,35 +377,46 @@ static double parabola_residual(const double *x, const double *y, int n) {
   gsl_matrix_free(X), gsl_matrix_free(cov), gsl_vector_free(Y), gsl_vector_free(c);
   return worst;
 }
+/* one window of 11 points, steps of 1e-4 of ratio g about `centre`; the
+ * largest neighbour jump and parabola residual / objective, the largest
+ * deviation of laps 2-4 from their mean */
+static void scan_window(fixture *f, const sim_track *t, int g, double centre, double *jump,
+                        double *resid, double *spread) {
+  double r[5] = {20.357, 11.899, 10.519, 9.3531, 7.127}, x[11], y[11];
+  const int n = 11;
+  dogbox_error e;
+  *jump = 0, *spread = 0;
+  for (int k = 0; k < n; ++k) {
+    x[k] = -5e-4 + 1e-4 * k;
+    r[g] = centre * (1 + x[k]);
+    sim_lap_result res;
+    assert_int_equal(sim_lap_set_gears(f->w, 5, r, &e), 0);
+    int rc = sim_lap_run(f->w, t, 4, &res, NULL, NULL, &e);
+    if (rc) fprintf(stderr, "r%d = %.6f: %s\n", g + 1, r[g], e.msg);
+    assert_int_equal(rc, 0);
+    y[k] = res.objective;
+    for (int j = 1; j < 4; ++j) *spread = fmax(*spread, fabs(res.lap_time[j] / res.objective - 1));
+    if (k) *jump = fmax(*jump, fabs(y[k] - y[k - 1]) / y[k]);
+  }
+  *resid = parabola_residual(x, y, n) / y[n / 2];
+  fprintf(stderr, "  gen_endurance_2, r%d %.4f ±0.05 %%: objective %.4f s, largest jump %.2e, "
+                  "parabola residual %.2e, laps 2-4 within %.2e\n",
+          g + 1, centre, y[n / 2], *jump, *resid, *spread);
+}
+
 static void lap_time_continuous_in_the_ratios(void **state) {
   fixture *f = *state;
   sim_track *t = read_track(DOGBOX_SOURCE_DIR "/data/tracks/generated/gen_endurance_2.csv");
   assert_non_null(t);
-  double r[5] = {20.357, 11.899, 10.519, 9.3531, 7.127}, x[11], y[11];
-  const int n = 11;
-  double jump = 0, spread = 0;
+  double jump4, resid4, spread4, jump5, resid5, spread5;
+  scan_window(f, t, 3, 9.3531, &jump4, &resid4, &spread4);
+  scan_window(f, t, 4, 7.127 * 1.005, &jump5, &resid5, &spread5);
   dogbox_error e;
-  for (int k = 0; k < n; ++k) {
-    x[k] = -5e-4 + 1e-4 * k;
-    r[3] = 9.3531 * (1 + x[k]);
-    sim_lap_result res;
-    assert_int_equal(sim_lap_set_gears(f->w, 5, r, &e), 0);
-    int rc = sim_lap_run(f->w, t, 4, &res, NULL, NULL, &e);
-    if (rc) fprintf(stderr, "r = %.6f: %s\n", r[3], e.msg);
-    assert_int_equal(rc, 0);
-    y[k] = res.objective;
-    for (int j = 1; j < 4; ++j) spread = fmax(spread, fabs(res.lap_time[j] / res.objective - 1));
-    if (k) jump = fmax(jump, fabs(y[k] - y[k - 1]) / y[k]);
-  }
-  double resid = parabola_residual(x, y, n) / y[n / 2];
-  fprintf(stderr, "  gen_endurance_2, r4 %.4f ±0.05 %%: objective %.4f s, largest jump %.2e, "
-                  "parabola residual %.2e, laps 2-4 within %.2e\n",
-          9.3531, y[n / 2], jump, resid, spread);
   assert_int_equal(sim_lap_set_gears(f->w, 4, RATIOS4, &e), 0);
   sim_track_free(&t);
-  assert_true(jump < 1e-4);
-  assert_true(resid < 1e-4);
-  assert_true(spread < 1e-3);
+  assert_true(jump4 < 1e-4 && jump5 < 1e-4);
+  assert_true(resid4 < 1e-4 && resid5 < 1e-4);
+  assert_true(spread4 < 1e-3 && spread5 < 1e-3);
 }
 
 /* Issue 14: eq. (123) with 2 Δt_shift (§5.5) puts the default design's
