@@ -8,7 +8,8 @@
  *   resid  the largest residual of a least-squares parabola over ±span/2,
  *          / objective (target < 1e-4);
  *   laps   the largest spread of laps 2..N / objective at any point;
- *   range  (max − min) / objective over the whole scan.
+ *   range  (max − min) / objective over the whole scan;
+ *   load   the 1-minute load average when the line was printed.
  * Not a test: it asserts nothing (tests/test_lapsim.c runs a short scan).
  *
  *   build/bench/bench_ratio_scan [--steps N] [--span F] [--tracks A,B,...]
@@ -115,8 +116,8 @@ int main(int argc, char **argv) {
          "%d threads, load %s", steps, 100 * span, car.lap_laps, car.lap_laps, omp_get_max_threads(), load);
   printf("gearbox:");
   for (int k = 0; k < gears; ++k) printf(" %.6g", base[k]);
-  printf("\n%-16s %5s %10s %10s %10s %10s %10s %s\n", "track", "ratio", "objective", "jump",
-         "resid", "laps", "range", "failed");
+  printf("\n%-16s %5s %10s %10s %10s %10s %10s %6s %6s\n", "track", "ratio", "objective", "jump",
+         "resid", "laps", "range", "failed", "load");
   sim_engine *e;
   dogbox_error err;
   if (sim_engine_create(&car.engine, &e, &err)) {
@@ -186,8 +187,18 @@ int main(int argc, char **argv) {
       for (int k = 0; k < steps && nh < 1024; ++k)
         if (fabs(x[k]) <= 0.5 * span * (1 + 1e-9) && isfinite(obj[k])) hx[nh] = x[k], hy[nh++] = obj[k];
       double res = nh >= 4 ? parabola_residual(hx, hy, nh) : NAN;
-      printf("%-16s %5d %10.4f %10.2e %10.2e %10.2e %10.2e %d\n", tracks[ti], g + 1, mid, jump / mid,
-             res / mid, lmax, (mx - mn) / mid, failed);
+      /* the load with each line: the scan of one ratio takes minutes, and
+       * the machine is shared */
+      char lnow[64] = "?";
+      FILE *lf = fopen("/proc/loadavg", "r");
+      if (lf) {
+        if (!fgets(lnow, sizeof lnow, lf)) lnow[0] = 0;
+        fclose(lf);
+        char *sp = strchr(lnow, ' ');
+        if (sp) *sp = 0; /* the 1-minute figure */
+      }
+      printf("%-16s %5d %10.4f %10.2e %10.2e %10.2e %10.2e %6d %6s\n", tracks[ti], g + 1, mid,
+             jump / mid, res / mid, lmax, (mx - mn) / mid, failed, lnow);
       fflush(stdout);
       worst_jump = fmax(worst_jump, jump / mid), worst_res = fmax(worst_res, res / mid);
       worst_laps = fmax(worst_laps, lmax);
