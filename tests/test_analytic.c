@@ -103,6 +103,16 @@ static void delta_t_closed_form_with_drag(void **state) {
   sim_engine_free(&e);
 }
 
+/* w2 is a root of eq. (14) for the step r below n_max, and condition (15)
+ * holds on a 5 rad/s grid from the gear's entry speed w_from up to it */
+static void assert_eq14_root(const sim_engine *e, const sim_engine_params *ep, double r,
+                             double w_from, double w2) {
+  assert_true(w2 < ep->w_max);
+  assert_true(fabs(sim_engine_torque(e, w2) - r * sim_engine_torque(e, r * w2)) < 1e-9);
+  for (double w = w_from; w < w2 - 1.0; w += 5.0) /* condition (15) */
+    assert_true(sim_engine_torque(e, w) > r * sim_engine_torque(e, r * w));
+}
+
 /* §6: "the upshift engine speeds coincide with the engine maximum speed,
  * unless the ratio of successive gear ratios is very close to one", and where
  * eq. (14) decides, its residual vanishes and condition (15) holds. */
@@ -127,10 +137,7 @@ static void upshift_at_n_max_unless_step_near_one(void **state) {
     }
     if (ev.upshift_eq14[0]) {
       saw_eq14 = 1;
-      assert_true(w2 < ep.w_max);
-      assert_true(fabs(sim_engine_torque(e, w2) - r * sim_engine_torque(e, r * w2)) < 1e-9);
-      for (double w = ev.w_start; w < w2 - 1.0; w += 5.0) /* condition (15) */
-        assert_true(sim_engine_torque(e, w) > r * sim_engine_torque(e, r * w));
+      assert_eq14_root(e, &ep, r, ev.w_start, w2);
     }
   }
   assert_true(saw_eq14); /* the step 1.02 shifts early */
@@ -179,10 +186,7 @@ static void shift_speeds_without_u_max(void **state) {
       continue;
     }
     saw_eq14 = 1;
-    assert_true(w2 < ep.w_max);
-    assert_true(fabs(sim_engine_torque(e, w2) - r * sim_engine_torque(e, r * w2)) < 1e-9);
-    for (double w = k ? r * up[k - 1] : ws; w < w2 - 1.0; w += 5.0) /* condition (15) */
-      assert_true(sim_engine_torque(e, w) > r * sim_engine_torque(e, r * w));
+    assert_eq14_root(e, &ep, r, k ? slow[k] / slow[k - 1] * up[k - 1] : ws, w2);
   }
   assert_true(saw_eq14);
   sim_engine_free(&e);
