@@ -57,24 +57,32 @@ dogbox_status sim_lap_set_gears(sim_lap *w, int gears, const double *ratios, dog
   memcpy(w->ratio, ratios, (size_t)gears * sizeof *ratios);
   w->v_top = ep->w_max * w->R / ratios[gears - 1];
   /* upshift speeds (eq. 14, 15) and n_start (eq. 27) from the analytical
-   * module, for the lap and for the acceleration-event traction */
+   * module, for the lap and for the acceleration-event traction (§3.5: "the
+   * speeds n_2,k calculated from eq. (14) are used as upshift engine
+   * speeds"). They come from eq. (14) alone: taken from the whole analytic
+   * evaluation, they fell back to n_max for every gear whenever that failed,
+   * and it fails for any box whose last gear cannot reach v_top against the
+   * drag (MUR 2014's 12.85/10.29/8.46/7.13 upshifted at 13 142 rpm instead
+   * of eq. (14)'s 12 879, and its gear 1 took 1.207 s instead of 1.051 s in
+   * the 75 m; bench/accel_quasi_steady.py). The last pass (the event's
+   * traction) sets w_up; the upshift speeds do not depend on the traction
+   * unless n_start lies above a root of eq. (14). */
   for (int pass = 0; pass < 2; ++pass) {
     double tr = pass ? w->d.traction_x_accel_event : w->d.traction_x_accel, Tmax;
-    sim_analytic_params ap = {SIM_OBJECTIVE_ACCEL_TIME, 0, w->v_top, 1.0};
-    sim_analytic_eval ev;
     dogbox_error e2;
     double ws = sim_engine_w_torque_peak(w->e);
-    if (sim_wheel_torque_max(&w->v, tr, &Tmax, &e2) == 0) {
-      ap.wheel_torque_max = Tmax;
-      if (sim_analytic_evaluate(w->e, &w->v, &ap, gears, ratios, &ev, NULL, &e2) == 0) {
-        ws = ev.w_start;
-        for (int k = 0; k + 1 < gears; ++k) w->w_up[k] = ev.w_upshift[k];
-      } else {
-        for (int k = 0; k + 1 < gears; ++k) w->w_up[k] = ep->w_max;
-      }
-    } else {
-      return dogbox_error_copy(err, &e2);
+    if (sim_wheel_torque_max(&w->v, tr, &Tmax, &e2)) return dogbox_error_copy(err, &e2);
+    if (sim_analytic_shift_speeds(w->e, Tmax, gears, ratios, &ws, NULL, w->w_up, NULL, &e2)) {
+      ws = sim_engine_w_torque_peak(w->e);
+      for (int k = 0; k + 1 < gears; ++k) w->w_up[k] = ep->w_max;
+#ifdef SIM_LAP_TRACE
+      fprintf(stderr, "UPSHIFT pass %d: eq. (14) not solved (%s): n_max\n", pass, e2.msg);
+#endif
     }
+#ifdef SIM_LAP_TRACE
+    for (int k = 0; k + 1 < gears; ++k)
+      fprintf(stderr, "UPSHIFT pass %d gear %d: %.1f rpm\n", pass, k + 1, w->w_up[k] / SIM_RPM_TO_RAD_S);
+#endif
     if (pass) w->w_start_accel = ws;
     else w->w_start_lap = ws;
   }
@@ -166,17 +174,25 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
     /* eq. (119): ignition cut, engine decoupled for Δt_shift */
     double E0 = kinetic(w, c);
     c->mode = MODE_UPSHIFT, c->shift_end = c->t + dt_shift, c->last_shift = c->t;
+#ifdef SIM_LAP_TRACE
+    fprintf(stderr, "UP t=%.4f lap=%d s=%.3f gear=%d we=%.3f\n", c->t, c->lap, c->s, c->gear + 1, we);
+#endif
     c->E_shift += E0 - kinetic(w, c);
     c->shifts++;
     return;
   }
-  /* eq. (120) §3.3: no downshift at part throttle. Off the throttle means
-   * below 5 %, not exactly 0: the pedal touches 0 only where the pedal law
-   * clamps it, so whether a downshift after braking happened hung on a pedal
-   * at 0.000 or 0.006 (gen_endurance_3, 582 m: 50 ms in a lap, laps 2-4
-   * 0.1 % apart, a step of 3e-4 in the scan of the ratios) */
-  int part = c->throttle > 0.05 && c->throttle < 1 - 1e-9;
-  if (c->gear > 0 && we <= w->w_down[c->gear] && !part && can) {
+  /* §3.3: "the shifting system performs a gear change when the engine speed
+   * reaches a lower or upper limit", whatever the pedal does. A rule of no
+   * downshift at part throttle (here until now, not the thesis') made the
+   * gear hang on the order of two crossings after braking: the rising pedal
+   * passing 5 % and the engine falling through the downshift speed. Where
+   * the two fell within a few ms, a 1e-4 change of a ratio decided whether
+   * the car downshifted then or stayed in the higher gear until the pedal
+   * reached 100 % (gen_endurance_2, 723 m: 5th gear kept, 55 ms in each lap,
+   * a step of 8.5e-4 in the scan of r5 at +0.5 %). Eq. (123)'s downshift
+   * speed already keeps a downshift from being undone at once (eq. 124), and
+   * `can` keeps Δt_shift between shifts. */
+  if (c->gear > 0 && we <= w->w_down[c->gear] && can) {
     /* eq. (120): momentum of car, wheels and engine kept */
     const sim_engine_params *ep = sim_engine_params_of(w->e);
     double R2 = w->R * w->R, ik = w->ratio[c->gear], ip = w->ratio[c->gear - 1];
@@ -185,6 +201,9 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
     double dnm = w->m + (ip * ip * ep->inertia + w->v.wheel_inertia) / R2;
     c->ux *= num / dnm;
     c->gear -= 1, c->last_shift = c->t;
+#ifdef SIM_LAP_TRACE
+    fprintf(stderr, "DOWN t=%.4f lap=%d s=%.3f gear=%d we=%.3f thr=%.4f\n", c->t, c->lap, c->s, c->gear + 1, we, c->throttle);
+#endif
     c->down_into[c->gear]++;
     c->E_shift += E0 - kinetic(w, c);
     c->shifts++;
@@ -195,5 +214,8 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
     double E0 = kinetic(w, c);
     c->mode = MODE_LAUNCH;
     c->E_shift += E0 - kinetic(w, c);
+#ifdef SIM_LAP_TRACE
+    fprintf(stderr, "RELAUNCH t=%.4f lap=%d s=%.3f\n", c->t, c->lap, c->s);
+#endif
   }
 }
