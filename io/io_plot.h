@@ -28,6 +28,12 @@ typedef struct {
   double y_lo, y_hi; /* left-axis range when y_hi > y_lo (room for the legend); else from the data */
 } io_plot_spec;
 
+/* The axis range of spec's series: x (axis_x 1) or the left/right y axis
+ * (right 0/1), finite values only, y padded by 5 %. Values equal to 1e-9 of
+ * their size (or none) get mean ± max(1, 5 % of it): PLplot cannot tick a
+ * span of a few ulps. */
+void io_plot_range(const io_plot_spec *spec, int right, double *lo, double *hi, int axis_x);
+
 /* Writes spec as a 1000×650 PNG to path. Returns 0, or -1 if PLplot could not
  * open the file. */
 int io_plot_png(const io_plot_spec *spec, const char *path);

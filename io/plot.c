@@ -16,7 +16,7 @@ static const PLINT GRN[] = {255, 0, 119, 39, 160, 127, 103, 86, 190, 189, 127};
 static const PLINT BLU[] = {255, 0, 180, 40, 44, 14, 189, 75, 207, 34, 127};
 #define N_COLOURS ((int)(sizeof RED / sizeof RED[0]))
 
-static void range(const io_plot_spec *s, int right, double *lo, double *hi, int axis_x) {
+void io_plot_range(const io_plot_spec *s, int right, double *lo, double *hi, int axis_x) {
   *lo = HUGE_VAL, *hi = -HUGE_VAL;
   for (int k = 0; k < s->n_series; ++k) {
     const io_plot_series *p = &s->series[k];
@@ -25,7 +25,17 @@ static void range(const io_plot_spec *s, int right, double *lo, double *hi, int 
     for (int i = 0; i < p->n; ++i)
       if (isfinite(v[i])) *lo = fmin(*lo, v[i]), *hi = fmax(*hi, v[i]);
   }
-  if (!(*hi > *lo)) *lo -= 1.0, *hi += 1.0;
+  /* A span of a few ulps is no span: PLplot picks a tick interval from it,
+   * and below half an ulp of the values `tick += step` no longer moves, so
+   * c_plaxes loops drawing the same tick until cairo runs out of time
+   * (analytic_steps.png of a box whose steps agree to 1e-16). Such a range
+   * is drawn as the equal values it is, around their mean. */
+  double mid = 0.5 * (*lo + *hi), mag = fmax(fabs(*lo), fabs(*hi));
+  if (!(*hi - *lo > 1e-9 * mag)) {
+    double half = isfinite(mid) ? fmax(1.0, 0.05 * fabs(mid)) : 1.0;
+    if (!isfinite(mid)) mid = 0.0; /* no finite value at all */
+    *lo = mid - half, *hi = mid + half;
+  }
   double pad = axis_x ? 0.0 : 0.05 * (*hi - *lo);
   *lo -= pad, *hi += pad;
 }
@@ -63,8 +73,8 @@ int io_plot_png(const io_plot_spec *s, const char *path) {
   pladv(0);
   plvpor(0.13, s->y2_label ? 0.86 : 0.95, 0.14, 0.88);
   double x0, x1, y0, y1;
-  range(s, 0, &x0, &x1, 1);
-  range(s, 0, &y0, &y1, 0);
+  io_plot_range(s, 0, &x0, &x1, 1);
+  io_plot_range(s, 0, &y0, &y1, 0);
   if (s->y_hi > s->y_lo) y0 = s->y_lo, y1 = s->y_hi;
   plcol0(1);
   plschr(0.0, 1.1);
@@ -81,7 +91,7 @@ int io_plot_png(const io_plot_spec *s, const char *path) {
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1) {
       if (!s->y2_label) break;
-      range(s, 1, &y0, &y1, 0);
+      io_plot_range(s, 1, &y0, &y1, 0);
       plcol0(1);
       plwind(x0, x1, y0, y1);
       plbox("", 0.0, 0, "cmstv", 0.0, 0);

@@ -24,6 +24,9 @@ endfunction()
 dogbox_test(test_engine)
 dogbox_test(test_analytic)
 dogbox_test(test_optimise)
+# the plots' axis ranges; a hang in PLplot's tick loop is a failure, not a wait
+dogbox_test(test_plot)
+set_tests_properties(test_plot PROPERTIES TIMEOUT 120)
 dogbox_test(test_config)
 # every refusal of the track, cone map, spectrum and material readers
 dogbox_test(test_readers)
