@@ -158,19 +158,22 @@ static int run(int argc, char **argv, int procedure) {
            res->search.objective, res->search.start_objective, res->search.evaluations,
            res->search.rough_evaluations, res->search.failed, car.optimiser.seed);
     printf("  gear  ratio");
-    if (sensitivity) printf("    within %.2g %% of the optimum", 100 * car.optimiser.sensitivity_loss);
+    if (sensitivity)
+      printf("    range over the gearboxes within %.2g %% of the best (ends set by)",
+             100 * car.optimiser.sensitivity_loss);
     printf("\n");
     for (int k = 0; k < gears; ++k) {
       printf("  %4d  %6.3f", k + 1, best[k]);
       if (sensitivity)
-        printf("    %6.3f .. %6.3f  (-%.1f %% / +%.1f %%)", res->lo[k], res->hi[k],
-               100 * (1 - res->lo[k] / best[k]), 100 * (res->hi[k] / best[k] - 1));
+        printf("    %6.3f .. %6.3f  (-%.1f %% / +%.1f %%; %s / %s)", res->lo[k], res->hi[k],
+               100 * (1 - res->lo[k] / best[k]), 100 * (res->hi[k] / best[k] - 1),
+               sim_sens_limit_name(res->sens.lo_limit[k]), sim_sens_limit_name(res->sens.hi_limit[k]));
       printf("\n");
     }
     if (sensitivity)
-      printf("  (%d more evaluations; a ratio inside its interval is as good as the optimum to "
-             "the lap times' precision)\n",
-             res->sensitivity_evaluations);
+      printf("  (%d more evaluations; the set is every gearbox with an objective of at most "
+             "%.4f s: a ratio's interval is its extent over that set, the others free)\n",
+             res->sensitivity_evaluations, res->sens.limit);
     for (int j = 0; j < res->n_tracks; ++j) {
       printf("  %s: %.3f s, downshift (%s) rpm", res->track_name[j], jb->lap_s[j],
              jb->double_shift[j] ? "2·Δt_shift" : "Δt_shift");

@@ -88,7 +88,8 @@ typedef struct {
   int target;          /* design_target or a track index */
   int gears;           /* 0: the car's optimiser.gears */
   const double *start; /* NULL: the analytic optimum of eq. (21) with eq. (30) */
-  int sensitivity;     /* 1: how far each ratio may move (optimiser.sensitivity_loss) */
+  int sensitivity;     /* 1: each ratio's range over the gearboxes within
+                        * optimiser.sensitivity_loss of the best */
   int judge;           /* 1: the optimum and the car's baseline.ratios on every event */
 } design_optimise_in;
 
@@ -101,8 +102,11 @@ typedef struct {
   double start[SIM_MAX_GEARS];
   sim_opt_result search;       /* the optimum, its objective and the history */
   int have_sensitivity;
+  /* the near-optimal set's extent per ratio (sim_opt_sensitivity): lo/hi and
+   * sensitivity_evaluations repeat sens.lo, sens.hi and sens.evaluations */
   double lo[SIM_MAX_GEARS], hi[SIM_MAX_GEARS];
   int sensitivity_evaluations;
+  sim_opt_sensitivity_result sens;
   int have_judgement;
   design_judgement optimum, baseline;
 } design_optimise_result;

@@ -391,10 +391,15 @@ static dogbox_status finish(dogbox_ctx *ctx, design_env *env, const design_car *
     search_params(car, m, out->search.ratios, &p);
     p.threads = env->threads;
     eval_ctx c = {env, out->target};
-    st = sim_opt_sensitivity(&p, evaluate, &c, out->search.ratios, out->search.objective,
-                             car->optimiser.sensitivity_loss, out->lo, out->hi,
-                             &out->sensitivity_evaluations, err);
+    /* the box of the sensitivity is the search's start: the same start
+     * (the analytic optimum, or the caller's) for every seed */
+    memcpy(p.start, out->start, (size_t)m * sizeof(double));
+    st = sim_opt_sensitivity(&p, evaluate, &c, &out->search, car->optimiser.sensitivity_loss,
+                             &out->sens, err);
     if (st) return dogbox_error_within(err, "sensitivity");
+    memcpy(out->lo, out->sens.lo, sizeof out->lo);
+    memcpy(out->hi, out->sens.hi, sizeof out->hi);
+    out->sensitivity_evaluations = out->sens.evaluations;
     out->have_sensitivity = 1;
   }
   if (judged) {

@@ -142,15 +142,38 @@ json_t *io_json_teeth(const design_teeth_result *s) {
 
 /* ------------------------------------------------------------ optimiser */
 
+/* per gear: the range of the ratio over the near-optimal set
+ * (sim_opt_sensitivity), what set each end, and the gearbox evaluated there */
 static json_t *sensitivity_json(const design_optimise_result *r) {
   json_t *s = json_array();
+  const sim_opt_sensitivity_result *v = &r->sens;
   for (int k = 0; k < r->gears; ++k) {
     json_t *g = json_object();
     json_object_set_new(g, "low", json_real(r->lo[k]));
     json_object_set_new(g, "high", json_real(r->hi[k]));
+    if (r->have_sensitivity) {
+      json_object_set_new(g, "low_set_by", json_string(sim_sens_limit_name(v->lo_limit[k])));
+      json_object_set_new(g, "high_set_by", json_string(sim_sens_limit_name(v->hi_limit[k])));
+      json_object_set_new(g, "low_gearbox", reals(v->lo_ratios[k], r->gears));
+      json_object_set_new(g, "high_gearbox", reals(v->hi_ratios[k], r->gears));
+      json_object_set_new(g, "low_objective_s", json_real(v->lo_objective[k]));
+      json_object_set_new(g, "high_objective_s", json_real(v->hi_objective[k]));
+    }
     json_array_append_new(s, g);
   }
   return s;
+}
+
+#define SENSITIVITY_MEANING                                                                   \
+  "for each ratio, its lowest and highest value over every gearbox (eq. 197) whose "         \
+  "objective is at most sensitivity_limit_s = best x (1 + sensitivity_loss), the other "     \
+  "ratios free; each end is the gearbox low_gearbox/high_gearbox evaluated on the laps; an " \
+  "end set by the search box (start/1.5 .. 1.5 x start) is a ratio the objective does not bound"
+
+static void sensitivity_meaning(json_t *o, const design_optimise_result *r) {
+  json_object_set_new(o, "sensitivity_meaning", json_string(SENSITIVITY_MEANING));
+  json_object_set_new(o, "sensitivity_limit_s", json_real(r->sens.limit));
+  json_object_set_new(o, "sensitivity_evaluations", json_integer(r->sensitivity_evaluations));
 }
 
 static json_t *step_json(const design_optimise_result *f, const design_procedure_step *s) {
@@ -183,7 +206,10 @@ json_t *io_json_optimise(const design_car *car, const design_optimise_result *r,
   json_object_set_new(o, "evaluations", json_integer(r->search.evaluations));
   json_object_set_new(o, "seed", json_integer(car->optimiser.seed));
   json_object_set_new(o, "history_csv", history_csv ? json_string(history_csv) : json_null());
-  if (r->have_sensitivity) json_object_set_new(o, "sensitivity", sensitivity_json(r));
+  if (r->have_sensitivity) {
+    json_object_set_new(o, "sensitivity", sensitivity_json(r));
+    sensitivity_meaning(o, r);
+  }
   if (proc) {
     json_t *steps = json_array();
     for (int k = 0; k < proc->n_steps; ++k)
@@ -219,9 +245,7 @@ json_t *io_json_optimiser_design(const design_car *car, const design_optimise_re
                                  const design_teeth_result *t) {
   int m = r->gears;
   const sim_opt_result *res = &r->search;
-  json_t *o = json_object(), *sv = json_array(), *trk = json_array();
-  for (int k = 0; k < m; ++k)
-    json_array_append_new(sv, json_pack("{sfsf}", "low", r->lo[k], "high", r->hi[k]));
+  json_t *o = json_object(), *sv = sensitivity_json(r), *trk = json_array();
   for (int j = 0; j < r->n_tracks; ++j) json_array_append_new(trk, json_string(r->track_name[j]));
   json_object_set_new(o, "tracks", trk);
   json_object_set_new(o, "start", reals(r->start, m));
@@ -233,6 +257,7 @@ json_t *io_json_optimiser_design(const design_car *car, const design_optimise_re
   json_object_set_new(o, "seed", json_integer(car->optimiser.seed));
   json_object_set_new(o, "sensitivity_loss", json_real(car->optimiser.sensitivity_loss));
   json_object_set_new(o, "sensitivity", sv);
+  if (r->have_sensitivity) sensitivity_meaning(o, r);
   json_object_set_new(o, "optimised", judge_json(r, m, res->ratios, &r->optimum));
   json_object_set_new(o, "baseline", judge_json(r, (int)car->baseline_ratios_len,
                                                 car->baseline_ratios, &r->baseline));

@@ -190,16 +190,23 @@ static void optimum(FILE *f, const design_car *car, const design_result *d) {
   if (res->start_failed)
     fprintf(f, "The start gearbox could not be driven (%s); the search drew around it all the "
                "same.\n\n", res->first_failure);
-  fprintf(f, "| gear | ratio | objective within %.2g %% for | shown as |\n|---|---|---|---|\n",
+  fprintf(f, "| gear | ratio | range over the gearboxes within %.2g %% | shown as | ends set by |\n"
+             "|---|---|---|---|---|\n",
           100 * car->optimiser.sensitivity_loss);
   for (int k = 0; k < m; ++k)
-    fprintf(f, "| %d | %.3f | %.3f – %.3f | −%.1f %% / +%.1f %% |\n", k + 1, res->ratios[k],
-            o->lo[k], o->hi[k], 100 * (1 - o->lo[k] / res->ratios[k]),
-            100 * (o->hi[k] / res->ratios[k] - 1));
-  fprintf(f, "\nThe optimum is flat (thesis §6): any ratio inside its interval, the others held, "
-             "is as good to within %.2g %% of the objective; reading more digits into a ratio "
-             "than this is reading noise (%d more evaluations).\n\n",
-          100 * car->optimiser.sensitivity_loss, o->sensitivity_evaluations);
+    fprintf(f, "| %d | %.3f | %.3f – %.3f | −%.1f %% / +%.1f %% | %s / %s |\n", k + 1,
+            res->ratios[k], o->lo[k], o->hi[k], 100 * (1 - o->lo[k] / res->ratios[k]),
+            100 * (o->hi[k] / res->ratios[k] - 1), sim_sens_limit_name(o->sens.lo_limit[k]),
+            sim_sens_limit_name(o->sens.hi_limit[k]));
+  fprintf(f, "\nThe optimum is a flat valley (thesis §6): the intervals are the extent of the "
+             "whole set of gearboxes (eq. 197) whose objective is within %.2g %% of the best, "
+             "≤ %.4f s. Ratio k's interval runs from its lowest to its highest value over that "
+             "set, the other ratios free (each end is a gearbox evaluated on the laps, in "
+             "results.json); it is not how far one ratio moves with the others held. Any two "
+             "seeds that reach the valley find the same set, wherever in it they stop. An end "
+             "set by the search box (start/1.5 to 1.5·start) is a ratio the objective does not "
+             "bound (%d more evaluations).\n\n",
+          100 * car->optimiser.sensitivity_loss, o->sens.limit, o->sensitivity_evaluations);
   fprintf(f, "Downshift speeds per track (eq. 123, %s):\n\n",
           car->optimiser.downshift ? "the faster of Δt_shift and 2·Δt_shift per track"
                                    : "lap.downshift_shift_times");

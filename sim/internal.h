@@ -11,6 +11,12 @@ int sim_brent(double (*fn)(double, void *), void *ctx, double lo, double hi, dou
 
 #include "sim.h"
 
+/* optimise.c: the optimiser's parameter check, and eq. (197) with its
+ * rounding allowance (each ratio positive, at least crit·(1 − 1e-9) times
+ * the next), shared with the sensitivity (optimise_sensitivity.c) */
+dogbox_status sim_opt_check_params(const sim_opt_params *p, dogbox_error *err);
+int sim_opt_feasible(const double *r, int gears, double crit);
+
 #include "tyre_mf.h" /* sim_mf, sim_mf_fx, sim_mf_fy */
 void sim_mf_init(const sim_tyre_params *t, double Fz, sim_mf *c);
 /* the same for a tyre that carries no longitudinal force this step (a free

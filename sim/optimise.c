@@ -1,5 +1,5 @@
 /* optimise.c — the stochastic gear-ratio search of thesis §4 (eq. 196–206),
- * its sensitivity report, and the event points of eq. (1)–(3).
+ * and the event points (the sensitivity: optimise_sensitivity.c) of eq. (1)–(3).
  *
  * The random numbers are GSL's (gsl_rng_mt19937, gsl_ran_beta); the
  * parallel evaluation is OpenMP. Nothing here knows what the objective is:
@@ -35,7 +35,7 @@ void sim_opt_params_default(sim_opt_params *p) {
  * analytic optimum's steps sit exactly on it when U_max is low) */
 #define CRIT_TOL (1 - 1e-9)
 
-static dogbox_status check_params(const sim_opt_params *p, dogbox_error *err) {
+dogbox_status sim_opt_check_params(const sim_opt_params *p, dogbox_error *err) {
   if (p->gears < 1 || p->gears > SIM_MAX_GEARS) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "the optimiser needs 1 to %d gears (got %d)",
                        SIM_MAX_GEARS, p->gears);
@@ -63,7 +63,7 @@ static dogbox_status check_params(const sim_opt_params *p, dogbox_error *err) {
 }
 
 /* eq. (197) */
-static int feasible(const double *r, int gears, double crit) {
+int sim_opt_feasible(const double *r, int gears, double crit) {
   for (int k = 0; k < gears; ++k) {
     if (!(r[k] > 0)) return 0;
     if (k && !(r[k - 1] / r[k] >= crit * CRIT_TOL)) return 0;
@@ -135,7 +135,7 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
                           sim_opt_progress_fn prog, void *prog_ctx, sim_opt_result *out,
                           dogbox_error *err) {
   memset(out, 0, sizeof *out);
-  dogbox_status st = check_params(p, err);
+  dogbox_status st = sim_opt_check_params(p, err);
   if (st) return st;
   const int m = p->gears, N = p->evaluations;
   out->history_best = malloc((size_t)N * sizeof(double));
@@ -228,8 +228,8 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
           c[j].r[k] = beta_draw(rng, lo, mean[k], hi, precise ? p->exponent_precise
                                                               : p->exponent_rough);
         }
-        if (!feasible(c[j].r, m, p->ratio_crit)) ++out->rejected;
-      } while (!feasible(c[j].r, m, p->ratio_crit));
+        if (!sim_opt_feasible(c[j].r, m, p->ratio_crit)) ++out->rejected;
+      } while (!sim_opt_feasible(c[j].r, m, p->ratio_crit));
     }
     evaluate_round(c, nb, m, f, ctx, p->threads);
     for (int j = 0; j < nb; ++j, ++n) {
@@ -279,76 +279,6 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
   memcpy(out->ratios, best, (size_t)m * sizeof(double));
   free(c);
   gsl_rng_free(rng);
-  return 0;
-}
-
-/* ------------------------------------------------------------ sensitivity */
-
-/* Along gear k in direction dir (+1/−1): the farthest ratio whose objective
- * stays within limit. Steps double from 0.25 %, then 5 bisections. */
-static double reach(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx, int thread,
-                    const double *ratios, int k, int dir, double limit, int *evals) {
-  const int m = p->gears;
-  /* eq. (197) fences: the neighbours, or a generous 50 % at the ends */
-  double fence = dir > 0 ? (k > 0 ? ratios[k - 1] / p->ratio_crit : 1.5 * ratios[k])
-                         : (k + 1 < m ? ratios[k + 1] * p->ratio_crit : ratios[k] / 1.5);
-  double r[SIM_MAX_GEARS];
-  memcpy(r, ratios, (size_t)m * sizeof(double));
-  double good = ratios[k], bad = NAN;
-  for (double step = 0.0025; step < 1.0; step *= 2) {
-    double x = ratios[k] * (1 + dir * step);
-    if ((dir > 0 && x >= fence) || (dir < 0 && x <= fence)) {
-      x = fence;
-    }
-    r[k] = x;
-    double o = INFINITY;
-    dogbox_error e;
-    int ok = feasible(r, m, p->ratio_crit) && f(ctx, thread, m, r, &o, &e) == 0;
-    ++*evals;
-    if (!ok || !(o <= limit)) {
-      bad = x;
-      break;
-    }
-    good = x;
-    if (x == fence) return good; /* the constraint, not the objective, bounds it */
-  }
-  if (isnan(bad)) return good;
-  for (int it = 0; it < 5; ++it) {
-    double x = 0.5 * (good + bad);
-    r[k] = x;
-    double o = INFINITY;
-    dogbox_error e;
-    int ok = feasible(r, m, p->ratio_crit) && f(ctx, thread, m, r, &o, &e) == 0;
-    ++*evals;
-    if (ok && o <= limit) good = x;
-    else bad = x;
-  }
-  return good;
-}
-
-dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
-                        const double *ratios, double objective, double loss, double *lo,
-                        double *hi, int *evals, dogbox_error *err) {
-  dogbox_status st = check_params(p, err);
-  if (st) return st;
-  if (!(loss > 0) || !isfinite(objective))
-    return dogbox_fail(err, DOGBOX_BAD_INPUT,
-                       "the sensitivity needs a loss > 0 and a finite objective");
-  const int m = p->gears, tasks = 2 * m;
-  const double limit = objective * (1 + loss);
-  int total = 0;
-  int nt = par_threads(p->threads, tasks);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1) reduction(+ : total)
-  for (int t = 0; t < tasks; ++t) {
-    int k = t / 2, dir = t % 2 ? 1 : -1, e = 0;
-    double x = ratios[k];
-    if (!(p->fix_last && k == m - 1)) x = reach(p, f, ctx, omp_get_thread_num(), ratios, k, dir,
-                                                limit, &e);
-    if (dir > 0) hi[k] = x;
-    else lo[k] = x;
-    total += e;
-  }
-  if (evals) *evals = total;
   return 0;
 }
 

@@ -84,16 +84,42 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
                           dogbox_error *err);
 void sim_opt_result_free(sim_opt_result *r);
 
-/* How far each ratio of an optimum can move, the others held, before the
- * objective worsens by `loss` (relative, e.g. 0.001 for 0.1 %): lo[k] <=
- * ratios[k] <= hi[k] is the interval found (the search steps out by doubling
- * relative steps from 0.25 % and then bisects; it stops at the eq. (197)
- * neighbours, and a fixed last ratio gets lo = hi = its value). The 2·gears
- * searches run in parallel; *evals receives the evaluations made. A
- * candidate that cannot be driven counts as worse. */
+/* The sensitivity of an optimum (issue 14): the near-optimal set is every
+ * gearbox that satisfies eq. (197) (and keeps a fixed last ratio) with an
+ * objective at most limit = f* (1 + loss), f* the search's best; lo[k] and
+ * hi[k] are the lowest and highest ratio k takes over that set, the other
+ * ratios free (a profile of the set, not a move of one ratio from one
+ * optimum: the objective is a flat valley, and two seeds stop at different
+ * points of it). Each end is found by a walk on the real objective, the
+ * others placed on the valley floor by a quadratic surrogate fitted to the
+ * search's history and the walk's evaluations; lo_ratios/hi_ratios is the
+ * gearbox evaluated at that end, within the limit. A ratio the objective does
+ * not bound stops at the search box (start/1.5 .. 1.5·start, stretched to
+ * hold the optimum: the same for every seed). Method and its cost:
+ * sim/optimise_sensitivity.c. */
+enum { SIM_SENS_OBJECTIVE, SIM_SENS_ORDER, SIM_SENS_BOX, SIM_SENS_FIXED };
+typedef struct {
+  double limit;                       /* f* (1 + loss), the objective's bound */
+  double lo[SIM_MAX_GEARS], hi[SIM_MAX_GEARS];
+  /* what ended each walk: SIM_SENS_OBJECTIVE (the objective reached the
+   * limit, to 0.1 % of the ratio), _ORDER (eq. 197 against a bound of another
+   * gear), _BOX (the search box), _FIXED (a fixed last ratio) */
+  int lo_limit[SIM_MAX_GEARS], hi_limit[SIM_MAX_GEARS];
+  double lo_ratios[SIM_MAX_GEARS][SIM_MAX_GEARS], hi_ratios[SIM_MAX_GEARS][SIM_MAX_GEARS];
+  double lo_objective[SIM_MAX_GEARS], hi_objective[SIM_MAX_GEARS];
+  double box_lo[SIM_MAX_GEARS], box_hi[SIM_MAX_GEARS];
+  int evaluations;                    /* real evaluations made by the walks */
+} sim_opt_sensitivity_result;
+
+/* p: the search's parameters (its start sets the box); search: its result
+ * with the history. The 2·(free gears) walks run in parallel on p->threads;
+ * the result does not depend on their number. A candidate that cannot be
+ * driven counts as outside the set. */
 dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
-                        const double *ratios, double objective, double loss, double *lo,
-                        double *hi, int *evals, dogbox_error *err);
+                                  const sim_opt_result *search, double loss,
+                                  sim_opt_sensitivity_result *out, dogbox_error *err);
+/* "objective", "eq. (197)", "search box", "fixed" */
+const char *sim_sens_limit_name(int limit);
 
 /* Formula Student dynamic-event points, eq. (1)–(3) (FSG rules): t_team and
  * the fastest team's t_min, s. The fastest team is at least as fast as this

@@ -1,5 +1,6 @@
 /* test_optimise.c — the stochastic ratio search of thesis §4 on cheap
- * objectives with known optima, its reproducibility, its sensitivity report
+ * objectives with known optima, its reproducibility, its sensitivity (the
+ * extent of the near-optimal set, on a flat valley with a known ellipsoid)
  * and the event points of eq. (1)–(3).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
@@ -180,27 +181,163 @@ static void bad_parameters_refused(void **st) {
   assert_int_equal(sim_opt_run(&p, bowl_eval, &b, NULL, NULL, &r, &e), DOGBOX_BAD_INPUT);
 }
 
-/* For the bowl 1 + c (x/r*−1)², a loss L is reached at x = r*(1 ± √(L/c)). */
+/* For the bowl 1 + c (x/r*−1)², a loss L is reached at x = r*(1 ± √(L/c));
+ * the bowl is separable, so the profile of the set is that too. */
 static void sensitivity_matches_bowl(void **st) {
   (void)st;
   sim_opt_params p;
   setup(&p);
-  memcpy(p.start, TARGET, sizeof TARGET);
   bowl b = {4.0, INFINITY};
-  double lo[4], hi[4];
-  int ev = 0;
+  sim_opt_result r;
+  sim_opt_sensitivity_result sr;
   dogbox_error e;
   const double L = 0.01, d = sqrt(L / b.c); /* 5 % */
-  assert_int_equal(sim_opt_sensitivity(&p, bowl_eval, &b, TARGET, 1.0, L, lo, hi, &ev, &e), 0);
-  assert_true(ev > 0);
+  assert_int_equal(sim_opt_run(&p, bowl_eval, &b, NULL, NULL, &r, &e), 0);
+  assert_int_equal(sim_opt_sensitivity(&p, bowl_eval, &b, &r, L, &sr, &e), 0);
+  assert_true(sr.evaluations > 0);
   for (int k = 0; k < 3; ++k) {
-    /* the neighbours' eq. (197) fences may bind before the bowl does */
-    double up = fmin(TARGET[k] * (1 + d), k ? TARGET[k - 1] / p.ratio_crit : INFINITY);
-    double dn = fmax(TARGET[k] * (1 - d), TARGET[k + 1] * p.ratio_crit);
-    assert_true(fabs(hi[k] - up) < 0.05 * d * TARGET[k]);
-    assert_true(fabs(lo[k] - dn) < 0.05 * d * TARGET[k]);
+    if (fabs(sr.hi[k] - TARGET[k] * (1 + d)) > 0.05 * d * TARGET[k] ||
+        fabs(sr.lo[k] - TARGET[k] * (1 - d)) > 0.05 * d * TARGET[k])
+      fail_msg("gear %d: %.4f..%.4f, expected %.4f..%.4f", k + 1, sr.lo[k], sr.hi[k],
+               TARGET[k] * (1 - d), TARGET[k] * (1 + d));
+    assert_int_equal(sr.lo_limit[k], SIM_SENS_OBJECTIVE);
   }
-  assert_true(lo[3] == TARGET[3] && hi[3] == TARGET[3]); /* fixed */
+  assert_true(sr.lo[3] == TARGET[3] && sr.hi[3] == TARGET[3]); /* fixed */
+  assert_int_equal(sr.lo_limit[3], SIM_SENS_FIXED);
+  sim_opt_result_free(&r);
+}
+
+/* A flat valley in log ratios (issue 14: the lap objective's optimum is one),
+ * u = ln(r/r*):
+ *   f = 1 + A (u1 − u2)² + B (u1 + u2)² + C u3² (+ a lap-like noise of 1e-4),
+ * or with `flat`, f = 1 + C (u2² + u3²), which does not depend on r1 at all.
+ * The set f ≤ 1 + L is an ellipsoid; the profile half-width of u_k is
+ * √(L (Q⁻¹)_kk), Q the quadratic form: for u1 and u2 √(L (A+B) / (4AB)),
+ * for u3 √(L/C). */
+static const double VALLEY_R[4] = {12.0, 9.6, 8.1, 7.1};
+#define VA 10.0
+#define VB 0.0111
+#define VC 1.0
+#define VL 0.001
+typedef struct {
+  int flat;
+  double noise; /* amplitude, relative */
+} valley;
+
+static int valley_eval(void *ctx, int thread, int gears, const double *r, double *obj,
+                       dogbox_error *err) {
+  (void)thread, (void)gears, (void)err;
+  const valley *v = ctx;
+  double u[3];
+  for (int k = 0; k < 3; ++k) u[k] = log(r[k] / VALLEY_R[k]);
+  double f = v->flat ? 1 + VC * (u[1] * u[1] + u[2] * u[2])
+                     : 1 + VA * (u[0] - u[1]) * (u[0] - u[1]) + VB * (u[0] + u[1]) * (u[0] + u[1]) +
+                           VC * u[2] * u[2];
+  /* deterministic and rough at the 1e-5 scale of the ratios, as the laps are */
+  f += v->noise * sin(1e5 * (r[0] + 2.1 * r[1] + 3.3 * r[2]));
+  *obj = f;
+  return 0;
+}
+
+static void valley_search(const valley *v, unsigned long seed, sim_opt_params *p, sim_opt_result *r,
+                          sim_opt_sensitivity_result *sr) {
+  setup(p);
+  p->seed = seed;
+  /* setup()'s long search: its best is within ~1e-5 of the valley's floor
+   * (as the design's two seeds agree to 3e-6), but anywhere along it */
+  dogbox_error e;
+  assert_int_equal(sim_opt_run(p, valley_eval, (void *)v, NULL, NULL, r, &e), 0);
+  assert_int_equal(sim_opt_sensitivity(p, valley_eval, (void *)v, r, VL, sr, &e), 0);
+  printf("# seed %lu: optimum %.4f %.4f %.4f (f - 1 = %.2e), %d more evaluations\n", seed,
+         r->ratios[0], r->ratios[1], r->ratios[2], r->objective - 1, sr->evaluations);
+  for (int k = 0; k < 3; ++k)
+    printf("#   gear %d: %.4f (%s) .. %.4f (%s)\n", k + 1, sr->lo[k],
+           sim_sens_limit_name(sr->lo_limit[k]), sr->hi[k], sim_sens_limit_name(sr->hi_limit[k]));
+  /* every end is a real evaluation within the limit: its witness gearbox
+   * obeys eq. (197), holds the end's ratio, and its objective is in the set */
+  for (int k = 0; k < 3; ++k)
+    for (int side = 0; side < 2; ++side) {
+      const double *w = side ? sr->hi_ratios[k] : sr->lo_ratios[k];
+      double o;
+      assert_int_equal(valley_eval((void *)v, 0, 4, w, &o, &e), 0);
+      assert_true(o <= sr->limit);
+      assert_true(o == (side ? sr->hi_objective[k] : sr->lo_objective[k]));
+      assert_true(w[k] == (side ? sr->hi[k] : sr->lo[k]));
+      for (int j = 1; j < 4; ++j) assert_true(w[j - 1] / w[j] >= p->ratio_crit * (1 - 1e-9));
+      assert_true(w[3] == VALLEY_R[3]);
+    }
+}
+
+/* Two seeds stop at different points of the valley; the intervals of the set
+ * agree with the ellipsoid's to 5 % of their width each, so with each other
+ * within 10 % (issue 14). The old rule (one ratio moved from the optimum)
+ * gave u1 ± √(L/(A+B)) = ±1 % against the set's ±15 %. */
+static void sensitivity_walks_the_valley(void **st) {
+  (void)st;
+  valley v = {0, 1e-4 / 2};
+  double lo[2][3], hi[2][3];
+  for (int s = 0; s < 2; ++s) {
+    sim_opt_params p;
+    sim_opt_result r;
+    sim_opt_sensitivity_result sr;
+    valley_search(&v, (unsigned long)(1 + s), &p, &r, &sr);
+    /* the set is f ≤ limit = f* (1 + L): f − 1 ≤ limit − 1, the search's
+     * f* a little above the valley's 1 */
+    const double Lk = sr.limit - 1;
+    const double h12 = sqrt(Lk * (VA + VB) / (4 * VA * VB)), h3 = sqrt(Lk / VC);
+    const double half[3] = {h12, h12, h3};
+    for (int k = 0; k < 3; ++k) {
+      double elo = VALLEY_R[k] * exp(-half[k]), ehi = VALLEY_R[k] * exp(half[k]);
+      double w = ehi - elo;
+      if (fabs(sr.lo[k] - elo) > 0.05 * w || fabs(sr.hi[k] - ehi) > 0.05 * w)
+        fail_msg("seed %d gear %d: %.4f..%.4f, the ellipsoid's %.4f..%.4f (width %.4f)", s + 1,
+                 k + 1, sr.lo[k], sr.hi[k], elo, ehi, w);
+      assert_int_equal(sr.lo_limit[k], SIM_SENS_OBJECTIVE);
+      assert_int_equal(sr.hi_limit[k], SIM_SENS_OBJECTIVE);
+      lo[s][k] = sr.lo[k], hi[s][k] = sr.hi[k];
+    }
+    sim_opt_result_free(&r);
+  }
+  for (int k = 0; k < 3; ++k) {
+    double w = fmin(hi[0][k] - lo[0][k], hi[1][k] - lo[1][k]);
+    assert_true(fabs(lo[0][k] - lo[1][k]) < 0.1 * w && fabs(hi[0][k] - hi[1][k]) < 0.1 * w);
+  }
+}
+
+/* A ratio the objective ignores stops at the search box, the same for every
+ * seed (start/1.5 .. 1.5·start); its lower end is eq. (197) against the second
+ * gear's own lowest value in the set: r1 ≥ ratio_crit · r2* e^(−√(L/C)). */
+static void sensitivity_flat_ratio_and_coupled_end(void **st) {
+  (void)st;
+  valley v = {1, 0};
+  for (int s = 0; s < 2; ++s) {
+    sim_opt_params p;
+    sim_opt_result r;
+    sim_opt_sensitivity_result sr;
+    valley_search(&v, (unsigned long)(3 + s), &p, &r, &sr);
+    double box_hi = fmax(1.5 * p.start[0], r.ratios[0]);
+    assert_true(fabs(sr.hi[0] / box_hi - 1) < 1e-12);
+    assert_int_equal(sr.hi_limit[0], SIM_SENS_BOX);
+    double lo1 = p.ratio_crit * VALLEY_R[1] * exp(-sqrt((sr.limit - 1) / VC));
+    if (fabs(sr.lo[0] / lo1 - 1) > 2e-3) fail_msg("seed %d: r1 from %.5f, expected %.5f", s + 3,
+                                                  sr.lo[0], lo1);
+    sim_opt_result_free(&r);
+  }
+}
+
+/* The walks share nothing: the result is the same on 1 and 3 threads. */
+static void sensitivity_same_on_any_threads(void **st) {
+  (void)st;
+  valley v = {0, 1e-4 / 2};
+  sim_opt_sensitivity_result a, b;
+  sim_opt_params p;
+  sim_opt_result r;
+  dogbox_error e;
+  valley_search(&v, 5, &p, &r, &a);
+  p.threads = 3;
+  assert_int_equal(sim_opt_sensitivity(&p, valley_eval, &v, &r, VL, &b, &e), 0);
+  assert_memory_equal(&a, &b, sizeof a);
+  sim_opt_result_free(&r);
 }
 
 /* eq. (1)–(3): the fastest team scores the maximum, a time at the window's
@@ -228,6 +365,9 @@ int main(void) {
       cmocka_unit_test(bad_parameters_refused),
       cmocka_unit_test(start_on_ratio_crit_accepted),
       cmocka_unit_test(sensitivity_matches_bowl),
+      cmocka_unit_test(sensitivity_walks_the_valley),
+      cmocka_unit_test(sensitivity_flat_ratio_and_coupled_end),
+      cmocka_unit_test(sensitivity_same_on_any_threads),
       cmocka_unit_test(event_points),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,0 +1,561 @@
+/* optimise_sensitivity.c — the sensitivity of an optimum as the extent of
+ * the whole near-optimal set (issue 14): for each ratio, the lowest and the
+ * highest value it takes over every gearbox that satisfies eq. (197) and
+ * whose objective is within `loss` of the best, the other ratios free (a
+ * profile). See sim_optimise.h.
+ *
+ * Why not the old rule (each ratio moved alone from the optimum): the lap
+ * objective is a flat valley. Two seeds stop at different points of it
+ * (61.89897 s against 61.89877 s, first gears 12.45 and 11.35 on the default
+ * car) and the one-at-a-time intervals around each point differ by up to 41 %
+ * of their width. The set itself does not depend on where a seed stopped.
+ *
+ * Method, chosen for its cost (one default-car evaluation is ~1.4 s of CPU):
+ * each of the 2 × (free gears) ends is a walk along one ratio, t = ln r_k,
+ * out from the member of the set (so far) farthest in that direction. At each
+ * t the other ratios are put at the floor of the valley as a surrogate sees
+ * it: a quadratic in the log ratios, fitted by weighted least squares (GSL
+ * gsl_multifit_wlinear) to every evaluation near the walk — the optimiser's
+ * own history first, then the walk's. The floor is the surrogate's minimum
+ * under eq. (197) and the box, a small convex QP (below). The real objective
+ * is then evaluated there and alone decides: a point within the limit
+ * extends the interval (and is its witness), one above it brackets the end,
+ * which is found by bisection in t to SENS_TOL. So about 10–20 real
+ * evaluations an end; no end is ever taken from the surrogate.
+ *
+ * A surrogate that misplaces the floor can only make an end too short (the
+ * real objective off the floor is higher): after a failure the walk refits
+ * with the failed point and tries the new floor once. The box (SENS_BOX
+ * around the start and the optimum, independent of the seed) bounds a ratio
+ * the objective does not: a first gear used only off the laps that count.
+ *
+ * The ends run in parallel on the optimiser's team; each walk uses only the
+ * history and its own evaluations, so the result does not depend on the
+ * number of threads.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_multifit.h>
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+#include "parallel.h"
+#include "sim.h"
+
+#define MAXG SIM_MAX_GEARS
+#define SENS_BOX 1.5        /* ratios searched within start/1.5 .. 1.5·start */
+#define SENS_TOL 1e-3       /* an end is located to 0.1 % of its ratio (ln r) */
+#define SENS_STEP0 0.0025   /* the walk's first step, ln r; doubled while inside */
+#define SENS_MAX_EVALS 32   /* real evaluations per end at most */
+#define SENS_TRUST 0.15     /* the surrogate is trusted this far (ln r) per step */
+/* the QP's pull to the last good point, loss units per (ln r)²: weak
+ * beside a valley's walls (~1e4 on the default car), there to keep a
+ * direction the fit finds flat (or concave) where the walk has been */
+#define SENS_RIDGE 20.0
+
+typedef struct {
+  double y[MAXG]; /* ln r of every gear */
+  double f;       /* objective, INFINITY when it could not be driven */
+} point;
+
+typedef struct {
+  point *v;
+  int n, cap;
+} pool;
+
+typedef struct {
+  const sim_opt_params *p;
+  sim_opt_eval_fn f;
+  void *ctx;
+  int m, nf;              /* gears, free gears (the first nf) */
+  double c;               /* ln ratio_crit, eq. (197) as y_j − y_j+1 ≥ c */
+  double blo[MAXG], bhi[MAXG];
+  double yfix[MAXG];      /* the optimum's ln r (a fixed gear keeps it) */
+  double rfix[MAXG];      /* the optimum's ratios */
+  double fstar, limit;    /* best objective, f* (1 + loss) */
+  double loss;
+} setup;
+
+static int pool_add(pool *P, const point *q) {
+  if (P->n == P->cap) {
+    int cap = P->cap ? 2 * P->cap : 64;
+    point *v = realloc(P->v, (size_t)cap * sizeof *v);
+    if (!v) return -1;
+    P->v = v, P->cap = cap;
+  }
+  P->v[P->n++] = *q;
+  return 0;
+}
+
+static void ratios_of(const setup *s, const double *y, double *r);
+
+/* eq. (197) with the optimiser's rounding allowance, and the box */
+static int admissible(const setup *s, const double *y) {
+  double r[MAXG];
+  ratios_of(s, y, r);
+  if (!sim_opt_feasible(r, s->m, s->p->ratio_crit)) return 0;
+  for (int j = 0; j < s->nf; ++j)
+    if (y[j] < s->blo[j] - 1e-12 || y[j] > s->bhi[j] + 1e-12) return 0;
+  return 1;
+}
+
+/* ------------------------------------------------------------ surrogate */
+
+static int n_coef(int nf) { return 1 + nf + nf * (nf + 1) / 2; }
+
+static void features(const double *z, int nf, double *phi) {
+  int q = 0;
+  phi[q++] = 1;
+  for (int i = 0; i < nf; ++i) phi[q++] = z[i];
+  for (int i = 0; i < nf; ++i)
+    for (int j = i; j < nf; ++j) phi[q++] = z[i] * z[j];
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The quadratic q(z) = q0 + gᵀz + ½ zᵀHz, z = y − centre over the free gears,
+ * in units of the loss ((f − f*) / (loss f*)), fitted to the pool by weights
+ * that fall with the distance from centre (a Gaussian whose width reaches the
+ * 3·coefficients nearest points) and, mildly, with the objective (walls far
+ * up the valley fit a quadratic badly). Returns 0, or -1 when there are too
+ * few points or GSL fails. */
+static int fit(const setup *s, const pool *P, const double *centre, double *g, double *H) {
+  const int nf = s->nf, nc = n_coef(nf);
+  int n = 0;
+  for (int i = 0; i < P->n; ++i) n += isfinite(P->v[i].f);
+  if (n < nc + 2) return -1;
+  double *d = malloc((size_t)n * sizeof *d), *ds = malloc((size_t)n * sizeof *ds);
+  int *idx = malloc((size_t)n * sizeof *idx);
+  gsl_matrix *X = gsl_matrix_alloc((size_t)n, (size_t)nc), *cov = gsl_matrix_alloc((size_t)nc, (size_t)nc);
+  gsl_vector *yv = gsl_vector_alloc((size_t)n), *w = gsl_vector_alloc((size_t)n),
+             *cf = gsl_vector_alloc((size_t)nc);
+  gsl_multifit_linear_workspace *ws = gsl_multifit_linear_alloc((size_t)n, (size_t)nc);
+  int rc = -1;
+  if (!d || !ds || !idx || !X || !cov || !yv || !w || !cf || !ws) goto done;
+  int q = 0;
+  for (int i = 0; i < P->n; ++i) {
+    if (!isfinite(P->v[i].f)) continue;
+    double s2 = 0;
+    for (int j = 0; j < nf; ++j) s2 += (P->v[i].y[j] - centre[j]) * (P->v[i].y[j] - centre[j]);
+    d[q] = ds[q] = sqrt(s2), idx[q++] = i;
+  }
+  qsort(ds, (size_t)n, sizeof *ds, cmp_double);
+  int K = 3 * nc < n ? 3 * nc : n - 1;
+  double rho = fmax(ds[K], 1e-3);
+  int useful = 0;
+  for (int r = 0; r < n; ++r) {
+    const point *pt = &P->v[idx[r]];
+    double z[MAXG], phi[1 + MAXG + MAXG * (MAXG + 1) / 2];
+    for (int j = 0; j < nf; ++j) z[j] = pt->y[j] - centre[j];
+    features(z, nf, phi);
+    for (int c = 0; c < nc; ++c) gsl_matrix_set(X, (size_t)r, (size_t)c, phi[c]);
+    double resp = (pt->f - s->fstar) / (s->loss * s->fstar);
+    double up = resp > 0 ? resp / 20 : 0;
+    double wt = exp(-(d[r] / rho) * (d[r] / rho)) / (1 + up * up);
+    if (wt > 1e-3) ++useful;
+    gsl_vector_set(yv, (size_t)r, resp);
+    gsl_vector_set(w, (size_t)r, wt + 1e-12);
+  }
+  if (useful < nc + 1) goto done;
+  double chisq;
+  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  int st = gsl_multifit_wlinear(X, w, yv, cf, cov, &chisq, ws);
+  gsl_set_error_handler(old);
+  if (st) goto done;
+  q = 1;
+  for (int i = 0; i < nf; ++i) g[i] = gsl_vector_get(cf, (size_t)q++);
+  for (int i = 0; i < nf; ++i)
+    for (int j = i; j < nf; ++j) {
+      double a = gsl_vector_get(cf, (size_t)q++);
+      H[i * nf + j] = H[j * nf + i] = i == j ? 2 * a : a;
+    }
+  rc = 0;
+  for (int i = 0; i < nf; ++i) rc |= !isfinite(g[i]);
+  rc = rc ? -1 : 0;
+done:
+  free(d), free(ds), free(idx);
+  if (X) gsl_matrix_free(X);
+  if (cov) gsl_matrix_free(cov);
+  if (yv) gsl_vector_free(yv);
+  if (w) gsl_vector_free(w);
+  if (cf) gsl_vector_free(cf);
+  if (ws) gsl_multifit_linear_free(ws);
+  return rc;
+}
+
+/* ------------------------------------------------------------------ QP */
+
+/* min ½ xᵀGx + dᵀx subject to A x ≥ b (nc rows), G positive definite, from
+ * the feasible x (overwritten with the solution): the primal active-set
+ * method of Nocedal & Wright (2006) Algorithm 16.3. Hand-written: GSL has no
+ * QP, and this one has at most 11 variables and 3·11 rows, solved a few
+ * hundred times per sensitivity (Ipopt's set-up alone would cost more). */
+static int qp(int n, const double *G, const double *dvec, int nc, const double *A, const double *b,
+              double *x) {
+  if (n == 0) return 0;
+  int W[4 * MAXG], nw = 0, rc = -1;
+  const int NMAX = MAXG + 4 * MAXG;
+  gsl_matrix *K = gsl_matrix_alloc(NMAX, NMAX);
+  gsl_vector *rhs = gsl_vector_alloc(NMAX), *sol = gsl_vector_alloc(NMAX);
+  if (!K || !rhs || !sol) goto done;
+  for (int it = 0; it < 200; ++it) {
+    /* the equality QP on the working set: [G Aᵀ; A 0] [p; −λ] = [−(Gx + d); 0] */
+    int dim = n + nw;
+    gsl_matrix_view Kv = gsl_matrix_submatrix(K, 0, 0, (size_t)dim, (size_t)dim);
+    gsl_vector_view rv = gsl_vector_subvector(rhs, 0, (size_t)dim),
+                    sv = gsl_vector_subvector(sol, 0, (size_t)dim);
+    gsl_permutation *pv = gsl_permutation_alloc((size_t)dim);
+    if (!pv) goto done;
+    gsl_matrix_set_zero(&Kv.matrix);
+    for (int i = 0; i < n; ++i) {
+      double gx = dvec[i];
+      for (int j = 0; j < n; ++j) {
+        gsl_matrix_set(&Kv.matrix, (size_t)i, (size_t)j, G[i * n + j]);
+        gx += G[i * n + j] * x[j];
+      }
+      gsl_vector_set(&rv.vector, (size_t)i, -gx);
+    }
+    for (int a = 0; a < nw; ++a) {
+      for (int j = 0; j < n; ++j) {
+        gsl_matrix_set(&Kv.matrix, (size_t)(n + a), (size_t)j, A[W[a] * n + j]);
+        gsl_matrix_set(&Kv.matrix, (size_t)j, (size_t)(n + a), A[W[a] * n + j]);
+      }
+      gsl_vector_set(&rv.vector, (size_t)(n + a), 0);
+    }
+    int sg;
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int bad = gsl_linalg_LU_decomp(&Kv.matrix, pv, &sg) ||
+              gsl_linalg_LU_solve(&Kv.matrix, pv, &rv.vector, &sv.vector);
+    gsl_set_error_handler(old);
+    gsl_permutation_free(pv);
+    if (bad) goto done;
+    double p[MAXG], pn = 0, xn = 0;
+    for (int i = 0; i < n; ++i) p[i] = gsl_vector_get(&sv.vector, (size_t)i);
+    for (int i = 0; i < n; ++i) pn = fmax(pn, fabs(p[i])), xn = fmax(xn, fabs(x[i]));
+    for (int i = 0; i < dim; ++i)
+      if (!isfinite(gsl_vector_get(&sv.vector, (size_t)i))) goto done;
+    if (pn <= 1e-12 * (1 + xn)) {
+      /* the multipliers: λ = −sol[n + a]; drop the most negative */
+      int worst = -1;
+      double lw = -1e-12;
+      for (int a = 0; a < nw; ++a) {
+        double l = -gsl_vector_get(&sv.vector, (size_t)(n + a));
+        if (l < lw) lw = l, worst = a;
+      }
+      if (worst < 0) {
+        rc = 0;
+        goto done;
+      }
+      W[worst] = W[--nw];
+      continue;
+    }
+    double alpha = 1;
+    int block = -1;
+    for (int r = 0; r < nc; ++r) {
+      int in = 0;
+      for (int a = 0; a < nw; ++a) in |= W[a] == r;
+      if (in) continue;
+      double ap = 0, ax = 0;
+      for (int j = 0; j < n; ++j) ap += A[r * n + j] * p[j], ax += A[r * n + j] * x[j];
+      if (ap < -1e-15) {
+        double t = (b[r] - ax) / ap;
+        if (t < 0) t = 0;
+        if (t < alpha) alpha = t, block = r;
+      }
+    }
+    for (int j = 0; j < n; ++j) x[j] += alpha * p[j];
+    if (block >= 0) {
+      if (nw >= 4 * MAXG) goto done;
+      W[nw++] = block;
+    }
+  }
+done:
+  if (K) gsl_matrix_free(K);
+  if (rhs) gsl_vector_free(rhs);
+  if (sol) gsl_vector_free(sol);
+  return rc;
+}
+
+/* ---------------------------------------------------------------- walks */
+
+/* The range of y_k that eq. (197) and the box leave, the others free; *own
+ * is 1 for an end set by gear k's own box (else by another gear's bound). */
+static void reach_of(const setup *s, int k, double *tlo, double *thi, int *own_lo, int *own_hi) {
+  *tlo = s->blo[k], *thi = s->bhi[k];
+  *own_lo = *own_hi = 1;
+  for (int j = 0; j < k; ++j) {
+    double b = s->bhi[j] - (k - j) * s->c;
+    if (b < *thi) *thi = b, *own_hi = 0;
+  }
+  for (int j = k + 1; j < s->m; ++j) {
+    double lo = j < s->nf ? s->blo[j] : s->yfix[j];
+    double b = lo + (j - k) * s->c;
+    if (b > *tlo) *tlo = b, *own_lo = 0;
+  }
+}
+
+/* A point with y_k = t and the others as near y0 as eq. (197) allows: the
+ * neighbours pushed along the chain (t within reach_of keeps the box). */
+static void push(const setup *s, const double *y0, int k, double t, double *y) {
+  const double c = s->c + 1e-12;
+  memcpy(y, y0, (size_t)s->m * sizeof *y);
+  y[k] = t;
+  for (int j = k - 1; j >= 0; --j) y[j] = fmin(fmax(y[j], y[j + 1] + c), s->bhi[j]);
+  for (int j = k + 1; j < s->nf; ++j) y[j] = fmax(fmin(y[j], y[j - 1] - c), s->blo[j]);
+}
+
+/* The valley floor at y_k = t as the surrogate fitted around centre sees it
+ * (the other free gears minimise it under eq. (197), the box and a trust
+ * region around the pushed point, with a ridge to centre); on any failure of
+ * the fit or the QP, the pushed point itself. */
+static void floor_at(const setup *s, const pool *P, const double *centre, int k, double t,
+                     double *y) {
+  push(s, centre, k, t, y);
+  const int nf = s->nf;
+  double g[MAXG], H[MAXG * MAXG];
+  if (nf < 2 || fit(s, P, centre, g, H)) return;
+  int o[MAXG], n = 0; /* the other free gears */
+  for (int j = 0; j < nf; ++j)
+    if (j != k) o[n++] = j;
+  /* G = H_oo made positive definite, plus the ridge */
+  double G[MAXG * MAXG], ev_min = 0;
+  {
+    gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_vector *ev = gsl_vector_alloc((size_t)n);
+    gsl_eigen_symm_workspace *ew = gsl_eigen_symm_alloc((size_t)n);
+    if (!M || !ev || !ew) {
+      if (M) gsl_matrix_free(M);
+      if (ev) gsl_vector_free(ev);
+      if (ew) gsl_eigen_symm_free(ew);
+      return;
+    }
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) gsl_matrix_set(M, (size_t)a, (size_t)b, H[o[a] * nf + o[b]]);
+    gsl_eigen_symm(M, ev, ew);
+    ev_min = gsl_vector_min(ev);
+    gsl_matrix_free(M), gsl_vector_free(ev), gsl_eigen_symm_free(ew);
+  }
+  double shift = SENS_RIDGE + (ev_min < 0 ? -ev_min : 0);
+  /* variables: u_a = y_o[a] − centre; q restricted to y_k = t */
+  double zk = t - centre[k], d[MAXG];
+  for (int a = 0; a < n; ++a) {
+    d[a] = g[o[a]] + H[o[a] * nf + k] * zk;
+    for (int b = 0; b < n; ++b) G[a * n + b] = H[o[a] * nf + o[b]] + (a == b ? shift : 0);
+  }
+  /* rows: eq. (197) between consecutive gears, the box and the trust region */
+  double A[4 * MAXG * MAXG], bb[4 * MAXG];
+  int nc = 0, pos[MAXG];
+  for (int j = 0; j < s->m; ++j) pos[j] = -1;
+  for (int a = 0; a < n; ++a) pos[o[a]] = a;
+  const double c = s->c + 1e-12;
+  for (int j = 0; j + 1 < s->m; ++j) {
+    /* y_j − y_j+1 ≥ c, each side a variable or a constant */
+    if (pos[j] < 0 && pos[j + 1] < 0) continue;
+    double row[MAXG] = {0}, rhs = c;
+    if (pos[j] >= 0) row[pos[j]] += 1, rhs -= centre[j];
+    else rhs -= j == k ? t : s->yfix[j];
+    if (pos[j + 1] >= 0) row[pos[j + 1]] -= 1, rhs += centre[j + 1];
+    else rhs += j + 1 == k ? t : s->yfix[j + 1];
+    memcpy(A + nc * n, row, (size_t)n * sizeof *row), bb[nc++] = rhs;
+  }
+  double u[MAXG];
+  for (int a = 0; a < n; ++a) {
+    int j = o[a];
+    u[a] = y[j] - centre[j]; /* the pushed point: feasible */
+    double lo = fmax(s->blo[j], y[j] - SENS_TRUST) - centre[j];
+    double hi = fmin(s->bhi[j], y[j] + SENS_TRUST) - centre[j];
+    double row[MAXG] = {0};
+    row[a] = 1;
+    memcpy(A + nc * n, row, (size_t)n * sizeof *row), bb[nc++] = lo;
+    row[a] = -1;
+    memcpy(A + nc * n, row, (size_t)n * sizeof *row), bb[nc++] = -hi;
+  }
+  if (qp(n, G, d, nc, A, bb, u)) return;
+  double yq[MAXG];
+  memcpy(yq, y, sizeof yq);
+  for (int a = 0; a < n; ++a) yq[o[a]] = centre[o[a]] + u[a];
+  if (admissible(s, yq)) memcpy(y, yq, sizeof yq);
+}
+
+typedef struct {
+  double end, witness[MAXG], f;
+  int limit, evals;
+} walk_result;
+
+/* the ratios of y: a fixed gear exactly as the optimum has it */
+static void ratios_of(const setup *s, const double *y, double *r) {
+  for (int j = 0; j < s->m; ++j) r[j] = j < s->nf ? exp(y[j]) : s->rfix[j];
+}
+
+static int eval_at(const setup *s, int thread, const double *y, double *f) {
+  double r[MAXG];
+  ratios_of(s, y, r);
+  double o = INFINITY;
+  dogbox_error e;
+  dogbox_error_clear(&e);
+  int ok = s->f(s->ctx, thread, s->m, r, &o, &e) == 0 && isfinite(o);
+  *f = ok ? o : INFINITY;
+  return ok;
+}
+
+/* One end: gear k in direction dir (+1 up, −1 down). Returns -1 out of memory. */
+static int walk(const setup *s, const pool *hist, int thread, int k, int dir, walk_result *out) {
+  pool P = {0};
+  for (int i = 0; i < hist->n; ++i)
+    if (pool_add(&P, &hist->v[i])) return free(P.v), -1;
+  /* the start: the member farthest along dir (the best objective on a tie) */
+  int e = -1;
+  for (int i = 0; i < P.n; ++i) {
+    const point *q = &P.v[i];
+    if (!(q->f <= s->limit) || !admissible(s, q->y)) continue;
+    if (e < 0 || dir * (q->y[k] - P.v[e].y[k]) > 0 ||
+        (q->y[k] == P.v[e].y[k] && q->f < P.v[e].f))
+      e = i;
+  }
+  if (e < 0) return free(P.v), -2;
+  double good[MAXG], fgood = P.v[e].f;
+  memcpy(good, P.v[e].y, sizeof good);
+  double tlo, thi;
+  int own_lo, own_hi;
+  reach_of(s, k, &tlo, &thi, &own_lo, &own_hi);
+  double tlim = dir > 0 ? thi : tlo, tgood = good[k], tbad = NAN, step = SENS_STEP0;
+  int own = dir > 0 ? own_hi : own_lo, evals = 0;
+  out->limit = SIM_SENS_OBJECTIVE;
+  while (evals < SENS_MAX_EVALS) {
+    double t;
+    if (isnan(tbad)) {
+      if (dir * (tlim - tgood) <= 1e-12) {
+        out->limit = own ? SIM_SENS_BOX : SIM_SENS_ORDER;
+        break;
+      }
+      t = tgood + dir * step;
+      if (dir * (t - tlim) >= 0) t = tlim;
+    } else {
+      if (fabs(tbad - tgood) < SENS_TOL) break;
+      t = 0.5 * (tgood + tbad);
+    }
+    double y[MAXG], f;
+    floor_at(s, &P, good, k, t, y);
+    eval_at(s, thread, y, &f), ++evals;
+    point q;
+    memcpy(q.y, y, sizeof q.y), q.f = f;
+    if (pool_add(&P, &q)) return free(P.v), -1;
+    if (!(f <= s->limit) && evals < SENS_MAX_EVALS) {
+      /* the fit now knows this wall: one more try at the same t */
+      double y2[MAXG], dmax = 0, f2;
+      floor_at(s, &P, good, k, t, y2);
+      for (int j = 0; j < s->nf; ++j) dmax = fmax(dmax, fabs(y2[j] - y[j]));
+      if (dmax > 0.25 * fabs(t - tgood) + 1e-4) {
+        eval_at(s, thread, y2, &f2), ++evals;
+        memcpy(q.y, y2, sizeof q.y), q.f = f2;
+        if (pool_add(&P, &q)) return free(P.v), -1;
+        if (f2 <= s->limit) memcpy(y, y2, sizeof y), f = f2;
+      }
+    }
+    if (f <= s->limit) {
+      tgood = t, fgood = f;
+      memcpy(good, y, sizeof good);
+      step *= 2;
+    } else {
+      tbad = t;
+    }
+  }
+  out->end = tgood, out->f = fgood, out->evals = evals;
+  memcpy(out->witness, good, sizeof good);
+  free(P.v);
+  return 0;
+}
+
+const char *sim_sens_limit_name(int limit) {
+  switch (limit) {
+  case SIM_SENS_OBJECTIVE: return "objective";
+  case SIM_SENS_ORDER: return "eq. (197)";
+  case SIM_SENS_BOX: return "search box";
+  case SIM_SENS_FIXED: return "fixed";
+  default: return "?";
+  }
+}
+
+dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
+                                  const sim_opt_result *search, double loss,
+                                  sim_opt_sensitivity_result *out, dogbox_error *err) {
+  memset(out, 0, sizeof *out);
+  dogbox_status st = sim_opt_check_params(p, err);
+  if (st) return st;
+  if (!(loss > 0) || !isfinite(search->objective) || search->evaluations < 1)
+    return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                       "the sensitivity needs a loss > 0 and a search with a finite optimum");
+  const int m = p->gears;
+  setup s = {p, f, ctx, m, p->fix_last ? m - 1 : m, log(p->ratio_crit), {0}, {0}, {0}, {0},
+             search->objective, search->objective * (1 + loss), loss};
+  for (int j = 0; j < m; ++j) {
+    s.yfix[j] = log(search->ratios[j]), s.rfix[j] = search->ratios[j];
+    /* the box: start/1.5 .. 1.5·start, stretched to hold the optimum */
+    s.blo[j] = fmin(log(p->start[j] / SENS_BOX), s.yfix[j]);
+    s.bhi[j] = fmax(log(p->start[j] * SENS_BOX), s.yfix[j]);
+  }
+  out->limit = s.limit;
+  for (int j = 0; j < m; ++j) out->box_lo[j] = exp(s.blo[j]), out->box_hi[j] = exp(s.bhi[j]);
+  /* the history: every evaluation of the search, failed ones as walls */
+  pool hist = {0};
+  for (int i = 0; i < search->evaluations; ++i) {
+    point q;
+    int ok = 1;
+    for (int j = 0; j < m; ++j) {
+      double r = search->history_ratios[(size_t)i * (size_t)m + (size_t)j];
+      ok &= r > 0 && isfinite(r);
+      q.y[j] = ok ? log(r) : 0;
+    }
+    /* a point with another fixed last gear is not in this set */
+    for (int j = s.nf; j < m && ok; ++j) ok = q.y[j] == s.yfix[j];
+    if (!ok) continue;
+    q.f = search->history_objective[i];
+    if (pool_add(&hist, &q)) {
+      free(hist.v);
+      return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+    }
+  }
+  point best;
+  memcpy(best.y, s.yfix, sizeof best.y), best.f = search->objective;
+  if (pool_add(&hist, &best)) { /* the optimum, should the history lack it */
+    free(hist.v);
+    return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+  }
+  const int tasks = 2 * s.nf;
+  walk_result wr[2 * MAXG];
+  int rc_of[2 * MAXG] = {0};
+  int nt = par_threads(p->threads, tasks);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
+  for (int t = 0; t < tasks; ++t)
+    rc_of[t] = walk(&s, &hist, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, &wr[t]);
+  free(hist.v);
+  for (int t = 0; t < tasks; ++t)
+    if (rc_of[t] == -1) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+    else if (rc_of[t])
+      return dogbox_fail(err, DOGBOX_NUMERICAL,
+                         "no evaluation of the search satisfies eq. (197) within the limit");
+  for (int k = 0; k < m; ++k) {
+    if (k >= s.nf) {
+      out->lo[k] = out->hi[k] = search->ratios[k];
+      out->lo_limit[k] = out->hi_limit[k] = SIM_SENS_FIXED;
+      for (int j = 0; j < m; ++j) out->lo_ratios[k][j] = out->hi_ratios[k][j] = search->ratios[j];
+      out->lo_objective[k] = out->hi_objective[k] = search->objective;
+      continue;
+    }
+    const walk_result *lo = &wr[2 * k], *hi = &wr[2 * k + 1];
+    out->lo[k] = exp(lo->end), out->hi[k] = exp(hi->end);
+    out->lo_limit[k] = lo->limit, out->hi_limit[k] = hi->limit;
+    out->lo_objective[k] = lo->f, out->hi_objective[k] = hi->f;
+    ratios_of(&s, lo->witness, out->lo_ratios[k]);
+    ratios_of(&s, hi->witness, out->hi_ratios[k]);
+    out->evaluations += lo->evals + hi->evals;
+  }
+  return 0;
+}
