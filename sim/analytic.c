@@ -115,13 +115,40 @@ static double upshift_residual(double w, void *vp) {
   return sim_engine_torque(c->e, w) - c->r * sim_engine_torque(c->e, c->r * w);
 }
 
+/* The torque curve above its peak: the least torque there, and whether it
+ * falls all the way (the thesis's launch of §2.2 supposes it does). A curve
+ * that rises again before n_max (RGP007's YFZ450 table: 32.27 N·m at 8500
+ * rpm, 32.40 at 9500) makes eq. (27) two-rooted for T_r,max/i_1 between the
+ * two; scanned at SCAN_POINTS speeds, as eq. (14)'s root. */
+static void falling_branch(const sim_engine *e, double *t_min, double *w_min, int *monotone) {
+  const sim_engine_params *ep = sim_engine_params_of(e);
+  double w_peak = sim_engine_w_torque_peak(e), prev = sim_engine_torque(e, w_peak);
+  *t_min = prev, *w_min = w_peak, *monotone = 1;
+  for (int k = 1; k <= SCAN_POINTS; ++k) {
+    double w = w_peak + (ep->w_max - w_peak) * k / SCAN_POINTS, T = sim_engine_torque(e, w);
+    if (T > prev) *monotone = 0;
+    if (T < *t_min) *t_min = T, *w_min = w;
+    prev = T;
+  }
+}
+
 /* n_start of eq. (27) on the falling side of the torque curve, with the two
- * edge cases of §2.2; the slope dT/dw there feeds eq. (28). */
+ * edge cases of §2.2; the slope dT/dw there feeds eq. (28). With a curve that
+ * rises again before n_max, n_start is the first speed above the peak where
+ * i_1 T(n) falls to T_r,max (the launch holds the engine there: above it the
+ * tyres would be asked for more than T_r,max), and n_max only when i_1 T(n)
+ * exceeds T_r,max everywhere above the peak. Taking n_max as soon as
+ * T(n_max) ≥ T_r,max/i_1, as before, made n_start jump by 1000 rpm at
+ * i_1 = T_r,max/T(n_max) and eq. (21) with it: Ipopt's "restoration failed"
+ * for RGP007 at 4 gears, whose optimum sat on that jump. */
 static int start_speed(const sim_engine *e, double Tr, double i1, double *w_start,
                        sim_start_case *sc) {
   const sim_engine_params *ep = sim_engine_params_of(e);
   double w_peak = sim_engine_w_torque_peak(e), target = Tr / i1;
-  if (target <= sim_engine_torque(e, ep->w_max)) {
+  double t_min, w_min;
+  int monotone;
+  falling_branch(e, &t_min, &w_min, &monotone);
+  if (target <= (monotone ? sim_engine_torque(e, ep->w_max) : t_min)) {
     *w_start = ep->w_max;
     *sc = SIM_START_AT_MAX;
     return 0;
@@ -133,7 +160,18 @@ static int start_speed(const sim_engine *e, double Tr, double i1, double *w_star
   }
   root_ctx c = {e, target, 0.0};
   *sc = SIM_START_EQ27;
-  return sim_brent(start_residual, &c, w_peak, ep->w_max, 1e-13, w_start);
+  if (monotone) return sim_brent(start_residual, &c, w_peak, ep->w_max, 1e-13, w_start);
+  /* the first scanned speed at or below the target brackets the first root */
+  double a = w_peak;
+  for (int k = 1; k <= SCAN_POINTS; ++k) {
+    double b = w_peak + (ep->w_max - w_peak) * k / SCAN_POINTS;
+    if (start_residual(b, &c) <= 0) {
+      if (start_residual(b, &c) == 0) return *w_start = b, 0;
+      return sim_brent(start_residual, &c, a, b, 1e-13, w_start);
+    }
+    a = b;
+  }
+  return -1; /* not reached: target > t_min */
 }
 
 /* Upshift speed n_2,k from eq. (14): the first speed above the gear's entry
@@ -633,7 +671,12 @@ dogbox_status sim_analytic_optimum(const sim_engine *e, const sim_vehicle_params
   double lo = im * p->ratio_crit, hi = im * ep->w_max / ep->w_min;
   double min_spread = pow(p->ratio_crit, n) * 1.02;
   double Tpk = sim_engine_torque(e, sim_engine_w_torque_peak(e));
-  double Tmx = sim_engine_torque(e, ep->w_max);
+  /* T(n_max) in the thesis's falling curve; the least torque above the
+   * peak in one that rises again (start_speed) */
+  double Tmx, w_tmin;
+  int monotone;
+  falling_branch(e, &Tmx, &w_tmin, &monotone);
+  if (monotone) Tmx = sim_engine_torque(e, ep->w_max);
   double i1_lo = fmax(p->wheel_torque_max / Tpk, im * min_spread);
   double i1_hi = fmin(p->wheel_torque_max / Tmx, hi);
   if (!(i1_hi > i1_lo)) i1_lo = im * min_spread, i1_hi = hi;

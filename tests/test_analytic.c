@@ -328,6 +328,79 @@ static void tabulated_engine_has_an_optimum(void **state) {
   sim_engine_free(&e);
 }
 
+/* The RGP007 YFZ450 table rises again before n_max (32.27 N·m at 8500 rpm,
+ * 32.40 at 9500). eq. (27)'s n_start is the first speed above the peak where
+ * i_1 T falls to T_r,max, so it is continuous in i_1 across T_r,max/T(n_max)
+ * (it jumped from ~8440 to 9500 rpm there, the launch and eq. 21 with it, and
+ * Ipopt failed "restoration failed" from every start at 4 gears); n_max only
+ * when i_1 T exceeds T_r,max all the way (i_1 > T_r,max / 32.27). At 4 gears
+ * Ipopt converges and the steps differ (the simplex fallback had returned its
+ * geometric start, three steps equal to 1e-16). */
+static void rising_torque_tail_start_is_continuous(void **state) {
+  (void)state;
+  sim_vehicle_params v = fixture_vehicle();
+  v.mass = 249.5, v.tyre.rolling_radius = 0.2286, v.cog_height = 0.244, v.wheelbase = 1.575;
+  v.rear_weight_fraction = 0.55, v.drag_area = 1.211, v.lift_area = 1.847;
+  sim_engine_params ep = fixture_engine();
+  static const double rpm[7] = {3500, 4500, 5500, 6500, 7500, 8500, 9500};
+  static const double T[7] = {32.95, 35.52, 37.15, 35.93, 34.57, 32.27, 32.40};
+  ep.source = SIM_TORQUE_TABLE;
+  ep.table_len = 7;
+  for (int k = 0; k < 7; ++k) ep.table_w[k] = rpm[k] * SIM_RPM_TO_RAD_S, ep.table_T[k] = T[k];
+  ep.w_min = 1500 * SIM_RPM_TO_RAD_S, ep.w_idle = 2000 * SIM_RPM_TO_RAD_S;
+  sim_engine *e;
+  dogbox_error err;
+  if (sim_engine_create(&ep, &e, &err)) fail_msg("%s", err.msg);
+  double Tr;
+  assert_int_equal(sim_wheel_torque_max(&v, 0.8, &Tr, &err), 0);
+  sim_analytic_params p = default_params(Tr);
+  double im = sim_analytic_last_ratio(e, &v, &p);
+  /* either side of T_r,max / T(n_max): the same start to 1 rpm, both eq. (27) */
+  double i_nmax = Tr / 32.40, ev_w[2], ev_t[2];
+  for (int side = 0; side < 2; ++side) {
+    double r[2] = {i_nmax * (side ? 1 + 1e-7 : 1 - 1e-7), im};
+    sim_analytic_eval ev;
+    assert_int_equal(sim_analytic_evaluate(e, &v, &p, 2, r, &ev, NULL, &err), 0);
+    assert_int_equal(ev.start_case, SIM_START_EQ27);
+    ev_w[side] = ev.w_start, ev_t[side] = ev.accel_t;
+    /* the first root: i_1 T above T_r,max everywhere between the peak and it */
+    for (double w = sim_engine_w_torque_peak(e); w < ev.w_start - 1e-6 * ev.w_start;
+         w += 0.002 * ep.w_max)
+      assert_true(r[0] * sim_engine_torque(e, w) > Tr);
+    assert_true(ev.w_start < 8600 * SIM_RPM_TO_RAD_S);
+  }
+  assert_true(fabs(ev_w[1] - ev_w[0]) < 1 * SIM_RPM_TO_RAD_S);
+  assert_true(fabs(ev_t[1] - ev_t[0]) < 1e-5 * ev_t[0]);
+  /* n_max only beyond the least torque of the tail */
+  double Tmin = 1e9;
+  for (int k = 0; k <= 2000; ++k)
+    Tmin = fmin(Tmin, sim_engine_torque(e, (5500 + 4000 * k / 2000.0) * SIM_RPM_TO_RAD_S));
+  struct {
+    double i1;
+    sim_start_case c;
+  } cases[] = {{1.001 * Tr / Tmin, SIM_START_AT_MAX}, {0.999 * Tr / Tmin, SIM_START_EQ27}};
+  for (int k = 0; k < 2; ++k) {
+    double r[2] = {cases[k].i1, im};
+    sim_analytic_eval ev;
+    assert_int_equal(sim_analytic_evaluate(e, &v, &p, 2, r, &ev, NULL, &err), 0);
+    assert_int_equal(ev.start_case, cases[k].c);
+  }
+  /* 4 gears: Ipopt's own optimum, steps of different sizes */
+  sim_analytic_result res;
+  if (sim_analytic_optimum(e, &v, &p, 4, &res, &err)) fail_msg("%s", err.msg);
+  fprintf(stderr, "  YFZ450 table, 4 gears: %.4f %.4f %.4f %.4f, %s (%s)\n", res.best.ratio[0],
+          res.best.ratio[1], res.best.ratio[2], res.best.ratio[3],
+          res.simplex ? "simplex" : "Ipopt", sim_ipopt_status_text(res.ipopt_status));
+  assert_int_equal(res.simplex, 0);
+  double smin = 1e9, smax = 0;
+  for (int k = 1; k < 4; ++k) {
+    double st = res.best.ratio[k - 1] / res.best.ratio[k];
+    smin = fmin(smin, st), smax = fmax(smax, st);
+  }
+  assert_true(smax / smin > 1.01);
+  sim_engine_free(&e);
+}
+
 /* eq. (207) with load-independent friction (pDx2 = 0) has the closed form
  * F = R_d m g μ / (1 − H μ / L). */
 static void wheel_torque_max_eq207(void **state) {
@@ -434,6 +507,7 @@ int main(void) {
       cmocka_unit_test(optimum_properties),
       cmocka_unit_test(steps_on_ratio_crit_say_why),
       cmocka_unit_test(tabulated_engine_has_an_optimum),
+      cmocka_unit_test(rising_torque_tail_start_is_continuous),
       cmocka_unit_test(wheel_torque_max_eq207),
       cmocka_unit_test(launch_first_gear_eq208),
       cmocka_unit_test(launch_time_against_tanh),
