@@ -190,8 +190,8 @@ const cli_command CLI_COMMANDS[] = {
           .help = "Writes the convergence history (evaluation, best_objective_s, objective_s, "
                   "ratio_k) as CSV."},
          {.name = "--sensitivity", .kind = CLI_FLAG, .unit = "-", .def = "off", .range = "-",
-          .help = "Also finds how far each ratio may move before the objective worsens by "
-                  "optimiser.sensitivity_loss."},
+          .help = "Also each ratio's range over every gearbox whose objective is within "
+                  "optimiser.sensitivity_loss of the best, the other ratios free."},
          OPT_JSON,
          OPT_STRICT_NONE,
          OPT_SET,
@@ -229,7 +229,7 @@ const cli_command CLI_COMMANDS[] = {
           .examples = "history.csv|out/procedure_history.csv",
           .help = "Writes the final search's convergence history as CSV."},
          {.name = "--sensitivity", .kind = CLI_FLAG, .unit = "-", .def = "off", .range = "-",
-          .help = "Also the sensitivity of the final ratios."},
+          .help = "Also the sensitivity of the final ratios (as ratios optimise)."},
          OPT_JSON,
          OPT_STRICT_NONE,
          OPT_SET,

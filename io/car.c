@@ -595,8 +595,8 @@ static const key_def SCHEMA[] = {
     NUM("optimiser.merge_tolerance", optimiser.merge_tolerance, 1, 0, 0.5, 0, "1",
         "Procedure (thesis §4): per-track ratios closer than this share are merged into one gear."),
     NUM("optimiser.sensitivity_loss", optimiser.sensitivity_loss, 1, 0, 0.5, F_MIN_EXCL, "1",
-        "Sensitivity report: how far each ratio may move before the objective worsens by this "
-        "share (0.001: 0.1 %)."),
+        "Sensitivity report: each ratio's range over every gearbox whose objective is within "
+        "this share of the best (0.001: 0.1 %), the other ratios free."),
     {"optimiser.launch_gear", T_ENUM, OFF(optimiser.launch_gear), 0, 1, 0, 0, 0, 0, 0, E_noyes,
      "", "Whether the design adds the first gear a driver can pull away with (eq. 208) below "
      "the optimum when the optimum's first gear is too high (thesis §5.6).", NULL, 0, 0},

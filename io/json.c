@@ -168,7 +168,8 @@ static json_t *sensitivity_json(const design_optimise_result *r) {
   "for each ratio, its lowest and highest value over every gearbox (eq. 197) whose "         \
   "objective is at most sensitivity_limit_s = best x (1 + sensitivity_loss), the other "     \
   "ratios free; each end is the gearbox low_gearbox/high_gearbox evaluated on the laps; an " \
-  "end set by the search box (start/1.5 .. 1.5 x start) is a ratio the objective does not bound"
+  "end set by the search box (start/1.5 .. 1.5 x start) is a ratio the objective does not bound; " \
+  "one set by the walk budget reaches at least that far"
 
 static void sensitivity_meaning(json_t *o, const design_optimise_result *r) {
   json_object_set_new(o, "sensitivity_meaning", json_string(SENSITIVITY_MEANING));

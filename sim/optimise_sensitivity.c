@@ -467,6 +467,10 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
       tbad = t;
     }
   }
+  /* out of evaluations before the end was bracketed: the interval reaches at
+   * least this far, and says so */
+  if (evals >= SENS_MAX_EVALS && isnan(tbad) && out->limit == SIM_SENS_OBJECTIVE)
+    out->limit = SIM_SENS_BUDGET;
   out->end = tgood, out->f = fgood, out->evals = evals;
   memcpy(out->witness, good, sizeof good);
   free(P.v);
@@ -479,6 +483,7 @@ const char *sim_sens_limit_name(int limit) {
   case SIM_SENS_ORDER: return "eq. (197)";
   case SIM_SENS_BOX: return "search box";
   case SIM_SENS_FIXED: return "fixed";
+  case SIM_SENS_BUDGET: return "walk budget";
   default: return "?";
   }
 }

@@ -97,13 +97,14 @@ void sim_opt_result_free(sim_opt_result *r);
  * not bound stops at the search box (start/1.5 .. 1.5·start, stretched to
  * hold the optimum: the same for every seed). Method and its cost:
  * sim/optimise_sensitivity.c. */
-enum { SIM_SENS_OBJECTIVE, SIM_SENS_ORDER, SIM_SENS_BOX, SIM_SENS_FIXED };
+enum { SIM_SENS_OBJECTIVE, SIM_SENS_ORDER, SIM_SENS_BOX, SIM_SENS_FIXED, SIM_SENS_BUDGET };
 typedef struct {
   double limit;                       /* f* (1 + loss), the objective's bound */
   double lo[SIM_MAX_GEARS], hi[SIM_MAX_GEARS];
   /* what ended each walk: SIM_SENS_OBJECTIVE (the objective reached the
    * limit, to 0.1 % of the ratio), _ORDER (eq. 197 against a bound of another
-   * gear), _BOX (the search box), _FIXED (a fixed last ratio) */
+   * gear), _BOX (the search box), _FIXED (a fixed last ratio), _BUDGET (the
+   * walk's evaluations ran out before the end was bracketed: at least this) */
   int lo_limit[SIM_MAX_GEARS], hi_limit[SIM_MAX_GEARS];
   double lo_ratios[SIM_MAX_GEARS][SIM_MAX_GEARS], hi_ratios[SIM_MAX_GEARS][SIM_MAX_GEARS];
   double lo_objective[SIM_MAX_GEARS], hi_objective[SIM_MAX_GEARS];
@@ -118,7 +119,7 @@ typedef struct {
 dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
                                   const sim_opt_result *search, double loss,
                                   sim_opt_sensitivity_result *out, dogbox_error *err);
-/* "objective", "eq. (197)", "search box", "fixed" */
+/* "objective", "eq. (197)", "search box", "fixed", "walk budget" */
 const char *sim_sens_limit_name(int limit);
 
 /* Formula Student dynamic-event points, eq. (1)–(3) (FSG rules): t_team and
