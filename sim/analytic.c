@@ -671,12 +671,7 @@ dogbox_status sim_analytic_optimum(const sim_engine *e, const sim_vehicle_params
   double lo = im * p->ratio_crit, hi = im * ep->w_max / ep->w_min;
   double min_spread = pow(p->ratio_crit, n) * 1.02;
   double Tpk = sim_engine_torque(e, sim_engine_w_torque_peak(e));
-  /* T(n_max) in the thesis's falling curve; the least torque above the
-   * peak in one that rises again (start_speed) */
-  double Tmx, w_tmin;
-  int monotone;
-  falling_branch(e, &Tmx, &w_tmin, &monotone);
-  if (monotone) Tmx = sim_engine_torque(e, ep->w_max);
+  double Tmx = sim_engine_torque(e, ep->w_max);
   double i1_lo = fmax(p->wheel_torque_max / Tpk, im * min_spread);
   double i1_hi = fmin(p->wheel_torque_max / Tmx, hi);
   if (!(i1_hi > i1_lo)) i1_lo = im * min_spread, i1_hi = hi;

@@ -334,7 +334,8 @@ static void tabulated_engine_has_an_optimum(void **state) {
  * (it jumped from ~8440 to 9500 rpm there, the launch and eq. 21 with it, and
  * Ipopt failed "restoration failed" from every start at 4 gears); n_max only
  * when i_1 T exceeds T_r,max all the way (i_1 > T_r,max / 32.27). At 4 gears
- * Ipopt converges and the steps differ (the simplex fallback had returned its
+ * Ipopt converges (the optimum is on the band's edge T_r,max / T(n_max)) and
+ * the steps differ (the simplex fallback had returned its
  * geometric start, three steps equal to 1e-16). */
 static void rising_torque_tail_start_is_continuous(void **state) {
   (void)state;
@@ -392,6 +393,8 @@ static void rising_torque_tail_start_is_continuous(void **state) {
           res.best.ratio[1], res.best.ratio[2], res.best.ratio[3],
           res.simplex ? "simplex" : "Ipopt", sim_ipopt_status_text(res.ipopt_status));
   assert_int_equal(res.simplex, 0);
+  /* converged, not the last iterate of a run out of iterations */
+  assert_true(res.ipopt_status == 0 || res.ipopt_status == 1);
   double smin = 1e9, smax = 0;
   for (int k = 1; k < 4; ++k) {
     double st = res.best.ratio[k - 1] / res.best.ratio[k];
