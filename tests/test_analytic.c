@@ -288,16 +288,12 @@ static void steps_on_ratio_crit_say_why(void **state) {
   sim_engine_free(&e);
 }
 
-/* Issue 14: a tabulated engine whose eq. (21) has kinks (RGP007's Yamaha
- * YFZ450, data/cars/rgp007_yfz450.yaml: 33-37 N·m, 3500-9500 rpm) made Ipopt
- * fail from every start at 4 and 5 gears (restoration failed). The optimum
- * then comes from GSL's simplex on the same objective: it is feasible, no
- * worse than the geometric starts, and says so. */
-static void tabulated_engine_has_an_optimum(void **state) {
-  (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  v.mass = 249.5, v.tyre.rolling_radius = 0.2286, v.cog_height = 0.244, v.wheelbase = 1.575;
-  v.rear_weight_fraction = 0.55, v.drag_area = 1.211, v.lift_area = 1.847;
+/* RGP007's Yamaha YFZ450 (data/cars/rgp007_yfz450.yaml): its car in *v, its
+ * torque table in *e; the analytic parameters with T_r,max of eq. (207) */
+static sim_analytic_params yfz450(sim_vehicle_params *v, sim_engine **e) {
+  *v = fixture_vehicle();
+  v->mass = 249.5, v->tyre.rolling_radius = 0.2286, v->cog_height = 0.244, v->wheelbase = 1.575;
+  v->rear_weight_fraction = 0.55, v->drag_area = 1.211, v->lift_area = 1.847;
   sim_engine_params ep = fixture_engine();
   static const double rpm[7] = {3500, 4500, 5500, 6500, 7500, 8500, 9500};
   static const double T[7] = {32.95, 35.52, 37.15, 35.93, 34.57, 32.27, 32.40};
@@ -305,12 +301,25 @@ static void tabulated_engine_has_an_optimum(void **state) {
   ep.table_len = 7;
   for (int k = 0; k < 7; ++k) ep.table_w[k] = rpm[k] * SIM_RPM_TO_RAD_S, ep.table_T[k] = T[k];
   ep.w_min = 1500 * SIM_RPM_TO_RAD_S, ep.w_idle = 2000 * SIM_RPM_TO_RAD_S;
+  dogbox_error err;
+  if (sim_engine_create(&ep, e, &err)) fail_msg("%s", err.msg);
+  double Tr;
+  assert_int_equal(sim_wheel_torque_max(v, 0.8, &Tr, &err), 0);
+  return default_params(Tr);
+}
+
+/* Issue 14: a tabulated engine whose eq. (21) has kinks (RGP007's Yamaha
+ * YFZ450, data/cars/rgp007_yfz450.yaml: 33-37 N·m, 3500-9500 rpm) made Ipopt
+ * fail from every start at 4 and 5 gears (restoration failed; the cause, a
+ * two-rooted eq. 27, is rising_torque_tail_start_is_continuous). Whichever
+ * solver gives the optimum (GSL's simplex when Ipopt fails), it is feasible,
+ * no worse than the geometric box, and says which. */
+static void tabulated_engine_has_an_optimum(void **state) {
+  (void)state;
+  sim_vehicle_params v;
   sim_engine *e;
   dogbox_error err;
-  if (sim_engine_create(&ep, &e, &err)) fail_msg("%s", err.msg);
-  double Tr;
-  assert_int_equal(sim_wheel_torque_max(&v, 0.8, &Tr, &err), 0);
-  sim_analytic_params p = default_params(Tr);
+  sim_analytic_params p = yfz450(&v, &e);
   for (int m = 3; m <= 5; ++m) {
     sim_analytic_result r;
     if (sim_analytic_optimum(e, &v, &p, m, &r, &err)) fail_msg("%d gears: %s", m, err.msg);
@@ -339,24 +348,13 @@ static void tabulated_engine_has_an_optimum(void **state) {
  * geometric start, three steps equal to 1e-16). */
 static void rising_torque_tail_start_is_continuous(void **state) {
   (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  v.mass = 249.5, v.tyre.rolling_radius = 0.2286, v.cog_height = 0.244, v.wheelbase = 1.575;
-  v.rear_weight_fraction = 0.55, v.drag_area = 1.211, v.lift_area = 1.847;
-  sim_engine_params ep = fixture_engine();
-  static const double rpm[7] = {3500, 4500, 5500, 6500, 7500, 8500, 9500};
-  static const double T[7] = {32.95, 35.52, 37.15, 35.93, 34.57, 32.27, 32.40};
-  ep.source = SIM_TORQUE_TABLE;
-  ep.table_len = 7;
-  for (int k = 0; k < 7; ++k) ep.table_w[k] = rpm[k] * SIM_RPM_TO_RAD_S, ep.table_T[k] = T[k];
-  ep.w_min = 1500 * SIM_RPM_TO_RAD_S, ep.w_idle = 2000 * SIM_RPM_TO_RAD_S;
+  sim_vehicle_params v;
   sim_engine *e;
   dogbox_error err;
-  if (sim_engine_create(&ep, &e, &err)) fail_msg("%s", err.msg);
-  double Tr;
-  assert_int_equal(sim_wheel_torque_max(&v, 0.8, &Tr, &err), 0);
-  sim_analytic_params p = default_params(Tr);
+  sim_analytic_params p = yfz450(&v, &e);
   double im = sim_analytic_last_ratio(e, &v, &p);
   /* either side of T_r,max / T(n_max): the same start to 1 rpm, both eq. (27) */
+  const double Tr = p.wheel_torque_max;
   double i_nmax = Tr / 32.40, ev_w[2], ev_t[2];
   for (int side = 0; side < 2; ++side) {
     double r[2] = {i_nmax * (side ? 1 + 1e-7 : 1 - 1e-7), im};
@@ -366,7 +364,7 @@ static void rising_torque_tail_start_is_continuous(void **state) {
     ev_w[side] = ev.w_start, ev_t[side] = ev.accel_t;
     /* the first root: i_1 T above T_r,max everywhere between the peak and it */
     for (double w = sim_engine_w_torque_peak(e); w < ev.w_start - 1e-6 * ev.w_start;
-         w += 0.002 * ep.w_max)
+         w += 0.002 * 9500 * SIM_RPM_TO_RAD_S)
       assert_true(r[0] * sim_engine_torque(e, w) > Tr);
     assert_true(ev.w_start < 8600 * SIM_RPM_TO_RAD_S);
   }
