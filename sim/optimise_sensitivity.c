@@ -406,19 +406,30 @@ static int eval_at(const setup *s, int thread, const double *y, double *f) {
 }
 
 /* One end: gear k in direction dir (+1 up, −1 down). Returns -1 out of memory. */
-static int walk(const setup *s, const pool *hist, int thread, int k, int dir, walk_result *out) {
+/* The member of P (within the limit, eq. 197, the box) farthest along gear
+ * k in direction dir, the best objective on a tie; -1 if none. */
+static int extreme(const setup *s, const pool *P, int k, int dir) {
+  int e = -1;
+  for (int i = 0; i < P->n; ++i) {
+    const point *q = &P->v[i];
+    if (!(q->f <= s->limit) || !admissible(s, q->y)) continue;
+    if (e < 0 || dir * (q->y[k] - P->v[e].y[k]) > 0 ||
+        (q->y[k] == P->v[e].y[k] && q->f < P->v[e].f))
+      e = i;
+  }
+  return e;
+}
+
+/* One end: gear k in direction dir (+1 up, −1 down), from the pool hist;
+ * the walk's own evaluations are added to *mine. Returns 0, -1 out of
+ * memory, -2 when hist has no member of the set. */
+static int walk(const setup *s, const pool *hist, int thread, int k, int dir, walk_result *out,
+                pool *mine) {
   pool P = {0};
   for (int i = 0; i < hist->n; ++i)
     if (pool_add(&P, &hist->v[i])) return free(P.v), -1;
-  /* the start: the member farthest along dir (the best objective on a tie) */
-  int e = -1;
-  for (int i = 0; i < P.n; ++i) {
-    const point *q = &P.v[i];
-    if (!(q->f <= s->limit) || !admissible(s, q->y)) continue;
-    if (e < 0 || dir * (q->y[k] - P.v[e].y[k]) > 0 ||
-        (q->y[k] == P.v[e].y[k] && q->f < P.v[e].f))
-      e = i;
-  }
+  /* the start: the member farthest along dir */
+  int e = extreme(s, &P, k, dir);
   if (e < 0) return free(P.v), -2;
   double good[MAXG], fgood = P.v[e].f;
   memcpy(good, P.v[e].y, sizeof good);
@@ -473,7 +484,40 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
     out->limit = SIM_SENS_BUDGET;
   out->end = tgood, out->f = fgood, out->evals = evals;
   memcpy(out->witness, good, sizeof good);
+  for (int i = hist->n; i < P.n; ++i)
+    if (pool_add(mine, &P.v[i])) return free(P.v), -1;
   free(P.v);
+  return 0;
+}
+
+/* Round r of the walks over the tasks flagged in run[]: each from `from`,
+ * its evaluations into mine[t] (emptied first). */
+static int walks(const setup *s, const pool *from, const int *run, walk_result *wr, pool *mine) {
+  const int tasks = 2 * s->nf;
+  int rc_of[2 * MAXG] = {0};
+  int nt = par_threads(s->p->threads, tasks);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
+  for (int t = 0; t < tasks; ++t) {
+    if (!run[t]) continue;
+    mine[t].n = 0;
+    walk_result w;
+    rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, &w, &mine[t]);
+    int evals = wr[t].evals; /* a second round adds to the first's */
+    if (!rc_of[t]) wr[t] = w, wr[t].evals += evals;
+  }
+  for (int t = 0; t < tasks; ++t)
+    if (rc_of[t]) return rc_of[t];
+  return 0;
+}
+
+/* from + every walk's evaluations, in task order (the same on any threads) */
+static int union_of(const pool *from, const pool *mine, int tasks, pool *u) {
+  u->n = 0;
+  for (int i = 0; i < from->n; ++i)
+    if (pool_add(u, &from->v[i])) return -1;
+  for (int t = 0; t < tasks; ++t)
+    for (int i = 0; i < mine[t].n; ++i)
+      if (pool_add(u, &mine[t].v[i])) return -1;
   return 0;
 }
 
@@ -533,19 +577,54 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
     free(hist.v);
     return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
   }
+  /* Round 1: every end from the history. A walk can stop short where its
+   * surrogate misplaced the floor, while another walk's points went further
+   * along its ratio (seen on the default car: the first gear's walk stopped
+   * at 13.21 while the second gear's had a member at 15.35). So round 2
+   * walks each such end again, from every point of round 1; and every end is
+   * at least the farthest member any walk evaluated. */
   const int tasks = 2 * s.nf;
   walk_result wr[2 * MAXG];
-  int rc_of[2 * MAXG] = {0};
-  int nt = par_threads(p->threads, tasks);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
-  for (int t = 0; t < tasks; ++t)
-    rc_of[t] = walk(&s, &hist, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, &wr[t]);
-  free(hist.v);
-  for (int t = 0; t < tasks; ++t)
-    if (rc_of[t] == -1) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
-    else if (rc_of[t])
-      return dogbox_fail(err, DOGBOX_NUMERICAL,
-                         "no evaluation of the search satisfies eq. (197) within the limit");
+  memset(wr, 0, sizeof wr);
+  pool mine[2 * MAXG], all = {0};
+  memset(mine, 0, sizeof mine);
+  int run[2 * MAXG], rc = 0;
+  for (int t = 0; t < tasks; ++t) run[t] = 1;
+  rc = walks(&s, &hist, run, wr, mine);
+  if (!rc) rc = union_of(&hist, mine, tasks, &all);
+  int again = 0;
+  for (int t = 0; t < tasks && !rc; ++t) {
+    int k = t / 2, dir = t % 2 ? 1 : -1, e = extreme(&s, &all, k, dir);
+    run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > SENS_TOL;
+    again += run[t];
+  }
+  if (!rc && again) {
+    pool first = {0};
+    rc = union_of(&all, NULL, 0, &first);
+    if (!rc) rc = walks(&s, &first, run, wr, mine);
+    if (!rc) {
+      /* the union again: round 1's points and both rounds' walks */
+      all.n = 0;
+      rc = union_of(&first, mine, tasks, &all);
+    }
+    free(first.v);
+  }
+  for (int t = 0; t < tasks && !rc; ++t) {
+    int k = t / 2, dir = t % 2 ? 1 : -1, e = extreme(&s, &all, k, dir);
+    if (e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > 0) {
+      /* another walk's member lies farther: it is the end (its own walk's
+       * limit is not this one's: the end is known to reach at least it) */
+      wr[t].end = all.v[e].y[k], wr[t].f = all.v[e].f;
+      memcpy(wr[t].witness, all.v[e].y, sizeof wr[t].witness);
+      if (wr[t].limit != SIM_SENS_OBJECTIVE) wr[t].limit = SIM_SENS_BUDGET;
+    }
+  }
+  free(hist.v), free(all.v);
+  for (int t = 0; t < tasks; ++t) free(mine[t].v);
+  if (rc == -1) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+  if (rc)
+    return dogbox_fail(err, DOGBOX_NUMERICAL,
+                       "no evaluation of the search satisfies eq. (197) within the limit");
   for (int k = 0; k < m; ++k) {
     if (k >= s.nf) {
       out->lo[k] = out->hi[k] = search->ratios[k];
