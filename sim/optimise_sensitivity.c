@@ -50,7 +50,8 @@
 #define SENS_BOX 1.5        /* ratios searched within start/1.5 .. 1.5·start */
 #define SENS_TOL 1e-3       /* an end is located to 0.1 % of its ratio (ln r) */
 #define SENS_STEP0 0.0025   /* the walk's first step, ln r; doubled while inside */
-#define SENS_MAX_EVALS 32   /* real evaluations per end at most */
+#define SENS_MAX_EVALS 32   /* real evaluations per end and round at most */
+#define SENS_ROUNDS 3       /* rounds of walks at most (see sim_opt_sensitivity) */
 #define SENS_TRUST 0.15     /* the surrogate is trusted this far (ln r) per step */
 /* the QP's pull to the last good point, loss units per (ln r)²: weak
  * beside a valley's walls (~1e4 on the default car), there to keep a
@@ -580,9 +581,9 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
   /* Round 1: every end from the history. A walk can stop short where its
    * surrogate misplaced the floor, while another walk's points went further
    * along its ratio (seen on the default car: the first gear's walk stopped
-   * at 13.21 while the second gear's had a member at 15.35). So round 2
-   * walks each such end again, from every point of round 1; and every end is
-   * at least the farthest member any walk evaluated. */
+   * at 13.21 while the second gear's had a member at 15.35). So a further
+   * round (up to SENS_ROUNDS) walks each such end again, from every point so
+   * far; and every end is at least the farthest member any walk evaluated. */
   const int tasks = 2 * s.nf;
   walk_result wr[2 * MAXG];
   memset(wr, 0, sizeof wr);
@@ -592,22 +593,23 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
   for (int t = 0; t < tasks; ++t) run[t] = 1;
   rc = walks(&s, &hist, run, wr, mine);
   if (!rc) rc = union_of(&hist, mine, tasks, &all);
-  int again = 0;
-  for (int t = 0; t < tasks && !rc; ++t) {
-    int k = t / 2, dir = t % 2 ? 1 : -1, e = extreme(&s, &all, k, dir);
-    run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > SENS_TOL;
-    again += run[t];
-  }
-  if (!rc && again) {
-    pool first = {0};
-    rc = union_of(&all, NULL, 0, &first);
-    if (!rc) rc = walks(&s, &first, run, wr, mine);
-    if (!rc) {
-      /* the union again: round 1's points and both rounds' walks */
-      all.n = 0;
-      rc = union_of(&first, mine, tasks, &all);
+  for (int round = 2; round <= SENS_ROUNDS && !rc; ++round) {
+    int again = 0;
+    for (int t = 0; t < tasks; ++t) {
+      int k = t / 2, dir = t % 2 ? 1 : -1, e = extreme(&s, &all, k, dir);
+      run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > SENS_TOL;
+      again += run[t];
     }
-    free(first.v);
+    if (!again) break;
+    pool before = {0};
+    rc = union_of(&all, NULL, 0, &before);
+    if (!rc) rc = walks(&s, &before, run, wr, mine);
+    /* the union again: the earlier rounds' points and this round's walks
+     * (mine[t] of a task not run holds points already in before) */
+    for (int t = 0; t < tasks && !rc; ++t)
+      if (!run[t]) mine[t].n = 0;
+    if (!rc) rc = union_of(&before, mine, tasks, &all);
+    free(before.v);
   }
   for (int t = 0; t < tasks && !rc; ++t) {
     int k = t / 2, dir = t % 2 ? 1 : -1, e = extreme(&s, &all, k, dir);
