@@ -29,6 +29,14 @@
  * around the start and the optimum, independent of the seed) bounds a ratio
  * the objective does not: a first gear used only off the laps that count.
  *
+ * Every end is a real member of the set, so an interval is a lower bound of
+ * the set's extent. On the flat valley of test_optimise two seeds agree to a
+ * few % of the width; on the default car they do not yet (seed 1: first gear
+ * 11.35–18.72, third 8.12–9.92; seed 2: 9.34–15.35 and 9.16–9.92, each seed's
+ * ends members of the other's set too): the set is curved (a low third gear
+ * wants a high first), and a walk that must move the other ratios far for a
+ * small step of its own stops where its surrogate's floor is off.
+ *
  * The ends run in parallel on the optimiser's team; each walk uses only the
  * history and its own evaluations, so the result does not depend on the
  * number of threads.
