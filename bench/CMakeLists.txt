@@ -26,3 +26,10 @@ target_compile_definitions(bench_lapcmd PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox
                            DOGBOX_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
 target_include_directories(bench_lapcmd PRIVATE ${CMAKE_SOURCE_DIR}/tests) # test_util.h
 add_dependencies(bench_lapcmd dogbox)
+# `dogbox design -o DIR` stage by stage (results.json meta.stage_times)
+add_executable(bench_design bench_design.c load.c)
+target_link_libraries(bench_design PRIVATE dogbox_static)
+target_compile_definitions(bench_design PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>"
+                           DOGBOX_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
+target_include_directories(bench_design PRIVATE ${CMAKE_SOURCE_DIR}/tests) # test_util.h
+add_dependencies(bench_design dogbox)
