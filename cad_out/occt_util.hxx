@@ -19,6 +19,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <unistd.h>
 
@@ -35,7 +36,11 @@ inline dogbox_status fail(dogbox_error *err, dogbox_status st, const std::string
 
 // OpenCASCADE prints progress and warnings to stdout through its default
 // messenger; the CLI's stdout carries JSON, so it is silenced once per call.
+// Solids may be built on several threads at once (io/write.c's gear solids):
+// the messenger is process-wide, so its printers are removed under a lock.
 inline void quiet() {
+  static std::mutex lock;
+  std::lock_guard<std::mutex> hold(lock);
   const Handle(Message_Messenger) &m = Message::DefaultMessenger();
   if (!m.IsNull()) m->RemovePrinters(STANDARD_TYPE(Message_Printer));
 }
@@ -73,8 +78,13 @@ inline bool step_whole(const char *p) {
 }
 
 // STEP AP214, mm, the shape as one manifold solid, to path.tmp and renamed.
+// The writer takes its schema, unit and product name from Interface_Static,
+// process-wide settings: one writer at a time, so that solids built side by
+// side (io/write.c) each get their own (the geometry before runs unlocked).
 inline dogbox_status write_step(const TopoDS_Shape &shape, const char *path, const char *product,
                                 dogbox_error *err) {
+  static std::mutex lock;
+  std::lock_guard<std::mutex> hold(lock);
   std::string tmp = std::string(path) + ".tmp";
   try {
     quiet();

@@ -12,4 +12,5 @@ target_compile_definitions(io PRIVATE DOGBOX_VERSION="${PROJECT_VERSION}"
                            DOGBOX_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/dogbox"
                            DOGBOX_DATA_FROM_LIB="${DOGBOX_DATA_FROM_LIB}")
 target_link_libraries(io PUBLIC design cad_out PkgConfig::YAML PkgConfig::JANSSON PkgConfig::PLPLOT
-                      PkgConfig::CMARK ${CMARK_EXTENSIONS_LIB} ${CMAKE_DL_LIBS})
+                      PkgConfig::CMARK ${CMARK_EXTENSIONS_LIB} ${CMAKE_DL_LIBS}
+                      PRIVATE parallel) # the gear solids side by side (write.c)

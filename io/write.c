@@ -18,6 +18,7 @@
 #include "io_summary.h"
 #include "io_telemetry.h"
 #include "io_write.h"
+#include "parallel.h"
 
 #ifndef DOGBOX_VERSION
 #define DOGBOX_VERSION "unknown"
@@ -53,22 +54,72 @@ double io_gear_volume(const design_car *car, const design_pair *p, int gear) {
   return o->area * p->face_width + o->dogs_area * car->gear_body.dog_height;
 }
 
+/* gear i of pair k (1-based) as one STEP solid */
+static dogbox_status gear_step(const design_car *car, const design_pair *s, size_t k, int i,
+                               const char *path, dogbox_error *err) {
+  char product[64];
+  snprintf(product, sizeof product, "dogbox gear %zu-%d", k, i + 1);
+  cad_step_info made;
+  return cad_body_step(path, product, &s->outline[i], s->face_width, car->gear_body.dog_height, 1,
+                       car->gears.dxf_tolerance, &made, err);
+}
+
 dogbox_status io_pair_step(const design_car *car, const design_pair *s, size_t k,
                            const char *step[2], dogbox_error *err) {
   for (int i = 0; i < 2; ++i) {
     if (!step || !step[i]) continue;
-    char product[64];
-    snprintf(product, sizeof product, "dogbox gear %zu-%d", k, i + 1);
-    cad_step_info made;
-    dogbox_status st = cad_body_step(step[i], product, &s->outline[i], s->face_width,
-                                     car->gear_body.dog_height, 1, car->gears.dxf_tolerance,
-                                     &made, err);
+    dogbox_status st = gear_step(car, s, k, i, step[i], err);
     if (st) {
       if (i && step[0]) remove(step[0]);
       return st;
     }
   }
   return DOGBOX_OK;
+}
+
+/* Every drawn gear's STEP solid (gearK-I.step). Each solid is its own
+ * OpenCASCADE model, so they are built side by side on the context's threads
+ * (issue 17: the 8 gear solids were 16 of the write stage's 20 CPU s), one
+ * gear per task as threads come free; cad_out takes the STEP writer's
+ * process-wide settings under its lock. The answer does not depend on the
+ * threads (each file is written from its own solid); the error is the first
+ * failure in the gears' order. The staging folder holds the files, so a
+ * failure leaves nothing behind once the folder is dropped. */
+static dogbox_status gear_steps(dogbox_ctx *ctx, const design_result *d, io_outdir *od) {
+  enum { MAX_SOLIDS = 2 * DESIGN_MAX_PAIRS };
+  struct {
+    size_t k;
+    int i;
+    char path[1400];
+    dogbox_status st;
+    dogbox_error err;
+  } *t = calloc(MAX_SOLIDS, sizeof *t);
+  if (!t) return dogbox_fail(&ctx->error, DOGBOX_NO_MEMORY, "out of memory");
+  int n = 0;
+  for (size_t k = 0; k < d->pairs.n && k < DESIGN_MAX_PAIRS; ++k) {
+    if (d->pairs.pair[k].stock) continue; /* the stock pair is not redrawn (§7.1) */
+    for (int i = 0; i < 2; ++i, ++n) {
+      t[n].k = k, t[n].i = i;
+      char name[64];
+      snprintf(name, sizeof name, "gear%zu-%d.step", k + 1, i + 1);
+      if (!io_outdir_file(od, name, t[n].path, sizeof t[n].path)) {
+        free(t);
+        return dogbox_fail(&ctx->error, DOGBOX_IO, "too many files in the output folder");
+      }
+    }
+  }
+  int nt = par_threads(ctx->threads, n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
+  for (int q = 0; q < n; ++q) {
+    dogbox_error_clear(&t[q].err);
+    t[q].st = gear_step(&d->car, &d->pairs.pair[t[q].k], t[q].k + 1, t[q].i, t[q].path,
+                        &t[q].err);
+  }
+  dogbox_status st = DOGBOX_OK;
+  for (int q = 0; q < n && !st; ++q)
+    if ((st = t[q].st)) dogbox_error_copy(&ctx->error, &t[q].err);
+  free(t);
+  return st;
 }
 
 dogbox_status io_pair_files(const design_car *car, const design_pair *s, const char *dxf[2],
@@ -284,10 +335,8 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
     if ((st = io_pair_files(car, &d->pairs.pair[k], dxf, file(od, p[2], "pair%zu.svg", k + 1), stl,
                             err)))
       return st;
-    const char *step[2] = {file(od, p[0], "gear%zu-1.step", k + 1),
-                           file(od, p[1], "gear%zu-2.step", k + 1)};
-    if ((st = io_pair_step(car, &d->pairs.pair[k], k + 1, step, err))) return st;
   }
+  if ((st = gear_steps(ctx, d, od))) return st;
   /* the separate dog rings: parts the shop cuts, like the gears */
   if ((st = io_rings_write(d, od, err))) return st;
   /* the drum's files */
