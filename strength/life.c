@@ -107,20 +107,45 @@ static double sn_f(double lN, void *p) {
   return log(strength_sigma_G(s->in, s->r, s->i, s->c, exp(lN))) - s->ls;
 }
 
-double strength_cycles_to_failure(const strength_input *in, const strength_result *r, int i,
-                                  char c, double sigma) {
+/* The S-N curve of gear i and criterion c under one rating, as
+ * strength_sigma_G gives it. Between two tabulated points both of its
+ * factors (the life factor's log-log line and X, interpolated in log N from
+ * the static value to the reference one at the knee, a tabulated point) are
+ * linear in log N in the log, so log σ_G is one straight line per segment
+ * through its values at the points, and flat outside them: N for a stress
+ * is read off in closed form. Kept per bin (bin_rating) so that the safety's
+ * bisection, ~45 damage sums, inverts it without a root search per bin and
+ * step (issue 17: that search was most of the pairs stage). A curve that does
+ * not fall strictly from point to point keeps the root search. */
+typedef struct {
+  int n, falling;
+  double lN[4], ls[4]; /* log N and log σ_G at the tabulated points */
+  double s_first, s_last; /* σ_G there: the static strength and the endurance level */
+} sn_curve;
+
+static void sn_curve_of(const strength_input *in, const strength_result *r, int i, char c,
+                        sn_curve *cv) {
   double Np[4], f[4];
-  int n = life_points(&in->mat[i], c, Np, f);
-  double lo = Np[0], hi = Np[n - 1];
-  if (!(sigma > 0)) return INFINITY;
-  if (sigma < strength_sigma_G(in, r, i, c, hi)) return INFINITY;
-  if (sigma >= strength_sigma_G(in, r, i, c, lo)) return 1.0; /* beyond the static strength */
+  cv->n = life_points(&in->mat[i], c, Np, f);
+  cv->falling = 1;
+  for (int k = 0; k < cv->n; ++k) {
+    double s = strength_sigma_G(in, r, i, c, Np[k]);
+    if (k == 0) cv->s_first = s;
+    if (k == cv->n - 1) cv->s_last = s;
+    cv->lN[k] = log(Np[k]), cv->ls[k] = log(s);
+    if (k && !(cv->ls[k] < cv->ls[k - 1])) cv->falling = 0;
+  }
+}
+
+/* the root search of sigma_G(N) = sigma in [N_first, N_last] (GSL Brent) */
+static double cycles_by_search(const strength_input *in, const strength_result *r, int i, char c,
+                               const sn_curve *cv, double sigma) {
   sn_ctx s = {in, r, i, c, log(sigma)};
   gsl_function F = {sn_f, &s};
   gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
   if (!sv) return NAN;
-  int gs = gsl_root_fsolver_set(sv, &F, log(lo), log(hi));
-  double x = log(lo);
+  int gs = gsl_root_fsolver_set(sv, &F, cv->lN[0], cv->lN[cv->n - 1]);
+  double x = cv->lN[0];
   for (int it = 0; it < 200 && gs == GSL_SUCCESS; ++it) {
     if ((gs = gsl_root_fsolver_iterate(sv)) != GSL_SUCCESS) break;
     x = gsl_root_fsolver_root(sv);
@@ -128,6 +153,27 @@ double strength_cycles_to_failure(const strength_input *in, const strength_resul
   }
   gsl_root_fsolver_free(sv);
   return gs == GSL_SUCCESS ? exp(x) : NAN; /* the life check refuses a NaN */
+}
+
+static double cycles_on(const strength_input *in, const strength_result *r, int i, char c,
+                        const sn_curve *cv, double sigma) {
+  if (!(sigma > 0)) return INFINITY;
+  if (sigma < cv->s_last) return INFINITY;
+  if (sigma >= cv->s_first) return 1.0; /* beyond the static strength */
+  if (!cv->falling) return cycles_by_search(in, r, i, c, cv, sigma);
+  double l = log(sigma);
+  int k = 0;
+  while (k + 2 < cv->n && l < cv->ls[k + 1]) ++k; /* the segment ls[k] > l >= ls[k + 1] */
+  double t = (l - cv->ls[k]) / (cv->ls[k + 1] - cv->ls[k]);
+  return exp(cv->lN[k] + t * (cv->lN[k + 1] - cv->lN[k]));
+}
+
+double strength_cycles_to_failure(const strength_input *in, const strength_result *r, int i,
+                                  char c, double sigma) {
+  if (!(sigma > 0)) return INFINITY;
+  sn_curve cv;
+  sn_curve_of(in, r, i, c, &cv);
+  return cycles_on(in, r, i, c, &cv, sigma);
 }
 
 /* ------------------------------------------------------------ spectrum */
@@ -181,6 +227,7 @@ typedef struct {
   strength_input in;
   strength_result r;
   double cycles[2];
+  sn_curve curve[2][2]; /* [criterion: 0 pitting, 1 bending][gear] */
 } bin_rating;
 
 static dogbox_status rate_bins(const strength_input *in, const strength_bin *bins, size_t n,
@@ -199,6 +246,8 @@ static dogbox_status rate_bins(const strength_input *in, const strength_bin *bin
     dogbox_status st = strength_rate(&br[k].in, NULL, &br[k].r, err);
     if (st) return st;
     strength_bin_cycles(in, &bins[k], scale, br[k].cycles);
+    for (int c = 0; c < 2; ++c)
+      for (int i = 0; i < 2; ++i) sn_curve_of(&br[k].in, &br[k].r, i, c ? 'F' : 'H', &br[k].curve[c][i]);
   }
   return 0;
 }
@@ -208,7 +257,7 @@ static double damage_at(const bin_rating *br, size_t n, int c, int i, double lam
   for (size_t k = 0; k < n; ++k) {
     if (br[k].cycles[i] <= 0) continue;
     double s = lambda * (c == 0 ? br[k].r.sigma_H[i] : br[k].r.sigma_F[i]);
-    double Nf = strength_cycles_to_failure(&br[k].in, &br[k].r, i, c == 0 ? 'H' : 'F', s);
+    double Nf = cycles_on(&br[k].in, &br[k].r, i, c == 0 ? 'H' : 'F', &br[k].curve[c][i], s);
     /* infinite: no damage; NaN (Brent's search failed, or its solver could
      * not be allocated): no damage can be told, and the caller's finite
      * check refuses it, instead of counting the bin as undamaging */
@@ -355,36 +404,91 @@ static double safety_at_x(double x1, void *p) {
 
 static double neg_safety(double x, void *p) { return -safety_at_x(x, p); }
 
+/* The grid of strength_best_x1: x_lo, x_lo + step, ... up to x_hi, as a sum
+ * of steps (the points the search has always used) */
+#define X1_STEP 0.01
+#define X1_COARSE 10 /* every 10th point first: a 0.1 grid */
+
 dogbox_status strength_best_x1(const geartooth_pair *base, const geartooth_limits *lim,
                                const strength_input *in, const strength_bin *bins, size_t n,
                                double scale, double x_lo, double x_hi, double *x1, double *smallest,
                                dogbox_error *err) {
   x_ctx c = {base, lim, in, bins, n, scale};
-  const double step = 0.01;
+  const double step = X1_STEP;
+  int ng = 0;
+  for (double x = x_lo; x <= x_hi + 1e-9; x += step) ++ng;
+  if (ng < 1) ng = 1;
+  double *gx = malloc((size_t)ng * 2 * sizeof *gx);
+  if (!gx) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+  double *gs = gx + ng;
+  {
+    int k = 0;
+    for (double x = x_lo; x <= x_hi + 1e-9 && k < ng; x += step) gx[k] = x, gs[k++] = NAN;
+    ng = k;
+  }
+  /* The smallest safety is the least of the pinion's and the wheel's
+   * pitting and bending safeties; with x2 = -x1 the pinion's bending safety
+   * rises with x1 and the wheel's falls, and each geometric check holds on an
+   * interval of x1: one feasible interval with one peak. So the 0.1 grid
+   * finds the peak's neighbourhood and the 0.01 grid is searched only
+   * within 0.1 of the coarse best, with the same answer as the whole 0.01
+   * grid (the first largest point) at a fifth of the evaluations. Where the
+   * coarse points do not show one interval with one peak, or find no
+   * feasible point, the whole grid is searched as before. */
+  int coarse_best = -1, feasible_runs = 0, peaks_ok = 1, prev_feasible = 0;
+  double prev_s = -INFINITY;
+  int falling = 0;
+  for (int k = 0; k < ng; k += X1_COARSE) {
+    gs[k] = safety_at_x(gx[k], &c);
+    int f = gs[k] > 0;
+    if (f && !prev_feasible) ++feasible_runs;
+    if (f) {
+      if (prev_feasible && gs[k] < prev_s) falling = 1;
+      else if (prev_feasible && falling && gs[k] > prev_s) peaks_ok = 0; /* rises again */
+      if (coarse_best < 0 || gs[k] > gs[coarse_best]) coarse_best = k;
+      prev_s = gs[k];
+    }
+    prev_feasible = f;
+  }
+  int lo_k = 0, hi_k = ng - 1;
+  if (coarse_best >= 0 && feasible_runs == 1 && peaks_ok) {
+    lo_k = coarse_best - X1_COARSE > 0 ? coarse_best - X1_COARSE : 0;
+    hi_k = coarse_best + X1_COARSE < ng - 1 ? coarse_best + X1_COARSE : ng - 1;
+  }
   double best = -1.0, bx = NAN;
-  for (double x = x_lo; x <= x_hi + 1e-9; x += step) {
-    double s = safety_at_x(x, &c);
-    if (s > best) best = s, bx = x;
+  int bk = -1;
+  for (int k = lo_k; k <= hi_k; ++k) {
+    if (isnan(gs[k])) gs[k] = safety_at_x(gx[k], &c);
+    if (gs[k] > best) best = gs[k], bx = gx[k], bk = k;
   }
   if (!(best > 0)) {
+    free(gx);
     return dogbox_fail(err, DOGBOX_NO_SOLUTION,
                "no profile shift x1 in [%.2f, %.2f] gives a pair that passes every geometric check",
                x_lo, x_hi);
   }
-  /* refine inside the bracket around the best grid point (GSL Brent) */
-  double a = fmax(x_lo, bx - step), b = fmin(x_hi, bx + step);
-  if (b > a && safety_at_x(a, &c) > 0 && safety_at_x(b, &c) > 0 && safety_at_x(a, &c) < best &&
-      safety_at_x(b, &c) < best) {
+  /* refine inside the bracket around the best grid point (GSL Brent); the
+   * bracket's ends are grid points whose safeties are known when they are
+   * the grid's own x */
+  double a = fmax(x_lo, bx - step), b = fmin(x_hi, bx + step), sa = -1, sb = -1;
+  if (b > a) {
+    sa = bk > 0 && gx[bk - 1] == a && !isnan(gs[bk - 1]) ? gs[bk - 1] : safety_at_x(a, &c);
+    if (sa > 0 && sa < best)
+      sb = bk + 1 < ng && gx[bk + 1] == b && !isnan(gs[bk + 1]) ? gs[bk + 1] : safety_at_x(b, &c);
+  }
+  free(gx);
+  if (b > a && sa > 0 && sb > 0 && sa < best && sb < best) {
     gsl_function F = {neg_safety, &c};
     gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
     if (!m) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
-    if (gsl_min_fminimizer_set(m, &F, bx, a, b) == GSL_SUCCESS) {
+    if (gsl_min_fminimizer_set_with_values(m, &F, bx, -best, a, -sa, b, -sb) == GSL_SUCCESS) {
       for (int it = 0; it < 60; ++it) {
         /* a failed step keeps the grid's best, which is already a result */
         if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS) break;
         if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m), gsl_min_fminimizer_x_upper(m), 1e-5, 0) == GSL_SUCCESS) break;
       }
-      double xm = gsl_min_fminimizer_x_minimum(m), sm = safety_at_x(xm, &c);
+      /* the minimiser keeps f at its best point: -safety there */
+      double xm = gsl_min_fminimizer_x_minimum(m), sm = -gsl_min_fminimizer_f_minimum(m);
       if (sm > best) best = sm, bx = xm;
     }
     gsl_min_fminimizer_free(m);
