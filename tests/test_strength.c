@@ -767,31 +767,50 @@ static void width_sizing(void **state) {
   assert_non_null(strstr(e.msg, "does not reach"));
 }
 
-/* The best x1 beats its neighbours on the grid and passes geartooth's checks. */
+/* The best x1 beats every point of the 0.01 grid (which strength_best_x1
+ * searches only near its coarse 0.1 grid's best) by at least 1e-9 of the
+ * safety, lies within one grid step of the grid's best, and passes
+ * geartooth's checks; with one load level and with a three-bin spectrum. */
 static void best_profile_shift(void **state) {
   (void)state;
   geartooth_pair g = spur(2.2e-3, 16, 33, 0.0, 0.0, 0.38);
   strength_input in = spur_input(&g);
   geartooth_limits lim = {0.2 * 2.2e-3, 1.1, 0.05 * 2.2e-3, 0.1e-3, 0.02e-3};
-  strength_bin bin = {in.torque, in.speed, 1e7};
-  double x1, s;
-  dogbox_error e;
-  if (strength_best_x1(&g, &lim, &in, &bin, 1, 1.0, -0.5, 0.8, &x1, &s, &e)) fail_msg("%s", e.msg);
-  for (double x = -0.5; x <= 0.8; x += 0.05) {
-    geartooth_pair_params p = g.p;
-    p.x[0] = x, p.a = g.a;
-    geartooth_pair gx;
-    dogbox_error ge;
-    if (geartooth_pair_make(&p, &lim, &gx, &ge) || !gx.all_pass) continue;
-    strength_input ix = in;
-    strength_input_from_geartooth(&gx, &ix);
-    strength_life L;
-    if (strength_miner(&ix, &bin, 1, 1.0, &L, &e)) fail_msg("%s", e.msg);
-    double sx = fmin(fmin(L.S_H[0], L.S_H[1]) / in.S_Hmin, fmin(L.S_F[0], L.S_F[1]) / in.S_Fmin);
-    if (sx > s + 1e-9) fail_msg("x1 = %.2f gives %.6f > best %.6f at x1 = %.4f", x, sx, s, x1);
+  strength_bin one = {in.torque, in.speed, 1e7};
+  strength_bin three[3] = {{in.torque, in.speed, 2e6}, {0.6 * in.torque, 0.8 * in.speed, 5e6},
+                           {0.3 * in.torque, 0.5 * in.speed, 1e7}};
+  const struct {
+    const char *name;
+    const strength_bin *bins;
+    size_t n;
+  } cases[] = {{"one level", &one, 1}, {"three bins", three, 3}};
+  for (size_t c = 0; c < sizeof cases / sizeof *cases; ++c) {
+    double x1, s;
+    dogbox_error e;
+    if (strength_best_x1(&g, &lim, &in, cases[c].bins, cases[c].n, 1.0, -0.5, 0.8, &x1, &s, &e))
+      fail_msg("%s: %s", cases[c].name, e.msg);
+    double grid_best = -1, grid_x = NAN;
+    for (int k = 0; k <= 130; ++k) {
+      double x = -0.5 + 0.01 * k;
+      geartooth_pair_params p = g.p;
+      p.x[0] = x, p.a = g.a;
+      geartooth_pair gx;
+      dogbox_error ge;
+      if (geartooth_pair_make(&p, &lim, &gx, &ge) || !gx.all_pass) continue;
+      strength_input ix = in;
+      strength_input_from_geartooth(&gx, &ix);
+      strength_life L;
+      if (strength_miner(&ix, cases[c].bins, cases[c].n, 1.0, &L, &e)) fail_msg("%s", e.msg);
+      double sx = fmin(fmin(L.S_H[0], L.S_H[1]) / in.S_Hmin, fmin(L.S_F[0], L.S_F[1]) / in.S_Fmin);
+      if (sx > s + 1e-9)
+        fail_msg("%s: x1 = %.2f gives %.6f > best %.6f at x1 = %.4f", cases[c].name, x, sx, s, x1);
+      if (sx > grid_best) grid_best = sx, grid_x = x;
+    }
+    if (!(fabs(x1 - grid_x) <= 0.01 + 1e-9))
+      fail_msg("%s: best x1 %.4f is not within 0.01 of the grid's best %.2f", cases[c].name, x1,
+               grid_x);
   }
 }
-
 
 /* Z_W: 1 for equal through-hardened gears and for the pinion; the HB line
  * for a soft wheel against a case-hardened pinion; the hardness-ratio line
