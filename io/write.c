@@ -77,49 +77,31 @@ dogbox_status io_pair_step(const design_car *car, const design_pair *s, size_t k
   return DOGBOX_OK;
 }
 
-/* Every drawn gear's STEP solid (gearK-I.step). Each solid is its own
- * OpenCASCADE model, so they are built side by side on the context's threads
- * (issue 17: the 8 gear solids were 16 of the write stage's 20 CPU s), one
- * gear per task as threads come free; cad_out takes the STEP writer's
- * process-wide settings under its lock. The answer does not depend on the
- * threads (each file is written from its own solid); the error is the first
- * failure in the gears' order. The staging folder holds the files, so a
- * failure leaves nothing behind once the folder is dropped. */
-static dogbox_status gear_steps(dogbox_ctx *ctx, const design_result *d, io_outdir *od) {
-  enum { MAX_SOLIDS = 2 * DESIGN_MAX_PAIRS };
-  struct {
-    size_t k;
-    int i;
-    char path[1400];
-    dogbox_status st;
-    dogbox_error err;
-  } *t = calloc(MAX_SOLIDS, sizeof *t);
-  if (!t) return dogbox_fail(&ctx->error, DOGBOX_NO_MEMORY, "out of memory");
+/* Every drawn gear's STEP solid (gearK-I.step), one task each. */
+typedef struct {
+  size_t k;
+  int i;
+  char path[1400];
+  dogbox_status st;
+  dogbox_error err;
+} gear_solid;
+
+static dogbox_status gear_solids_of(const design_result *d, io_outdir *od, gear_solid *t,
+                                    int *n_out, dogbox_error *err) {
   int n = 0;
   for (size_t k = 0; k < d->pairs.n && k < DESIGN_MAX_PAIRS; ++k) {
     if (d->pairs.pair[k].stock) continue; /* the stock pair is not redrawn (§7.1) */
     for (int i = 0; i < 2; ++i, ++n) {
-      t[n].k = k, t[n].i = i;
+      t[n].k = k, t[n].i = i, t[n].st = DOGBOX_OK;
+      dogbox_error_clear(&t[n].err);
       char name[64];
       snprintf(name, sizeof name, "gear%zu-%d.step", k + 1, i + 1);
-      if (!io_outdir_file(od, name, t[n].path, sizeof t[n].path)) {
-        free(t);
-        return dogbox_fail(&ctx->error, DOGBOX_IO, "too many files in the output folder");
-      }
+      if (!io_outdir_file(od, name, t[n].path, sizeof t[n].path))
+        return dogbox_fail(err, DOGBOX_IO, "too many files in the output folder");
     }
   }
-  int nt = par_threads(ctx->threads, n);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
-  for (int q = 0; q < n; ++q) {
-    dogbox_error_clear(&t[q].err);
-    t[q].st = gear_step(&d->car, &d->pairs.pair[t[q].k], t[q].k + 1, t[q].i, t[q].path,
-                        &t[q].err);
-  }
-  dogbox_status st = DOGBOX_OK;
-  for (int q = 0; q < n && !st; ++q)
-    if ((st = t[q].st)) dogbox_error_copy(&ctx->error, &t[q].err);
-  free(t);
-  return st;
+  *n_out = n;
+  return DOGBOX_OK;
 }
 
 dogbox_status io_pair_files(const design_car *car, const design_pair *s, const char *dxf[2],
@@ -311,13 +293,15 @@ static const char *file(io_outdir *od, char buf[1400], const char *fmt, ...) {
   return io_outdir_file(od, name, buf, 1400);
 }
 
-dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_design_info *info,
-                              io_outdir *od) {
+/* The design's files but the gear solids and the reports: the history, the
+ * pairs' DXF, SVG and STL, the dog rings, the drum, the plots and the
+ * telemetry, one after the other (PLplot is not reentrant). */
+static dogbox_status write_files(dogbox_ctx *ctx, const design_result *d,
+                                 const io_design_info *info, io_outdir *od, io_drum_written *w) {
   dogbox_error *err = &ctx->error;
   const design_car *car = &d->car;
   dogbox_status st;
   char p[6][1400];
-  design_stage_clock clock0 = design_stage_start();
   if (d->optimised) {
     if ((st = io_history_csv(&d->optimiser.search, d->optimiser.gears,
                              file(od, p[0], "optimiser_history.csv"), err)))
@@ -336,7 +320,6 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
                             err)))
       return st;
   }
-  if ((st = gear_steps(ctx, d, od))) return st;
   /* the separate dog rings: parts the shop cuts, like the gears */
   if ((st = io_rings_write(d, od, err))) return st;
   /* the drum's files */
@@ -345,8 +328,7 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
                       file(od, p[4], "drum_travel.png")};
   if (!df.step || !df.stl || !df.dxf || !df.csv || !df.png)
     return dogbox_fail(err, DOGBOX_IO, "too many files in the output folder");
-  io_drum_written w = {0};
-  if (!d->drum_skipped[0] && (st = io_drum_write(car, &d->drum.d, &df, &w, err))) return st;
+  if (!d->drum_skipped[0] && (st = io_drum_write(car, &d->drum.d, &df, w, err))) return st;
   for (size_t k = 0; d->have_bodies && k < d->bodies.n; ++k) {
     const design_body_summary *b = &d->bodies.body[k];
     const char *png = file(od, p[0], "fea%d-%d.png", b->pair + 1, b->gear + 1);
@@ -368,6 +350,50 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
                                (size_t)d->laps.n, d->laps.length, d->laps.r.laps,
                                info->report_track_path, err)))
     return st;
+  return DOGBOX_OK;
+}
+
+dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_design_info *info,
+                              io_outdir *od) {
+  dogbox_error *err = &ctx->error;
+  dogbox_status st;
+  char p[1][1400];
+  design_stage_clock clock0 = design_stage_start();
+  /* The gear solids (issue 17: the 8 of the default car were ~16 of this
+   * stage's 20 CPU s, one after the other) are tasks for the team, one gear
+   * each; the calling thread writes the other files meanwhile and then joins
+   * in. Each solid is its own OpenCASCADE model; cad_out takes the STEP
+   * writer's process-wide settings under its lock. No file depends on the
+   * threads (each is written from its own data); of several failures the
+   * error is the first solid's in gear order, else the other files'. The
+   * staging folder holds the files until the commit, so a
+   * failure leaves nothing behind. */
+  gear_solid *gs = calloc(2 * DESIGN_MAX_PAIRS, sizeof *gs);
+  if (!gs) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+  int ng = 0;
+  if ((st = gear_solids_of(d, od, gs, &ng, err))) {
+    free(gs);
+    return st;
+  }
+  io_drum_written w = {0};
+  dogbox_status st_files = DOGBOX_OK;
+  int nt = par_threads(ctx->threads, ng + 1);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+#pragma omp single
+  {
+    for (int q = 0; q < ng; ++q) {
+#pragma omp task firstprivate(q)
+      gs[q].st = gear_step(&d->car, &d->pairs.pair[gs[q].k], gs[q].k + 1, gs[q].i, gs[q].path,
+                           &gs[q].err);
+    }
+    st_files = write_files(ctx, d, info, od, &w);
+#pragma omp taskwait
+  }
+  for (int q = 0; q < ng && !st; ++q)
+    if ((st = gs[q].st)) dogbox_error_copy(err, &gs[q].err);
+  free(gs);
+  if (st) return st;
+  if (st_files) return st_files;
   json_t *root = io_results_json(d, info, &w);
   /* the files so far (shop files, plots, telemetry) as the stage "write" */
   design_stage_time wr = design_stage_since("write", clock0);
