@@ -156,10 +156,11 @@ static dogbox_status one_body(dogbox_ctx *bctx, const design_car *car, const des
   return st;
 }
 
-static void body_done(dogbox_ctx *ctx, const design_bodies_result *out, size_t b, size_t total,
-                      body_ref r) {
+/* body b is done, the count-th to be reported */
+static void body_done(dogbox_ctx *ctx, const design_bodies_result *out, size_t b, size_t count,
+                      size_t total, body_ref r) {
   const design_body_summary *s = &out->body[b];
-  dogbox_progress(ctx, "bodies", (long)(b + 1), (long)total,
+  dogbox_progress(ctx, "bodies", (long)count, (long)total,
                   "gear body %zu of %zu (pair %zu, gear %d): %zu dofs, %.0f MPa, %.2f s", b + 1,
                   total, r.pair + 1, r.gear + 1, s->dofs, s->max_von_mises / 1e6,
                   s->mesh_s + s->assemble_s + s->solve_s);
@@ -188,7 +189,7 @@ dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design
         return st;
       }
       out->n = b + 1;
-      body_done(ctx, out, b, total, ref[b]);
+      body_done(ctx, out, b, b + 1, total, ref[b]);
     }
     return DOGBOX_OK;
   }
@@ -196,9 +197,24 @@ dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design
   dogbox_error err_of[2 * DESIGN_MAX_PAIRS];
   atomic_int done[2 * DESIGN_MAX_PAIRS];
   for (size_t b = 0; b < total; ++b) atomic_init(&done[b], 0);
-  size_t reported = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+  /* the largest bodies first (their volume, for the mesh's size, ~ its
+   * degrees of freedom): the last one handed out is then a small one, and
+   * the threads finish together (issue 17; the default car's bodies are
+   * 53 k to 107 k dofs) */
+  size_t order[2 * DESIGN_MAX_PAIRS];
+  double vol[2 * DESIGN_MAX_PAIRS];
   for (size_t b = 0; b < total; ++b) {
+    const design_pair *sp = &in->pairs->pair[ref[b].pair];
+    vol[b] = sp->outline[ref[b].gear].area * sp->face_width;
+    size_t q = b; /* insertion, stable: equal volumes keep the bodies' order */
+    while (q > 0 && vol[order[q - 1]] < vol[b]) order[q] = order[q - 1], --q;
+    order[q] = b;
+  }
+  size_t reported = 0;
+  int told[2 * DESIGN_MAX_PAIRS] = {0}; /* reported: thread 0's alone */
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+  for (size_t q = 0; q < total; ++q) {
+    size_t b = order[q];
     dogbox_ctx bctx; /* one thread, quiet: the steps of a body */
     dogbox_ctx_init(&bctx);
     bctx.threads = 1;
@@ -207,13 +223,10 @@ dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design
     if (st_of[b] && st_of[b] != DOGBOX_CANCELLED) dogbox_error_copy(&err_of[b], &bctx.error);
     else if (st_of[b]) dogbox_error_copy(&err_of[b], &ctx->error);
     atomic_store(&done[b], 1); /* after st_of[b] and the summary: they are published */
-    if (omp_get_thread_num() == 0) { /* the calling thread: the bodies done so far, in order */
-      for (;;) {
-        if (!atomic_load(&done[reported]) || st_of[reported]) break;
-        body_done(ctx, out, reported, total, ref[reported]);
-        if (++reported == total) break;
-      }
-    }
+    if (omp_get_thread_num() == 0) /* the calling thread: the bodies done so far */
+      for (size_t c = 0; c < total; ++c)
+        if (!told[c] && atomic_load(&done[c]) && !st_of[c])
+          told[c] = 1, body_done(ctx, out, c, ++reported, total, ref[c]);
   }
   for (size_t b = 0; b < total; ++b)
     if (st_of[b]) {
@@ -223,7 +236,8 @@ dogbox_status design_bodies(dogbox_ctx *ctx, const design_car *car, const design
       memset(out, 0, sizeof *out);
       return st_of[b];
     }
-  for (; reported < total; ++reported) body_done(ctx, out, reported, total, ref[reported]);
+  for (size_t c = 0; c < total; ++c)
+    if (!told[c]) told[c] = 1, body_done(ctx, out, c, ++reported, total, ref[c]);
   out->n = total;
   return DOGBOX_OK;
 }
