@@ -19,17 +19,17 @@ add_executable(bench_threads bench_threads.c load.c)
 target_link_libraries(bench_threads PRIVATE dogbox_static OpenMP::OpenMP_C)
 target_compile_definitions(bench_threads PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>")
 add_dependencies(bench_threads dogbox)
+# a benchmark that runs the dogbox program as a user does, with a scratch
+# folder in the build tree's test-tmp (tests/test_util.h)
+function(dogbox_command_bench name)
+  add_executable(${name} ${name}.c load.c)
+  target_link_libraries(${name} PRIVATE dogbox_static)
+  target_compile_definitions(${name} PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>"
+                             DOGBOX_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests) # test_util.h
+  add_dependencies(${name} dogbox)
+endfunction()
 # one `dogbox lap` process, the eq. (147) fit cache cold and warm
-add_executable(bench_lapcmd bench_lapcmd.c load.c)
-target_link_libraries(bench_lapcmd PRIVATE dogbox_static)
-target_compile_definitions(bench_lapcmd PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>"
-                           DOGBOX_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
-target_include_directories(bench_lapcmd PRIVATE ${CMAKE_SOURCE_DIR}/tests) # test_util.h
-add_dependencies(bench_lapcmd dogbox)
+dogbox_command_bench(bench_lapcmd)
 # `dogbox design -o DIR` stage by stage (results.json meta.stage_times)
-add_executable(bench_design bench_design.c load.c)
-target_link_libraries(bench_design PRIVATE dogbox_static)
-target_compile_definitions(bench_design PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>"
-                           DOGBOX_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
-target_include_directories(bench_design PRIVATE ${CMAKE_SOURCE_DIR}/tests) # test_util.h
-add_dependencies(bench_design dogbox)
+dogbox_command_bench(bench_design)
