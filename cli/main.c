@@ -477,6 +477,8 @@ int main(int argc, char **argv) {
   /* GSL's abort handler off, once for the process (every command makes its
    * context too) */
   dogbox_ctx_init(NULL);
+  /* an allocation jansson could not make refuses the output (io_json_check) */
+  io_json_watch_allocations();
   if (argc < 2) {
     cli_help_overview(stderr);
     return EXIT_INPUT;

@@ -84,8 +84,15 @@ json_t *io_json_number(double v);
 
 /* Whether j holds no marked value (and is not NULL): DOGBOX_OK, or
  * DOGBOX_NUMERICAL naming the first one by its path ("strength[0].sigma_H_MPa
- * is not a finite number"). Called before any result is printed or written. */
+ * is not a finite number"); DOGBOX_NO_MEMORY when j is NULL or, once
+ * io_json_watch_allocations was called, any of jansson's allocations failed
+ * (a value may then lack a key). Called before any result is printed or written. */
 dogbox_status io_json_check(const json_t *j, dogbox_error *err);
+
+/* Installs jansson's allocator (malloc and free, process-wide as jansson's
+ * is) that notes a failed allocation for io_json_check. Called once, before
+ * any JSON is built (the command line's main). */
+void io_json_watch_allocations(void);
 
 DOGBOX_END_DECLS
 

@@ -1,7 +1,9 @@
 /* json.c — the JSON of the design results; see io_json.h.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "io_json.h"
@@ -34,8 +36,23 @@ static dogbox_status check_at(const json_t *j, char *path, size_t len, size_t at
   return DOGBOX_OK;
 }
 
+/* jansson's allocator is process-wide, as jansson keeps it: the watch's
+ * malloc counts the allocations that failed, which the hundreds of
+ * json_object_set_new calls of the builders do not check (a failed one
+ * drops its key without a word). */
+static atomic_ulong json_alloc_failures;
+
+static void *watched_malloc(size_t n) {
+  void *p = malloc(n);
+  if (!p) atomic_fetch_add(&json_alloc_failures, 1);
+  return p;
+}
+
+void io_json_watch_allocations(void) { json_set_alloc_funcs(watched_malloc, free); }
+
 dogbox_status io_json_check(const json_t *j, dogbox_error *err) {
-  if (!j) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory building the results");
+  if (!j || atomic_load(&json_alloc_failures))
+    return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory building the results");
   char path[512] = "";
   return check_at(j, path, sizeof path, 0, err);
 }
