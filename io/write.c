@@ -18,6 +18,7 @@
 #include "io_summary.h"
 #include "io_telemetry.h"
 #include "io_write.h"
+#include "parallel.h"
 
 #ifndef DOGBOX_VERSION
 #define DOGBOX_VERSION "unknown"
@@ -53,21 +54,53 @@ double io_gear_volume(const design_car *car, const design_pair *p, int gear) {
   return o->area * p->face_width + o->dogs_area * car->gear_body.dog_height;
 }
 
+/* gear i of pair k (1-based) as one STEP solid */
+static dogbox_status gear_step(const design_car *car, const design_pair *s, size_t k, int i,
+                               const char *path, dogbox_error *err) {
+  char product[64];
+  snprintf(product, sizeof product, "dogbox gear %zu-%d", k, i + 1);
+  cad_step_info made;
+  return cad_body_step(path, product, &s->outline[i], s->face_width, car->gear_body.dog_height, 1,
+                       car->gears.dxf_tolerance, &made, err);
+}
+
 dogbox_status io_pair_step(const design_car *car, const design_pair *s, size_t k,
                            const char *step[2], dogbox_error *err) {
   for (int i = 0; i < 2; ++i) {
     if (!step || !step[i]) continue;
-    char product[64];
-    snprintf(product, sizeof product, "dogbox gear %zu-%d", k, i + 1);
-    cad_step_info made;
-    dogbox_status st = cad_body_step(step[i], product, &s->outline[i], s->face_width,
-                                     car->gear_body.dog_height, 1, car->gears.dxf_tolerance,
-                                     &made, err);
+    dogbox_status st = gear_step(car, s, k, i, step[i], err);
     if (st) {
       if (i && step[0]) remove(step[0]);
       return st;
     }
   }
+  return DOGBOX_OK;
+}
+
+/* Every drawn gear's STEP solid (gearK-I.step), one task each. */
+typedef struct {
+  size_t k;
+  int i;
+  char path[1400];
+  dogbox_status st;
+  dogbox_error err;
+} gear_solid;
+
+static dogbox_status gear_solids_of(const design_result *d, io_outdir *od, gear_solid *t,
+                                    int *n_out, dogbox_error *err) {
+  int n = 0;
+  for (size_t k = 0; k < d->pairs.n && k < DESIGN_MAX_PAIRS; ++k) {
+    if (d->pairs.pair[k].stock) continue; /* the stock pair is not redrawn (§7.1) */
+    for (int i = 0; i < 2; ++i, ++n) {
+      t[n].k = k, t[n].i = i, t[n].st = DOGBOX_OK;
+      dogbox_error_clear(&t[n].err);
+      char name[64];
+      snprintf(name, sizeof name, "gear%zu-%d.step", k + 1, i + 1);
+      if (!io_outdir_file(od, name, t[n].path, sizeof t[n].path))
+        return dogbox_fail(err, DOGBOX_IO, "too many files in the output folder");
+    }
+  }
+  *n_out = n;
   return DOGBOX_OK;
 }
 
@@ -260,13 +293,15 @@ static const char *file(io_outdir *od, char buf[1400], const char *fmt, ...) {
   return io_outdir_file(od, name, buf, 1400);
 }
 
-dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_design_info *info,
-                              io_outdir *od) {
+/* The design's files but the gear solids and the reports: the history, the
+ * pairs' DXF, SVG and STL, the dog rings, the drum, the plots and the
+ * telemetry, one after the other (PLplot is not reentrant). */
+static dogbox_status write_files(dogbox_ctx *ctx, const design_result *d,
+                                 const io_design_info *info, io_outdir *od, io_drum_written *w) {
   dogbox_error *err = &ctx->error;
   const design_car *car = &d->car;
   dogbox_status st;
   char p[6][1400];
-  design_stage_clock clock0 = design_stage_start();
   if (d->optimised) {
     if ((st = io_history_csv(&d->optimiser.search, d->optimiser.gears,
                              file(od, p[0], "optimiser_history.csv"), err)))
@@ -284,9 +319,6 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
     if ((st = io_pair_files(car, &d->pairs.pair[k], dxf, file(od, p[2], "pair%zu.svg", k + 1), stl,
                             err)))
       return st;
-    const char *step[2] = {file(od, p[0], "gear%zu-1.step", k + 1),
-                           file(od, p[1], "gear%zu-2.step", k + 1)};
-    if ((st = io_pair_step(car, &d->pairs.pair[k], k + 1, step, err))) return st;
   }
   /* the separate dog rings: parts the shop cuts, like the gears */
   if ((st = io_rings_write(d, od, err))) return st;
@@ -296,8 +328,7 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
                       file(od, p[4], "drum_travel.png")};
   if (!df.step || !df.stl || !df.dxf || !df.csv || !df.png)
     return dogbox_fail(err, DOGBOX_IO, "too many files in the output folder");
-  io_drum_written w = {0};
-  if (!d->drum_skipped[0] && (st = io_drum_write(car, &d->drum.d, &df, &w, err))) return st;
+  if (!d->drum_skipped[0] && (st = io_drum_write(car, &d->drum.d, &df, w, err))) return st;
   for (size_t k = 0; d->have_bodies && k < d->bodies.n; ++k) {
     const design_body_summary *b = &d->bodies.body[k];
     const char *png = file(od, p[0], "fea%d-%d.png", b->pair + 1, b->gear + 1);
@@ -319,6 +350,50 @@ dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_
                                (size_t)d->laps.n, d->laps.length, d->laps.r.laps,
                                info->report_track_path, err)))
     return st;
+  return DOGBOX_OK;
+}
+
+dogbox_status io_design_write(dogbox_ctx *ctx, const design_result *d, const io_design_info *info,
+                              io_outdir *od) {
+  dogbox_error *err = &ctx->error;
+  dogbox_status st;
+  char p[1][1400];
+  design_stage_clock clock0 = design_stage_start();
+  /* The gear solids (issue 17: the 8 of the default car were ~16 of this
+   * stage's 20 CPU s, one after the other) are tasks for the team, one gear
+   * each; the calling thread writes the other files meanwhile and then joins
+   * in. Each solid is its own OpenCASCADE model; cad_out takes the STEP
+   * writer's process-wide settings under its lock. No file depends on the
+   * threads (each is written from its own data); of several failures the
+   * error is the first solid's in gear order, else the other files'. The
+   * staging folder holds the files until the commit, so a
+   * failure leaves nothing behind. */
+  gear_solid *gs = calloc(2 * DESIGN_MAX_PAIRS, sizeof *gs);
+  if (!gs) return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+  int ng = 0;
+  if ((st = gear_solids_of(d, od, gs, &ng, err))) {
+    free(gs);
+    return st;
+  }
+  io_drum_written w = {0};
+  dogbox_status st_files = DOGBOX_OK;
+  int nt = par_threads(ctx->threads, ng + 1);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+#pragma omp single
+  {
+    for (int q = 0; q < ng; ++q) {
+#pragma omp task firstprivate(q)
+      gs[q].st = gear_step(&d->car, &d->pairs.pair[gs[q].k], gs[q].k + 1, gs[q].i, gs[q].path,
+                           &gs[q].err);
+    }
+    st_files = write_files(ctx, d, info, od, &w);
+#pragma omp taskwait
+  }
+  for (int q = 0; q < ng && !st; ++q)
+    if ((st = gs[q].st)) dogbox_error_copy(err, &gs[q].err);
+  free(gs);
+  if (st) return st;
+  if (st_files) return st_files;
   json_t *root = io_results_json(d, info, &w);
   /* the files so far (shop files, plots, telemetry) as the stage "write" */
   design_stage_time wr = design_stage_since("write", clock0);
