@@ -152,8 +152,9 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
   /* friction coefficients, eq. (93), (94) */
   double Px[4], Py[4];
   for (int i = 0; i < 4; ++i) {
-    Px[i] = sim_tyre_friction_x(&v->tyre, lap_fmax(c->Fz[i], 1.0));
-    Py[i] = sim_tyre_friction_y(&v->tyre, lap_fmax(c->Fz[i], 1.0));
+    /* sim_tyre_friction_x and _y inline, their shared load change once */
+    double dfz = sim_mf_dfz(&v->tyre, lap_fmax(c->Fz[i], 1.0));
+    Px[i] = sim_mf_friction_x(&v->tyre, dfz), Py[i] = sim_mf_friction_y(&v->tyre, dfz);
   }
   /* the driver's traction limits, eq. (132)–(134), with the lateral forces of
    * the last step (as the thesis does). Eq. (134) prints min over the two
@@ -288,9 +289,10 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
   double Fbf = 0.5 * kbf * F_brake, Fbr = 0.5 * (1 - kbf) * F_brake; /* eq. (113) */
   sim_mf mf[4];
   /* unbraked front wheels roll free (K = 0): their B_x is never needed */
-  for (int k = 0; k < 4; ++k)
-    if (k < 2 && Fbf == 0.0) sim_mf_init_lateral(ty, c->Fz[k], &mf[k]);
-    else sim_mf_init(ty, c->Fz[k], &mf[k]);
+  for (int k = 0; k < 4; ++k) {
+    sim_mf_init_lateral_inline(ty, c->Fz[k], &mf[k]);
+    if (k >= 2 || Fbf != 0.0) sim_mf_init_bx(ty, &mf[k]);
+  }
   int sat0 = 0, sat1 = 0;
   c->K[0] = sim_mf_slip_for_force(&mf[0], c->ta[0], -Fbf, c->K[0], &sat0, &c->Fy[0]);
   c->K[1] = sim_mf_slip_for_force(&mf[1], c->ta[1], -Fbf, c->K[1], &sat1, &c->Fy[1]);

@@ -8,36 +8,12 @@
 
 typedef sim_mf mf_coef;
 
-/* eq. (90), K_y = pKy1 Fz0 sin(2 arctan(Fz / (pKy2 Fz0))), written with the
- * identity sin(2 arctan q) = 2q / (1 + q²): the same value to rounding, and
- * no atan and sin for each of the four wheels at every step */
-static double cornering_stiffness(const sim_tyre_params *t, double Fz) {
-  double q = Fz / (t->pKy2 * t->Fz0);
-  return t->pKy1 * t->Fz0 * (2.0 * q / (1.0 + q * q));
-}
-
-static void coefficients(const sim_tyre_params *t, double Fz, mf_coef *c) {
-  c->Fz = Fz;
-  double dfz = (Fz - t->Fz0) / t->Fz0;
-  c->Cx = t->pCx1;                                          /* eq. (81) */
-  c->Dx = t->lambda_x * (t->pDx1 + t->pDx2 * dfz);          /* eq. (82) */
-  c->Ex = t->pEx1;                                          /* eq. (83) */
-  double Kx = t->pKx1 * Fz * exp(t->pKx3 * dfz);            /* eq. (85) */
-  c->Bx = Kx / (c->Cx * c->Dx * Fz);                        /* eq. (84) */
-  c->Cy = t->pCy1;                                          /* eq. (86) */
-  c->Dy = t->lambda_y * (t->pDy1 + t->pDy2 * dfz);          /* eq. (87) */
-  c->Ey = t->pEy1;                                          /* eq. (88) */
-  double Ky = cornering_stiffness(t, Fz); /* eq. (90) */
-  c->By = Ky / (c->Cy * c->Dy * Fz);                        /* eq. (89) */
-}
-
 double sim_tyre_friction_y(const sim_tyre_params *t, double Fz) {
-  double dfz = (Fz - t->Fz0) / t->Fz0;
-  return t->lambda_y * (t->pDy1 + t->pDy2 * dfz); /* eq. (87), (94) */
+  return sim_mf_friction_y(t, sim_mf_dfz(t, Fz)); /* eq. (87), (94) */
 }
 
 double sim_tyre_cornering_stiffness(const sim_tyre_params *t, double Fz) {
-  return cornering_stiffness(t, Fz); /* eq. (90) */
+  return sim_mf_cornering_stiffness(t, Fz); /* eq. (90) */
 }
 
 double sim_tyre_slip_stiffness(const sim_tyre_params *t, double Fz) {
@@ -45,25 +21,12 @@ double sim_tyre_slip_stiffness(const sim_tyre_params *t, double Fz) {
 }
 
 void sim_mf_init(const sim_tyre_params *t, double Fz, sim_mf *c) {
-  if (Fz > 0.0) coefficients(t, Fz, c);
-  else c->Fz = 0.0;
+  sim_mf_init_lateral_inline(t, Fz, c);
+  sim_mf_init_bx(t, c);
 }
 
 void sim_mf_init_lateral(const sim_tyre_params *t, double Fz, sim_mf *c) {
-  if (!(Fz > 0.0)) {
-    c->Fz = 0.0;
-    return;
-  }
-  c->Fz = Fz;
-  double dfz = (Fz - t->Fz0) / t->Fz0;
-  c->Cx = t->pCx1, c->Ex = t->pEx1;
-  c->Dx = t->lambda_x * (t->pDx1 + t->pDx2 * dfz); /* eq. (82) */
-  c->Bx = NAN; /* not computed: a longitudinal force from it would show */
-  c->Cy = t->pCy1;                                          /* eq. (86) */
-  c->Dy = t->lambda_y * (t->pDy1 + t->pDy2 * dfz);          /* eq. (87) */
-  c->Ey = t->pEy1;                                          /* eq. (88) */
-  double Ky = cornering_stiffness(t, Fz);                   /* eq. (90) */
-  c->By = Ky / (c->Cy * c->Dy * Fz);                        /* eq. (89) */
+  sim_mf_init_lateral_inline(t, Fz, c);
 }
 
 void sim_tyre_forces(const sim_tyre_params *t, double Fz, double K, double alpha, double *Fx,

@@ -11,11 +11,66 @@
 
 #include <math.h>
 
+#include "sim_tyre.h"
+
 /* Magic Formula coefficients of one tyre at one load (eq. 81–90), so that a
  * time step evaluates the load-dependent terms once per wheel. */
 typedef struct {
   double Fz, Bx, Cx, Dx, Ex, By, Cy, Dy, Ey;
 } sim_mf;
+
+/* The load-dependent coefficients, inline for the lap step's four wheels (as
+ * calls, with their argument shuffling and the exp's call, they were 6 % of a
+ * lap). sim_mf_init (tyre.c) is sim_mf_init_lateral followed by
+ * sim_mf_init_bx: the same operations in the same order as before, bit for bit
+ * the same coefficients. */
+
+/* (Fz − Fz0)/Fz0, the load change of eq. (82), (85), (87) */
+static inline double sim_mf_dfz(const sim_tyre_params *t, double Fz) { return (Fz - t->Fz0) / t->Fz0; }
+
+/* eq. (82)/(93) and (87)/(94): the friction coefficients D_x, D_y from dfz */
+static inline double sim_mf_friction_x(const sim_tyre_params *t, double dfz) {
+  return t->lambda_x * (t->pDx1 + t->pDx2 * dfz);
+}
+static inline double sim_mf_friction_y(const sim_tyre_params *t, double dfz) {
+  return t->lambda_y * (t->pDy1 + t->pDy2 * dfz);
+}
+
+/* eq. (90), K_y = pKy1 Fz0 sin(2 arctan(Fz / (pKy2 Fz0))), written with the
+ * identity sin(2 arctan q) = 2q / (1 + q²): the same value to rounding, and
+ * no atan and sin for each of the four wheels at every step */
+static inline double sim_mf_cornering_stiffness(const sim_tyre_params *t, double Fz) {
+  double q = Fz / (t->pKy2 * t->Fz0);
+  return t->pKy1 * t->Fz0 * (2.0 * q / (1.0 + q * q));
+}
+
+/* every coefficient but B_x (a tyre that carries no longitudinal force this
+ * step: B_x costs an exp), which is left NaN */
+static inline void sim_mf_init_lateral_inline(const sim_tyre_params *t, double Fz, sim_mf *c) {
+  if (!(Fz > 0.0)) {
+    c->Fz = 0.0;
+    return;
+  }
+  c->Fz = Fz;
+  double dfz = sim_mf_dfz(t, Fz);
+  c->Cx = t->pCx1;                              /* eq. (81) */
+  c->Dx = sim_mf_friction_x(t, dfz);            /* eq. (82) */
+  c->Ex = t->pEx1;                              /* eq. (83) */
+  c->Bx = NAN; /* not computed: a longitudinal force from it would show */
+  c->Cy = t->pCy1;                              /* eq. (86) */
+  c->Dy = sim_mf_friction_y(t, dfz);            /* eq. (87) */
+  c->Ey = t->pEy1;                              /* eq. (88) */
+  double Ky = sim_mf_cornering_stiffness(t, Fz); /* eq. (90) */
+  c->By = Ky / (c->Cy * c->Dy * Fz);            /* eq. (89) */
+}
+
+/* B_x of a tyre whose other coefficients sim_mf_init_lateral_inline set */
+static inline void sim_mf_init_bx(const sim_tyre_params *t, sim_mf *c) {
+  if (!(c->Fz > 0.0)) return;
+  double Fz = c->Fz, dfz = sim_mf_dfz(t, Fz);
+  double Kx = t->pKx1 * Fz * exp(t->pKx3 * dfz); /* eq. (85) */
+  c->Bx = Kx / (c->Cx * c->Dx * Fz);             /* eq. (84) */
+}
 
 /* sin(1.5 arctan u) by square roots. With θ = arctan u, c = cos θ =
  * 1/√(1 + u²), s = sin θ = u c, h = cos(θ/2) = √((1 + c)/2) and sin(θ/2) =
