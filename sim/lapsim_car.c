@@ -13,7 +13,7 @@
 /* The slipping state of eq. (99) with sg = sign(ω4 − ω3); returns 1 when
  * the wheel speeds it gives diverge in that sense (the state is consistent). */
 static int diff_slipping(sim_lap *w, car_state *c, double T_in, double Fb, double bias, double sg,
-                         const double *vl, const sim_mf *mf) {
+                         const double *vl, const sim_mf *mf, int *saturated) {
   double R = w->R;
   double T3 = 0.5 * (T_in + sg * bias), T4 = 0.5 * (T_in - sg * bias);
   if (T_in == 0) T3 = T4 = 0;
@@ -28,7 +28,53 @@ static int diff_slipping(sim_lap *w, car_state *c, double T_in, double Fb, doubl
   if (s4 || !(c->Fz[3] > 0)) c->Fx[3] = sim_mf_fx(&mf[3], c->K[3], c->ta[3]);
   double w3 = (1 + c->K[2]) * vl[2] / R, w4 = (1 + c->K[3]) * vl[3] / R; /* eq. (72) */
   c->w_rear = 0.5 * (w3 + w4); /* eq. (96) */
+  if (saturated) *saturated = s3 || s4;
   return (w4 - w3) * sg > 0;
+}
+
+/* Whether the slipping state diff_slipping just found (consistent, no tyre
+ * saturated) rules the locked state out, so that the locked solve, which
+ * would be tried first, must fail: then its Newton iterations (2.4 on
+ * average) need not run on the steps that keep slipping, a little over half
+ * of a lap's. The locked state needs a common ω with F3 + F4 = Ftot and
+ * |F3 − F4| R <= bias, i.e. both forces inside [Fmin, Fmax], the two forces
+ * the slipping state demands. Its "fast" wheel (the one given Fmin) reached
+ * Fmin at ω_fast, its "slow" wheel Fmax at ω_slow < ω_fast (consistency). At
+ * a slip angle F_x is unimodal on either side of K = 0: it rises with K from
+ * the negative peak to the positive one, falls beyond the positive one
+ * towards F∞ = F_z D_x sin(C π/2) (eq. 79: arctan u → π/2), and rises again
+ * from the negative peak towards K = −1 (a wheel at rest). So:
+ *   - below ω_fast the fast wheel gives less than Fmin if it does at K = −1;
+ *   - from ω_fast on, the slow wheel's force stays above the smaller of its
+ *     value at ω_fast and F∞, so above Fmax if both are.
+ * No ω is left for the locked state. When a test fails the locked solve runs
+ * as before: the decision is the locked-first one of §3.1 either way (a
+ * locked state with one tyre beyond its peak, which the slipping state's
+ * consistency alone cannot see, is still found). Two force evaluations. */
+static int locked_ruled_out(const sim_lap *w, const car_state *c, double T_in, double Fb,
+                            double bias, double sg, const double *vl, const sim_mf *mf,
+                            int before) {
+  double R = w->R;
+  double f3 = 0.5 * (T_in + sg * bias) / R - Fb, f4 = 0.5 * (T_in - sg * bias) / R - Fb;
+  int slow = f3 > f4 ? 2 : 3, fast = 5 - slow;
+  double Fmax = slow == 2 ? f3 : f4, Fmin = slow == 2 ? f4 : f3;
+  if (!(mf[slow].Fz > 0.0) || !(mf[fast].Fz > 0.0) || !(mf[slow].Ex < 1.0)) return 0;
+  if (before) { /* the test that needs no slipping state, before it is solved for */
+    double Cx = mf[slow].Cx;
+    double Finf = mf[slow].Fz * mf[slow].Dx * (Cx == 1.5 ? sqrt(0.5) : sin(0.5 * SIM_PI * Cx));
+    return Finf > Fmax;
+  }
+  /* below ω_fast: the fast wheel's force, unimodal on K in [−1, K_fast], stays
+   * below Fmin if its end value at K = −1 (a wheel at rest) does */
+  if (!(sim_mf_fx(&mf[fast], -1.0, c->ta[fast]) < Fmin)) return 0;
+  /* consistency with a margin: the slip search matches the forces to 0.3 %
+   * (sim_mf_slip_for_force), so the slipping state's slip ratios, and its
+   * wheel speeds, are uncertain by about 0.3 % of K; a gap inside 2 % of K
+   * (dT within ~0.3 % of the bias) is left to the locked solve */
+  double w_fast = (1 + c->K[fast]) * vl[fast] / R, w_slow = (1 + c->K[slow]) * vl[slow] / R;
+  double margin = 0.02 * (fabs(c->K[fast]) * vl[fast] + fabs(c->K[slow]) * vl[slow]) / R + 1e-4;
+  if (!(w_fast - w_slow > margin)) return 0;
+  return sim_mf_fx(&mf[slow], R * w_fast / vl[slow] - 1, c->ta[slow]) > Fmax;
 }
 
 static void rear_axle(sim_lap *w, car_state *c, double T_in, double Fb, const double *vl,
@@ -36,8 +82,24 @@ static void rear_axle(sim_lap *w, car_state *c, double T_in, double Fb, const do
   double R = w->R, Ftot = T_in / R - 2 * Fb;
   double lut = T_in >= 0 ? w->v.diff_lut_drive : w->v.diff_lut_overrun;
   double bias = w->v.diff_preload + fabs(T_in) * lut; /* eq. (97) */
-  /* each step asks first whether the locked state holds (§3.1): the quasi-
-   * static wheels have no speed history that could keep a slip going */
+  /* A differential that slipped last step is asked first whether it still
+   * slips the same way, and the locked solve is skipped when that slipping
+   * state rules the locked state out (locked_ruled_out): the same decision
+   * as the locked-first one below, without the locked solve's Newton
+   * iterations on most of the steps that slip. Not with T_in = 0, where
+   * eq. (99)'s split is not ±bias. */
+  if (c->diff_sg != 0 && T_in != 0 && locked_ruled_out(w, c, T_in, Fb, bias, c->diff_sg, vl, mf, 1)) {
+    double keep[9] = {c->K[2], c->K[3], c->Fx[2], c->Fx[3], c->Fy[2], c->Fy[3], c->w_rear};
+    int sat;
+    if (diff_slipping(w, c, T_in, Fb, bias, c->diff_sg, vl, mf, &sat) && !sat &&
+        locked_ruled_out(w, c, T_in, Fb, bias, c->diff_sg, vl, mf, 0))
+      return;
+    c->K[2] = keep[0], c->K[3] = keep[1], c->Fx[2] = keep[2], c->Fx[3] = keep[3];
+    c->Fy[2] = keep[4], c->Fy[3] = keep[5], c->w_rear = keep[6];
+  }
+  /* otherwise each step asks first whether the locked state holds (§3.1):
+   * the quasi-static wheels have no speed history that could keep a slip
+   * going */
   /* locked: common wheel speed ω so that Fx3 + Fx4 = Ftot (eq. 110) */
   /* warm start from last step's slip ratios, which change far less from
    * one step to the next than the wheel speed does */
@@ -45,13 +107,15 @@ static void rear_axle(sim_lap *w, car_state *c, double T_in, double Fb, const do
   double K3 = 0, K4 = 0, F3 = 0, F4 = 0;
   int ok = 0;
   /* Newton on ω with last step's slope dF/dω first (a secant thereafter);
-   * a finite difference only when that slope is unusable. Hand-written: the
-   * warm start converges in one or two force evaluations per wheel, where a
-   * GSL bracketing solver would need a bracket and ten. */
-  double slope = c->dF_dw, om_prev = NAN, g_prev = NAN;
+   * the analytic slope (sim_mf_fx_dk, eq. 72: Σ ∂F_x/∂K · R/v_l) when that
+   * is unusable or stale (the last step slipped). Hand-written: the warm
+   * start converges in one or two force evaluations per wheel, where a GSL
+   * bracketing solver would need a bracket and ten. */
+  double slope = c->diff_sg == 0 ? c->dF_dw : NAN, om_prev = NAN, g_prev = NAN;
   for (int it = 0; it < 30; ++it) {
     K3 = R * om / vl[2] - 1, K4 = R * om / vl[3] - 1; /* eq. (72), (74) */
-    F3 = sim_mf_fx(&mf[2], K3, c->ta[2]), F4 = sim_mf_fx(&mf[3], K4, c->ta[3]);
+    sim_mf_fx_point p3, p4;
+    F3 = sim_mf_fx_eval(&mf[2], K3, c->ta[2], &p3), F4 = sim_mf_fx_eval(&mf[3], K4, c->ta[3], &p4);
     double g = F3 + F4 - Ftot;
     if (isfinite(g_prev) && om != om_prev) {
       double sec = (g - g_prev) / (om - om_prev);
@@ -62,11 +126,14 @@ static void rear_axle(sim_lap *w, car_state *c, double T_in, double Fb, const do
       break;
     }
     double dg = slope;
-    if (!(dg > 0) || it >= 3) { /* no usable slope, or slow: a finite difference */
-      double h = 1e-6 * lap_fmax(om, 1.0);
-      double F3h = sim_mf_fx(&mf[2], R * (om + h) / vl[2] - 1, c->ta[2]);
-      double F4h = sim_mf_fx(&mf[3], R * (om + h) / vl[3] - 1, c->ta[3]);
-      dg = (F3h + F4h - F3 - F4) / h;
+    if (!(dg > 0) || it >= 3) { /* no usable slope, or slow: the analytic one */
+      dg = sim_mf_fx_dk(&mf[2], &p3) * R / vl[2] + sim_mf_fx_dk(&mf[3], &p4) * R / vl[3];
+      if (!isfinite(dg)) { /* no σ on a wheel (K = tan α = 0): a finite difference */
+        double h = 1e-6 * lap_fmax(om, 1.0);
+        double F3h = sim_mf_fx(&mf[2], R * (om + h) / vl[2] - 1, c->ta[2]);
+        double F4h = sim_mf_fx(&mf[3], R * (om + h) / vl[3] - 1, c->ta[3]);
+        dg = (F3h + F4h - F3 - F4) / h;
+      }
     }
     if (!(dg > 0)) break;
     om_prev = om, g_prev = g;
@@ -88,7 +155,7 @@ static void rear_axle(sim_lap *w, car_state *c, double T_in, double Fb, const do
   /* slipping, eq. (99): the wheel that needed more torque to stay locked
    * falls behind (it is the slower output) and receives the larger share */
   double sg = (F3 > F4) ? 1.0 : -1.0; /* sign(ω4 − ω3) */
-  diff_slipping(w, c, T_in, Fb, bias, sg, vl, mf);
+  diff_slipping(w, c, T_in, Fb, bias, sg, vl, mf, NULL);
   c->diff_sg = sg;
 }
 

@@ -51,11 +51,18 @@ void sim_mf_forces(const sim_mf *cp, double K, double tan_alpha, double *Fx, dou
 
 static double fx_of(const sim_mf *t, double ta, double K) { return sim_mf_fx(t, K, ta); }
 
+/* g(k) = sgn·F_x(sgn·k) − target, and its point for the slope g'(k) =
+ * ∂F_x/∂K at sgn·k (sim_mf_fx_dk) */
+static double g_at(const sim_mf *t, double ta, double sgn, double target, double k, sim_mf_fx_point *p) {
+  return sgn * sim_mf_fx_eval(t, sgn * k, ta, p) - target;
+}
+
 /* Newton from the warm start, safeguarded by a bracket. Hand-written rather
  * than GSL's fdfsolver: it runs four times per 1 ms step, and from last step's
  * slip ratio it converges in one or two iterations; the bracket (the force
  * rises monotonically from K = 0 up to the peak) keeps it from leaving the
- * stable side of the curve. */
+ * stable side of the curve. The slope is the analytic one of
+ * sim_mf_fx_slope: a finite difference cost a second force per iteration. */
 double sim_tyre_slip_for_force(const sim_tyre_params *tp, double Fz, double alpha, double Fx,
                                double K_guess, int *saturated) {
   sim_mf c;
@@ -82,13 +89,13 @@ double sim_mf_slip_for_force(const sim_mf *t, double ta, double Fx, double K_gue
   const double tol = 3e-3 * target + 0.5;
   if (K_guess * sgn > 0.0) {
     for (int it = 0; it < 4; ++it) {
-      double g = sgn * fx_of(t, ta, sgn * k) - target;
+      sim_mf_fx_point p;
+      double g = g_at(t, ta, sgn, target, k, &p);
       if (fabs(g) <= tol) {
         *Fy = sim_mf_fy(t, sgn * k, ta);
         return sgn * k;
       }
-      double h = 1e-7 + 1e-6 * k;
-      double dg = (sgn * fx_of(t, ta, sgn * (k + h)) - target - g) / h;
+      double dg = sim_mf_fx_dk(t, &p);
       if (!(dg > 0.0)) break;
       double kn = k - g / dg;
       if (!(kn > 0.0)) break;
@@ -128,12 +135,12 @@ double sim_mf_slip_for_force(const sim_mf *t, double ta, double Fx, double K_gue
   k = fabs(K_guess);
   if (!(k > lo && k < hi)) k = lo + (hi - lo) * (-prev_f) / (g_hi - prev_f);
   for (int it = 0; it < 50; ++it) {
-    double g = sgn * fx_of(t, ta, sgn * k) - target;
+    sim_mf_fx_point p;
+    double g = g_at(t, ta, sgn, target, k, &p);
     if (fabs(g) <= tol) break;
     if (g < 0) lo = k;
     else hi = k;
-    double h = 1e-7 + 1e-6 * k;
-    double dg = (sgn * fx_of(t, ta, sgn * (k + h)) - target - g) / h;
+    double dg = sim_mf_fx_dk(t, &p);
     double kn = dg > 0 ? k - g / dg : 0.5 * (lo + hi);
     if (!(kn > lo && kn < hi)) kn = 0.5 * (lo + hi);
     if (fabs(kn - k) < 1e-13) {

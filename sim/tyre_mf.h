@@ -103,6 +103,65 @@ static inline int sim_mf_similarity(double K, double tan_alpha, double *sx, doub
   return *sg >= 1e-15;
 }
 
+/* sim_mf_fx with what its slope ∂F_x/∂K (at constant slip angle) needs, kept
+ * so that a Newton solve pays for the slope only on the iterations that use
+ * it (sim_mf_fx_dk): a finite difference cost a second force, an arctan, per
+ * iteration, and its 1e-6 step put a relative error of ~1e-6 on the slope. */
+typedef struct {
+  int kind;                 /* 0: F_x = 0 at any slip (no load); 1: no σ (K = tan α = 0); 2: */
+  double sx, sy, sg, a1, s1; /* eq. (76)–(78), |1 + K| and sign(1 + K) (0 where floored) */
+  double Bs, u, c, s, h, th, S; /* the shape: B σ, u, cos θ, sin θ, cos(θ/2), θ, S(σ) */
+} sim_mf_fx_point;
+
+/* F_x of eq. (79), bit for bit sim_mf_fx's (the same operations in the same
+ * order), and its intermediate values in *p */
+static inline double sim_mf_fx_eval(const sim_mf *c, double K, double tan_alpha, sim_mf_fx_point *p) {
+  /* the rare early returns fill the whole point (the compiler cannot see
+   * that sim_mf_fx_dk reads no more than their kind) */
+  if (!(c->Fz > 0.0)) return *p = (sim_mf_fx_point){.kind = 0}, 0.0;
+  if (!sim_mf_similarity(K, tan_alpha, &p->sx, &p->sy, &p->sg))
+    return *p = (sim_mf_fx_point){.kind = 1}, 0.0;
+  p->kind = 2;
+  p->a1 = fabs(1.0 + K), p->s1 = 1.0 + K >= 0.0 ? 1.0 : -1.0;
+  if (p->a1 < 1e-9) p->a1 = 1e-9, p->s1 = 0.0; /* as sim_mf_similarity */
+  /* sim_mf_shape(c->Bx, c->Cx, c->Ex, sg), written out */
+  double E = c->Ex;
+  p->Bs = c->Bx * p->sg;
+  p->u = E == 0.0 ? p->Bs : (1.0 - E) * p->Bs + E * atan(p->Bs);
+  if (c->Cx == 1.5) { /* sim_mf_sin_three_halves_atan(u) */
+    p->c = 1.0 / sqrt(1.0 + p->u * p->u), p->s = p->u * p->c, p->h = sqrt(0.5 * (1.0 + p->c));
+    p->S = p->s * (p->h + p->c / (2.0 * p->h));
+    p->th = 0.0; /* not needed */
+  } else {
+    p->c = p->s = p->h = 0.0; /* not needed */
+    p->th = atan(p->u);
+    p->S = sin(c->Cx * p->th);
+  }
+  if (p->sx == 0.0) return 0.0;
+  return p->sx / p->sg * c->Fz * c->Dx * p->S; /* eq. (79) */
+}
+
+/* ∂F_x/∂K at the point of sim_mf_fx_eval. With ρ = √(K² + tan²α) (so σ =
+ * ρ/|1 + K| and σ_x/σ = K/ρ), F_x = F_z D_x (K/ρ) S(σ), and
+ *   ∂(K/ρ)/∂K = tan²α/ρ³ = σ_y²/(σ³ |1 + K|),
+ *   ∂σ/∂K = (K/ρ − σ sign(1 + K)) / |1 + K|   (0 for the floored locked wheel),
+ *   dS/dσ = C cos(C θ) cos²θ du/dσ, du/dσ = B [(1 − E) + E / (1 + (B σ)²)],
+ * with cos(3θ/2) = cos θ cos(θ/2) − sin θ sin(θ/2) for C = 1.5 (no further
+ * transcendental). 0 for a wheel without load; NaN where the similarity
+ * method has no σ (K = tan α = 0: the caller differences there). */
+static inline double sim_mf_fx_dk(const sim_mf *c, const sim_mf_fx_point *p) {
+  if (p->kind == 0) return 0.0;
+  if (p->kind == 1) return NAN;
+  double E = c->Ex, B = c->Bx;
+  double du = E == 0.0 ? B : B * ((1.0 - E) + E / (1.0 + p->Bs * p->Bs));
+  double dS;
+  if (c->Cx == 1.5) dS = 1.5 * (p->c * p->h - p->s * (p->s / (2.0 * p->h))) * (p->c * p->c) * du;
+  else dS = c->Cx * cos(c->Cx * p->th) / (1.0 + p->u * p->u) * du;
+  double q = p->sx / p->sg, dq = p->sy * p->sy / (p->sg * p->sg * p->sg * p->a1);
+  double dsg = (q - p->s1 * p->sg) / p->a1;
+  return c->Fz * c->Dx * (dq * p->S + q * dS * dsg);
+}
+
 /* The two halves of sim_mf_forces, the same operations in the same order
  * (bit for bit equal): the slip searches iterate on F_x alone and need F_y
  * only at the slip ratio they accept, which halves the Magic Formula
