@@ -13,6 +13,7 @@
 #include <math.h>
 
 #include "car_fixture.h"
+#include "internal.h" /* sim_mf, sim_mf_fx, sim_mf_fx_eval, sim_mf_fx_dk */
 #include "sim.h"
 
 static const double LOADS[] = {150, 400, 780, 1100, 1500}; /* N: around F_z0 = 780 */
@@ -162,6 +163,44 @@ static void slip_for_force_inverts(void **state) {
   assert_float_equal(fx(&v.tyre, Fz, Kp, 0) / (Fz * Dx(&v.tyre, Fz)), 1.0, 1e-6);
 }
 
+/* The analytic slope ∂F_x/∂K of sim_mf_fx_dk (the lap step's Newton solves)
+ * against a central difference of sim_mf_fx (step 1e-6: truncation error
+ * ~1e-12 of the slope scale, rounding ~1e-10 N / 1e-6), over drive and brake
+ * slip, slip angles of either sign, loads around F_z0, on the Table 7 tyre
+ * (C_x = 1.5, the square-root path) and on one with C_x = 1.65, E_x = 0 (the
+ * general path); and the force of sim_mf_fx_eval is sim_mf_fx's bit for bit. */
+static void fx_slope_is_the_derivative(void **state) {
+  (void)state;
+  sim_vehicle_params v = fixture_vehicle();
+  sim_tyre_params tyres[2] = {v.tyre, v.tyre};
+  tyres[1].pCx1 = 1.65, tyres[1].pEx1 = 0.0;
+  const double Ks[] = {-0.6, -0.2, -0.05, -0.004, 0.003, 0.04, 0.12, 0.3, 0.9};
+  const double tas[] = {0.0, 0.01, -0.03, 0.12};
+  int n = 0;
+  for (int j = 0; j < 2; ++j)
+    for (size_t l = 0; l < sizeof LOADS / sizeof LOADS[0]; ++l) {
+      sim_mf c;
+      sim_mf_init(&tyres[j], LOADS[l], &c);
+      for (size_t a = 0; a < sizeof tas / sizeof tas[0]; ++a)
+        for (size_t k = 0; k < sizeof Ks / sizeof Ks[0]; ++k) {
+          double K = Ks[k], ta = tas[a], h = 1e-6;
+          sim_mf_fx_point p;
+          double F = sim_mf_fx_eval(&c, K, ta, &p);
+          assert_true(F == sim_mf_fx(&c, K, ta)); /* bit for bit */
+          double d = sim_mf_fx_dk(&c, &p);
+          double fd = (sim_mf_fx(&c, K + h, ta) - sim_mf_fx(&c, K - h, ta)) / (2 * h);
+          assert_true(fabs(d - fd) <= 1e-6 * fabs(fd) + 1e-3);
+          ++n;
+        }
+    }
+  assert_int_equal(n, 2 * 5 * 4 * 9);
+  /* no load: no force at any slip, so no slope */
+  sim_mf c0;
+  sim_mf_init(&v.tyre, 0.0, &c0);
+  sim_mf_fx_point p0;
+  assert_true(sim_mf_fx_eval(&c0, 0.1, 0.02, &p0) == 0.0 && sim_mf_fx_dk(&c0, &p0) == 0.0);
+}
+
 int main(void) {
   dogbox_ctx_init(NULL); /* turns GSL's abort handler off */
   const struct CMUnitTest tests[] = {
@@ -171,6 +210,7 @@ int main(void) {
       cmocka_unit_test(friction_scaling),
       cmocka_unit_test(lifted_wheel_has_no_force),
       cmocka_unit_test(slip_for_force_inverts),
+      cmocka_unit_test(fx_slope_is_the_derivative),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
