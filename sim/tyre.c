@@ -8,36 +8,12 @@
 
 typedef sim_mf mf_coef;
 
-/* eq. (90), K_y = pKy1 Fz0 sin(2 arctan(Fz / (pKy2 Fz0))), written with the
- * identity sin(2 arctan q) = 2q / (1 + q²): the same value to rounding, and
- * no atan and sin for each of the four wheels at every step */
-static double cornering_stiffness(const sim_tyre_params *t, double Fz) {
-  double q = Fz / (t->pKy2 * t->Fz0);
-  return t->pKy1 * t->Fz0 * (2.0 * q / (1.0 + q * q));
-}
-
-static void coefficients(const sim_tyre_params *t, double Fz, mf_coef *c) {
-  c->Fz = Fz;
-  double dfz = (Fz - t->Fz0) / t->Fz0;
-  c->Cx = t->pCx1;                                          /* eq. (81) */
-  c->Dx = t->lambda_x * (t->pDx1 + t->pDx2 * dfz);          /* eq. (82) */
-  c->Ex = t->pEx1;                                          /* eq. (83) */
-  double Kx = t->pKx1 * Fz * exp(t->pKx3 * dfz);            /* eq. (85) */
-  c->Bx = Kx / (c->Cx * c->Dx * Fz);                        /* eq. (84) */
-  c->Cy = t->pCy1;                                          /* eq. (86) */
-  c->Dy = t->lambda_y * (t->pDy1 + t->pDy2 * dfz);          /* eq. (87) */
-  c->Ey = t->pEy1;                                          /* eq. (88) */
-  double Ky = cornering_stiffness(t, Fz); /* eq. (90) */
-  c->By = Ky / (c->Cy * c->Dy * Fz);                        /* eq. (89) */
-}
-
 double sim_tyre_friction_y(const sim_tyre_params *t, double Fz) {
-  double dfz = (Fz - t->Fz0) / t->Fz0;
-  return t->lambda_y * (t->pDy1 + t->pDy2 * dfz); /* eq. (87), (94) */
+  return sim_mf_friction_y(t, sim_mf_dfz(t, Fz)); /* eq. (87), (94) */
 }
 
 double sim_tyre_cornering_stiffness(const sim_tyre_params *t, double Fz) {
-  return cornering_stiffness(t, Fz); /* eq. (90) */
+  return sim_mf_cornering_stiffness(t, Fz); /* eq. (90) */
 }
 
 double sim_tyre_slip_stiffness(const sim_tyre_params *t, double Fz) {
@@ -45,25 +21,12 @@ double sim_tyre_slip_stiffness(const sim_tyre_params *t, double Fz) {
 }
 
 void sim_mf_init(const sim_tyre_params *t, double Fz, sim_mf *c) {
-  if (Fz > 0.0) coefficients(t, Fz, c);
-  else c->Fz = 0.0;
+  sim_mf_init_lateral_inline(t, Fz, c);
+  sim_mf_init_bx(t, c);
 }
 
 void sim_mf_init_lateral(const sim_tyre_params *t, double Fz, sim_mf *c) {
-  if (!(Fz > 0.0)) {
-    c->Fz = 0.0;
-    return;
-  }
-  c->Fz = Fz;
-  double dfz = (Fz - t->Fz0) / t->Fz0;
-  c->Cx = t->pCx1, c->Ex = t->pEx1;
-  c->Dx = t->lambda_x * (t->pDx1 + t->pDx2 * dfz); /* eq. (82) */
-  c->Bx = NAN; /* not computed: a longitudinal force from it would show */
-  c->Cy = t->pCy1;                                          /* eq. (86) */
-  c->Dy = t->lambda_y * (t->pDy1 + t->pDy2 * dfz);          /* eq. (87) */
-  c->Ey = t->pEy1;                                          /* eq. (88) */
-  double Ky = cornering_stiffness(t, Fz);                   /* eq. (90) */
-  c->By = Ky / (c->Cy * c->Dy * Fz);                        /* eq. (89) */
+  sim_mf_init_lateral_inline(t, Fz, c);
 }
 
 void sim_tyre_forces(const sim_tyre_params *t, double Fz, double K, double alpha, double *Fx,
@@ -88,11 +51,18 @@ void sim_mf_forces(const sim_mf *cp, double K, double tan_alpha, double *Fx, dou
 
 static double fx_of(const sim_mf *t, double ta, double K) { return sim_mf_fx(t, K, ta); }
 
+/* g(k) = sgn·F_x(sgn·k) − target, and its point for the slope g'(k) =
+ * ∂F_x/∂K at sgn·k (sim_mf_fx_dk) */
+static double g_at(const sim_mf *t, double ta, double sgn, double target, double k, sim_mf_fx_point *p) {
+  return sgn * sim_mf_fx_eval(t, sgn * k, ta, p) - target;
+}
+
 /* Newton from the warm start, safeguarded by a bracket. Hand-written rather
  * than GSL's fdfsolver: it runs four times per 1 ms step, and from last step's
  * slip ratio it converges in one or two iterations; the bracket (the force
  * rises monotonically from K = 0 up to the peak) keeps it from leaving the
- * stable side of the curve. */
+ * stable side of the curve. The slope is the analytic one of
+ * sim_mf_fx_slope: a finite difference cost a second force per iteration. */
 double sim_tyre_slip_for_force(const sim_tyre_params *tp, double Fz, double alpha, double Fx,
                                double K_guess, int *saturated) {
   sim_mf c;
@@ -119,13 +89,13 @@ double sim_mf_slip_for_force(const sim_mf *t, double ta, double Fx, double K_gue
   const double tol = 3e-3 * target + 0.5;
   if (K_guess * sgn > 0.0) {
     for (int it = 0; it < 4; ++it) {
-      double g = sgn * fx_of(t, ta, sgn * k) - target;
+      sim_mf_fx_point p;
+      double g = g_at(t, ta, sgn, target, k, &p);
       if (fabs(g) <= tol) {
         *Fy = sim_mf_fy(t, sgn * k, ta);
         return sgn * k;
       }
-      double h = 1e-7 + 1e-6 * k;
-      double dg = (sgn * fx_of(t, ta, sgn * (k + h)) - target - g) / h;
+      double dg = sim_mf_fx_dk(t, &p);
       if (!(dg > 0.0)) break;
       double kn = k - g / dg;
       if (!(kn > 0.0)) break;
@@ -165,12 +135,12 @@ double sim_mf_slip_for_force(const sim_mf *t, double ta, double Fx, double K_gue
   k = fabs(K_guess);
   if (!(k > lo && k < hi)) k = lo + (hi - lo) * (-prev_f) / (g_hi - prev_f);
   for (int it = 0; it < 50; ++it) {
-    double g = sgn * fx_of(t, ta, sgn * k) - target;
+    sim_mf_fx_point p;
+    double g = g_at(t, ta, sgn, target, k, &p);
     if (fabs(g) <= tol) break;
     if (g < 0) lo = k;
     else hi = k;
-    double h = 1e-7 + 1e-6 * k;
-    double dg = (sgn * fx_of(t, ta, sgn * (k + h)) - target - g) / h;
+    double dg = sim_mf_fx_dk(t, &p);
     double kn = dg > 0 ? k - g / dg : 0.5 * (lo + hi);
     if (!(kn > lo && kn < hi)) kn = 0.5 * (lo + hi);
     if (fabs(kn - k) < 1e-13) {
