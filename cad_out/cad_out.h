@@ -148,7 +148,8 @@ typedef struct {
 dogbox_status cad_step_read_info(const char *path, cad_step_info *info, dogbox_error *err);
 
 /* A gear body or a dog ring (an outline of geartooth) as one B-rep solid in
- * STEP AP214, mm: the outline as the DXF cuts it (arcs within tol), extruded
+ * STEP AP214, mm: the outline's exact lines and arcs, and each tooth curve
+ * (flank, fillet) as one B-spline within tol / 2 of it, extruded
  * to width, the dogs (layer DOGS) dog_height proud of the face z = width
  * (bit 1 of dog_faces; a gear: 1) and of z = 0 (bit 2: a ring's other face), fused. Fails unless the
  * result is one solid that BRepCheck_Analyzer accepts; made: its solids,

@@ -278,7 +278,7 @@ static dogbox_status occt_step_read_info(const char *path, cad_step_info *info,
     TopoDS_Shape s = r.OneShape();
     if (s.IsNull())
       return fail(err, DOGBOX_IO, std::string("STEP file ") + path + " holds no shape");
-    shape_info(s, true, info);
+    shape_info(s, !extruded_only(s), info); // a drum's swept grooves: adaptive
     return DOGBOX_OK;
   } catch (...) {
     return fail(err, DOGBOX_IO, std::string("OpenCASCADE failed reading ") + path);

@@ -138,27 +138,94 @@ dogbox_status cad_step_read_info(const char *path, cad_step_info *info, dogbox_e
   return m ? m->step_read_info(path, info, err) : unavailable(err);
 }
 
-/* The outline's contours are fitted here, as dxf.c fits them, and the module
- * only builds the solid from the arcs: the STEP file's edges are the ones
- * the wire cuts. */
+/* The outline's exact edges for the module: lines and arcs as they are,
+ * each tooth curve as one of the body's curves turned into place. Curves of
+ * the same kind, profile, parameter range and side are one curve (a gear's
+ * teeth share four), sampled here at CURVE_SAMPLES points; the module keeps
+ * as few as hold its B-spline within tol (body_occt.cpp). */
+#define CURVE_SAMPLES 129
+typedef struct {
+  const geartooth_seg *proto[64];
+  cad_body_curve curve[64];
+  size_t n;
+} curve_set;
+
+static void curves_free(curve_set *cs) {
+  for (size_t k = 0; k < cs->n; ++k) free((void *)cs->curve[k].xy);
+}
+
+/* the index of s's curve in cs (added if new), or -1 (no memory, too many) */
+static int curve_of(curve_set *cs, const geartooth_seg *s) {
+  for (size_t k = 0; k < cs->n; ++k) {
+    const geartooth_seg *p = cs->proto[k];
+    if (p->kind == s->kind && p->profile == s->profile && p->t0 == s->t0 && p->t1 == s->t1 &&
+        p->side == s->side)
+      return (int)k;
+  }
+  if (cs->n == sizeof cs->proto / sizeof *cs->proto) return -1;
+  double *xy = malloc(2 * CURVE_SAMPLES * sizeof *xy);
+  if (!xy) return -1;
+  cad_body_curve *c = &cs->curve[cs->n];
+  for (int i = 0; i < CURVE_SAMPLES; ++i)
+    geartooth_seg_eval(s, (double)i / (CURVE_SAMPLES - 1), xy + 2 * i,
+                       i == 0 ? c->t0 : i == CURVE_SAMPLES - 1 ? c->t1 : NULL);
+  c->xy = xy, c->n = CURVE_SAMPLES;
+  cs->proto[cs->n] = s;
+  return (int)cs->n++;
+}
+
+/* contour c's edges into e (c->n of them) */
+static int edges_of(const geartooth_contour *c, curve_set *cs, cad_body_edge *e) {
+  for (size_t i = 0; i < c->n; ++i) {
+    const geartooth_seg *s = &c->seg[i];
+    memset(&e[i], 0, sizeof e[i]);
+    memcpy(e[i].p0, s->p0, sizeof s->p0);
+    memcpy(e[i].p1, s->p1, sizeof s->p1);
+    if (s->kind == GEARTOOTH_SEG_LINE) {
+      e[i].kind = CAD_EDGE_LINE;
+    } else if (s->kind == GEARTOOTH_SEG_ARC) {
+      e[i].kind = CAD_EDGE_ARC;
+      memcpy(e[i].c, s->c, sizeof s->c);
+      e[i].ccw = s->ccw;
+    } else {
+      int k = curve_of(cs, s);
+      if (k < 0) return -1;
+      e[i].kind = CAD_EDGE_CURVE, e[i].curve = k, e[i].rot = s->theta - cs->proto[k]->theta;
+    }
+  }
+  return 0;
+}
+
 dogbox_status cad_body_step(const char *path, const char *product, const geartooth_outline *o,
                             double width, double dog_height, int dog_faces, double tol,
                             cad_step_info *made, dogbox_error *err) {
   memset(made, 0, sizeof *made);
   const cad_occt_api *m = module();
   if (!m) return unavailable(err);
+  size_t ne = 0;
+  for (size_t k = 0; k < o->n; ++k) ne += o->contour[k].n;
   cad_body_contour *c = calloc(o->n ? o->n : 1, sizeof *c);
-  if (!c) return dogbox_fail(err, DOGBOX_NO_MEMORY, "STEP of %s: out of memory", product);
+  cad_body_edge *e = calloc(ne ? ne : 1, sizeof *e);
+  curve_set *cs = calloc(1, sizeof *cs);
   dogbox_status st = DOGBOX_OK;
-  size_t n = 0;
-  for (; n < o->n && !st; ++n) {
-    cad_fit_stats fs = {0, 0, 0};
-    st = cad_fit_arcs(&o->contour[n], tol, &c[n].arcs, &fs, err);
-    c[n].hole = o->contour[n].hole;
-    c[n].dog = strcmp(o->contour[n].layer, "DOGS") == 0;
+  if (!c || !e || !cs) {
+    st = dogbox_fail(err, DOGBOX_NO_MEMORY, "STEP of %s: out of memory", product);
+    goto done;
   }
-  if (!st) st = m->body_step(path, product, c, o->n, width, dog_height, dog_faces, made, err);
-  for (size_t k = 0; k < n; ++k) cad_arcpath_free(&c[k].arcs);
-  free(c);
+  for (size_t k = 0, at = 0; k < o->n; at += o->contour[k++].n) {
+    if (edges_of(&o->contour[k], cs, e + at)) {
+      st = dogbox_fail(err, DOGBOX_NO_MEMORY, "STEP of %s: out of memory (or over %zu curves)",
+                       product, sizeof cs->proto / sizeof *cs->proto);
+      goto done;
+    }
+    c[k].e = e + at, c[k].n = o->contour[k].n;
+    c[k].hole = o->contour[k].hole;
+    c[k].dog = strcmp(o->contour[k].layer, "DOGS") == 0;
+  }
+  st = m->body_step(path, product, c, o->n, cs->curve, cs->n, tol, width, dog_height, dog_faces,
+                    made, err);
+done:
+  if (cs) curves_free(cs);
+  free(cs), free(e), free(c);
   return st;
 }

@@ -17,15 +17,42 @@
 extern "C" {
 #endif
 
-#define CAD_OCCT_ABI 2
+#define CAD_OCCT_ABI 3
 #define CAD_OCCT_MODULE_FILE "dogbox-occt.so"
 #define CAD_OCCT_MODULE_SYMBOL "dogbox_occt_module"
 
-/* One contour of a body's outline as the DXF has it: fitted with tangent
- * arcs and lines (cad_fit_arcs, on the library's side: the module holds no
- * geometry code of its own), and what it bounds. */
+/* One edge of a body's contour, in the plane (m): a line, an arc (centre,
+ * sense) or a tooth curve (involute flank or trochoid fillet) given as one of
+ * the body's sampled curves turned by rot about the axis (all teeth of a
+ * gear share their four curves). End points are the outline's exact ones. */
+enum { CAD_EDGE_LINE = 0, CAD_EDGE_ARC = 1, CAD_EDGE_CURVE = 2 };
 typedef struct {
-  cad_arcpath arcs;
+  int kind;
+  double p0[2], p1[2];
+  double c[2]; /* arc: centre */
+  int ccw;     /* arc: 1 counter-clockwise */
+  int curve;   /* curve: index into the body's curves */
+  double rot;  /* curve: rad */
+} cad_body_edge;
+
+/* A tooth curve sampled on the library's side (the module holds no gear
+ * geometry of its own): n points of the exact curve, the ends its end
+ * points, and the unit tangents there; the module approximates them with
+ * one B-spline through the ends and within tol / 2 of every sample. */
+typedef struct {
+  const double *xy; /* 2n, m */
+  size_t n;
+  double t0[2], t1[2];
+} cad_body_curve;
+
+/* One contour of a body's outline and what it bounds. A dog or pocket with
+ * a back-cut carries far: the same edges where the drive flank is undercut
+ * the most (a dog's tip, a pocket's back face), joined to the contour edge
+ * by edge with ruled faces; NULL: a prism. */
+typedef struct {
+  const cad_body_edge *e;
+  size_t n;
+  const cad_body_edge *far;
   int hole; /* material outside (clockwise): cut from the body */
   int dog;  /* layer DOGS: a dog, extruded on the faces dog_faces names */
 } cad_body_contour;
@@ -41,15 +68,17 @@ typedef struct {
                                     dogbox_error *err);
   dogbox_status (*step_read_info)(const char *path, cad_step_info *info, dogbox_error *err);
   dogbox_status (*body_step)(const char *path, const char *product, const cad_body_contour *c,
-                             size_t n, double width, double dog_height, int dog_faces,
-                             cad_step_info *made, dogbox_error *err);
+                             size_t n, const cad_body_curve *curves, size_t n_curves, double tol,
+                             double width, double dog_height, int dog_faces, cad_step_info *made,
+                             dogbox_error *err);
 } cad_occt_api;
 
 #ifdef __cplusplus
 /* body_occt.cpp's entry, put in the table by drum_occt.cpp */
 dogbox_status occt_body_step(const char *path, const char *product, const cad_body_contour *c,
-                             size_t n, double width, double dog_height, int dog_faces,
-                             cad_step_info *made, dogbox_error *err);
+                             size_t n, const cad_body_curve *curves, size_t n_curves, double tol,
+                             double width, double dog_height, int dog_faces, cad_step_info *made,
+                             dogbox_error *err);
 #endif
 
 /* the module's one exported function */

@@ -7,6 +7,12 @@
 
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
+#include <BRep_Tool.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <Geom_Plane.hxx>
+#include <Geom_RectangularTrimmedSurface.hxx>
+#include <Geom_SurfaceOfLinearExtrusion.hxx>
+#include <TopoDS.hxx>
 #include <GProp_GProps.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <Interface_Static.hxx>
@@ -46,6 +52,24 @@ inline int count(const TopoDS_Shape &s, TopAbs_ShapeEnum t) {
   return n;
 }
 
+// 1 if every face of s is a plane, a cylinder or a curve extruded along a
+// line (a gear body's outline extruded): BRepGProp's fixed Gauss rule
+// integrates those to ~1e-6 of the volume, where its adaptive rule misses
+// the B-spline flanks' volume by up to 2e-3 (a 14-tooth gear: Gauss 8217.48,
+// adaptive 8218.70 and 8215.31 with the spans, the 1 µm STL 8217.47 mm³)
+inline bool extruded_only(const TopoDS_Shape &s) {
+  for (TopExp_Explorer e(s, TopAbs_FACE); e.More(); e.Next()) {
+    Handle(Geom_Surface) g = BRep_Tool::Surface(TopoDS::Face(e.Current()));
+    if (g.IsNull()) return false;
+    if (g->IsKind(STANDARD_TYPE(Geom_RectangularTrimmedSurface)))
+      g = Handle(Geom_RectangularTrimmedSurface)::DownCast(g)->BasisSurface();
+    if (!g->IsKind(STANDARD_TYPE(Geom_Plane)) && !g->IsKind(STANDARD_TYPE(Geom_CylindricalSurface)) &&
+        !g->IsKind(STANDARD_TYPE(Geom_SurfaceOfLinearExtrusion)))
+      return false;
+  }
+  return true;
+}
+
 // what a shape holds: solids, shells, faces, BRepCheck_Analyzer's verdict
 // and its volume (BRepGProp, m³): adaptive to 1e-7 (the drum's swept
 // groove walls need it) or by BRepGProp's fixed Gauss rule, exact enough on
@@ -73,8 +97,11 @@ inline bool step_whole(const char *p) {
 }
 
 // STEP AP214, mm, the shape as one manifold solid, to path.tmp and renamed.
+// pcurves 0: without the edges' 2D curves on their faces
+// (write.surfacecurve.mode 0): a reader rebuilds them from the 3D curves,
+// and a gear's B-spline flanks would otherwise be written three times each.
 inline dogbox_status write_step(const TopoDS_Shape &shape, const char *path, const char *product,
-                                dogbox_error *err) {
+                                dogbox_error *err, bool pcurves = true) {
   std::string tmp = std::string(path) + ".tmp";
   try {
     quiet();
@@ -82,6 +109,7 @@ inline dogbox_status write_step(const TopoDS_Shape &shape, const char *path, con
     Interface_Static::SetCVal("write.step.schema", "AP214IS");
     Interface_Static::SetCVal("write.step.unit", "MM");
     Interface_Static::SetCVal("write.step.product.name", product);
+    Interface_Static::SetIVal("write.surfacecurve.mode", pcurves ? 1 : 0);
     if (w.Transfer(shape, STEPControl_ManifoldSolidBrep) != IFSelect_RetDone)
       return fail(err, DOGBOX_IO, std::string("cannot convert ") + product + " to STEP for " + path);
     if (w.Write(tmp.c_str()) != IFSelect_RetDone) {
