@@ -43,7 +43,9 @@ void cad_arcpath_free(cad_arcpath *p);
 
 /* DXF R12 ASCII for wire EDM: $INSUNITS = 4 (mm), one closed POLYLINE with
  * bulges per contour, on the contour's layer (TEETH, BORE, POCKETS, DOGS;
- * DATA holds the data sheet when one is given).
+ * DATA holds the data sheet when one is given), and each marked drive flank
+ * of a pocket or dog (geartooth_contour.drive: the flank the back-cut
+ * undercuts) as a LINE on the layer DRIVE, over the contour's segment.
  * tol is the chordal tolerance of the arc fit (1 µm by default). */
 dogbox_status cad_dxf_write(const char *path, const geartooth_outline *o, double tol,
                             cad_fit_stats *st, dogbox_error *err);
@@ -63,7 +65,7 @@ dogbox_status cad_svg_pair(const char *path, const geartooth_pair *pair,
 
 typedef struct {
   size_t vertices, triangles;
-  double volume; /* of the written mesh, m³ */
+  double volume; /* of the written mesh (divergence theorem over its closed shells), m³ */
 } cad_mesh_stats;
 
 /* The gear body (TEETH minus BORE and POCKETS) extruded to width (no dogs), as a
@@ -73,16 +75,23 @@ typedef struct {
 dogbox_status cad_mesh_write(const char *path, const char *format, const geartooth_outline *o,
                              double width, double tol, cad_mesh_stats *st, dogbox_error *err);
 /* The same with the dogs (layer DOGS) standing dog_height proud of the face
- * z = width, each a closed prism on it (0: no dogs, as cad_mesh_write). */
+ * z = width, each a closed solid on it (0: no dogs, as cad_mesh_write).
+ * backcut (rad, the hook angle; 0: prisms): every dog's and pocket's marked
+ * drive flank (geartooth_contour.drive) is undercut by it, a plane leaning
+ * over by the angle from the face z = width: a dog wider at its tip by
+ * dog_height·tan, a pocket wider at z = 0 than at its mouth by width·tan
+ * (geartooth_feature_section), the corners following; the walls between
+ * the two sections are ruled. */
 dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const geartooth_outline *o,
-                                  double width, double dog_height, double tol, cad_mesh_stats *st,
-                                  dogbox_error *err);
+                                  double width, double dog_height, double backcut, double tol,
+                                  cad_mesh_stats *st, dogbox_error *err);
 /* A dog ring (geartooth_ring_outline_make): its body 0..width and the dogs
  * standing dog_height proud of the faces in faces (bit 1: z = width, bit 2:
- * z = 0; a ring carries dogs towards each gear it engages). */
+ * z = 0; a ring carries dogs towards each gear it engages), back-cut as
+ * above from each face. */
 dogbox_status cad_mesh_write_ring(const char *path, const char *format, const geartooth_outline *o,
-                                  double width, double dog_height, int faces, double tol,
-                                  cad_mesh_stats *st, dogbox_error *err);
+                                  double width, double dog_height, int faces, double backcut,
+                                  double tol, cad_mesh_stats *st, dogbox_error *err);
 
 /* VTK XML unstructured grid (.vtu, ASCII) of a tetrahedral mesh with the
  * displacement, the stress tensor and von Mises and largest principal
@@ -151,13 +160,15 @@ dogbox_status cad_step_read_info(const char *path, cad_step_info *info, dogbox_e
  * STEP AP214, mm: the outline's exact lines and arcs, and each tooth curve
  * (flank, fillet) as one B-spline within tol / 2 of it, extruded
  * to width, the dogs (layer DOGS) dog_height proud of the face z = width
- * (bit 1 of dog_faces; a gear: 1) and of z = 0 (bit 2: a ring's other face), fused. Fails unless the
+ * (bit 1 of dog_faces; a gear: 1) and of z = 0 (bit 2: a ring's other face), fused;
+ * the drive flanks back-cut by backcut as cad_mesh_write_dogs has them (the
+ * ruled faces between the two sections). Fails unless the
  * result is one solid that BRepCheck_Analyzer accepts; made: its solids,
  * faces, validity and volume (m³) before writing. product names it in the
  * file. */
 dogbox_status cad_body_step(const char *path, const char *product, const geartooth_outline *o,
-                            double width, double dog_height, int dog_faces, double tol,
-                            cad_step_info *made, dogbox_error *err);
+                            double width, double dog_height, int dog_faces, double backcut,
+                            double tol, cad_step_info *made, dogbox_error *err);
 
 /* The flat development of every groove (thesis eq. 210: x against the
  * projected length φ·D/2) as one DXF R2000 SPLINE per groove, degree 3 with

@@ -11,7 +11,8 @@
 static const struct {
   const char *name;
   int colour;
-} LAYERS[] = {{"TEETH", 7}, {"BORE", 1}, {"POCKETS", 3}, {"DOGS", 5}, {"DATA", 2}, {"OUTER", 4}};
+} LAYERS[] = {{"TEETH", 7}, {"BORE", 1}, {"POCKETS", 3}, {"DOGS", 5}, {"DATA", 2}, {"OUTER", 4},
+                {"DRIVE", 6}};
 #define N_LAYERS (sizeof LAYERS / sizeof LAYERS[0])
 
 static void pair_s(FILE *f, int code, const char *v) { fprintf(f, "%3d\n%s\n", code, v); }
@@ -81,6 +82,18 @@ dogbox_status cad_dxf_write_sheet(const char *path, const geartooth_outline *o, 
     pair_s(f, 8, c->layer);
     cad_arcpath_free(&ap);
   }
+  /* the drive flank of each dog or pocket (the one its back-cut undercuts,
+   * geartooth_contour.drive) again as a LINE on the layer DRIVE, where the
+   * contour has it: which flanks a CAM programmer tilts */
+  for (size_t k = 0; k < o->n; ++k)
+    for (size_t i = 0; i < o->contour[k].n; ++i) {
+      const geartooth_seg *g = &o->contour[k].seg[i];
+      if (!g->drive) continue;
+      pair_s(f, 0, "LINE");
+      pair_s(f, 8, "DRIVE");
+      pair_d(f, 10, g->p0[0] * 1e3), pair_d(f, 20, g->p0[1] * 1e3), pair_d(f, 30, 0);
+      pair_d(f, 11, g->p1[0] * 1e3), pair_d(f, 21, g->p1[1] * 1e3), pair_d(f, 31, 0);
+    }
   /* the data sheet: one TEXT per line beside the gear, on its own layer (a
    * CAM system that cuts TEETH, BORE and POCKETS ignores it) */
   double h = fmax(0.02 * R, 1.0), x0 = R + 4 * h;

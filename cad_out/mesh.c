@@ -196,81 +196,124 @@ oom:
   return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory writing %s", path);
 }
 
-/* Appends the closed prism of the rings (material on the left of each ring)
- * from z0 to z1 to tm: caps from CGAL's constrained Delaunay triangulation
- * (fea_mesh2d), walls from the rings; returns its exact volume in *vol. */
-static dogbox_status prism(const double *xy, const size_t *starts, size_t rings, double z0,
-                           double z1, cad_trimesh *tm, double *vol, dogbox_error *err) {
+/* Appends the closed solid between the rings lo at z0 and hi at z1 to tm
+ * (material on the left of each ring): caps from CGAL's constrained Delaunay
+ * triangulation (fea_mesh2d), walls joining point i of a ring in lo to point
+ * i of the same ring in hi (the same counts: a ruled wall, a straight one
+ * where they are the same points). hi NULL: a prism of lo. */
+static dogbox_status loft(const double *lo, const double *hi, const size_t *starts, size_t rings,
+                          double z0, double z1, cad_trimesh *tm, dogbox_error *err) {
   size_t n = starts[rings];
-  fea_mesh2d cdt;
+  fea_mesh2d cdt[2];
   dogbox_error fe;
-  if (fea_mesh2d_build(xy, starts, rings, 0, 0, &cdt, &fe) != 0) return dogbox_error_copy(err, &fe);
-  size_t V = cdt.n_vertices, nf = 2 * cdt.n_triangles + 2 * n, v0 = tm->n_vertices, q = tm->n_triangles;
-  double *nx = realloc(tm->xyz, (v0 + 2 * V) * 3 * sizeof(double));
+  int two = hi != NULL;
+  if (fea_mesh2d_build(lo, starts, rings, 0, 0, &cdt[0], &fe) != 0) return dogbox_error_copy(err, &fe);
+  if (two && fea_mesh2d_build(hi, starts, rings, 0, 0, &cdt[1], &fe) != 0) {
+    fea_mesh2d_free(&cdt[0]);
+    return dogbox_error_copy(err, &fe);
+  }
+  const fea_mesh2d *top = &cdt[two];
+  size_t V0 = cdt[0].n_vertices, V1 = top->n_vertices;
+  size_t nf = cdt[0].n_triangles + top->n_triangles + 2 * n, v0 = tm->n_vertices, q = tm->n_triangles;
+  double *nx = realloc(tm->xyz, (v0 + V0 + V1) * 3 * sizeof(double));
   if (nx) tm->xyz = nx;
   unsigned *nt = nx ? realloc(tm->tri, (q + nf) * 3 * sizeof(unsigned)) : NULL;
   if (nt) tm->tri = nt;
   if (!nx || !nt) {
-    fea_mesh2d_free(&cdt);
+    fea_mesh2d_free(&cdt[0]);
+    if (two) fea_mesh2d_free(&cdt[1]);
     return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
   }
-  for (size_t i = 0; i < V; ++i) {
-    double *lo = tm->xyz + 3 * (v0 + i), *hi = tm->xyz + 3 * (v0 + V + i);
-    lo[0] = hi[0] = cdt.xy[2 * i], lo[1] = hi[1] = cdt.xy[2 * i + 1];
-    lo[2] = z0, hi[2] = z1;
+  for (size_t i = 0; i < V0; ++i) {
+    double *p = tm->xyz + 3 * (v0 + i);
+    p[0] = cdt[0].xy[2 * i], p[1] = cdt[0].xy[2 * i + 1], p[2] = z0;
   }
-  double h = z1 - z0, v = 0;
-  for (size_t t = 0; t < cdt.n_triangles; ++t) {
-    size_t a = cdt.tri[3 * t], b = cdt.tri[3 * t + 1], c = cdt.tri[3 * t + 2];
-    unsigned bottom[3] = {(unsigned)(v0 + a), (unsigned)(v0 + c), (unsigned)(v0 + b)}; /* −z */
-    unsigned top[3] = {(unsigned)(v0 + V + a), (unsigned)(v0 + V + b), (unsigned)(v0 + V + c)};
+  for (size_t i = 0; i < V1; ++i) {
+    double *p = tm->xyz + 3 * (v0 + V0 + i);
+    p[0] = top->xy[2 * i], p[1] = top->xy[2 * i + 1], p[2] = z1;
+  }
+  for (size_t t = 0; t < cdt[0].n_triangles; ++t) { /* −z */
+    const size_t *c = cdt[0].tri + 3 * t;
+    unsigned bottom[3] = {(unsigned)(v0 + c[0]), (unsigned)(v0 + c[2]), (unsigned)(v0 + c[1])};
     memcpy(tm->tri + 3 * q++, bottom, sizeof bottom);
-    memcpy(tm->tri + 3 * q++, top, sizeof top);
-    double ax = cdt.xy[2 * a], ay = cdt.xy[2 * a + 1];
-    v += 0.5 * ((cdt.xy[2 * b] - ax) * (cdt.xy[2 * c + 1] - ay) -
-                (cdt.xy[2 * c] - ax) * (cdt.xy[2 * b + 1] - ay)) * h;
   }
-  /* the ring points are the CDT's first vertices, in order (fea_mesh2d keeps them) */
+  for (size_t t = 0; t < top->n_triangles; ++t) {
+    const size_t *c = top->tri + 3 * t;
+    unsigned up[3] = {(unsigned)(v0 + V0 + c[0]), (unsigned)(v0 + V0 + c[1]), (unsigned)(v0 + V0 + c[2])};
+    memcpy(tm->tri + 3 * q++, up, sizeof up);
+  }
+  /* the ring points are each CDT's first vertices, in order (fea_mesh2d keeps them) */
+  size_t u0 = v0, u1 = v0 + V0;
   for (size_t r = 0; r < rings; ++r)
     for (size_t i = starts[r]; i < starts[r + 1]; ++i) {
       size_t j = i + 1 < starts[r + 1] ? i + 1 : starts[r];
       /* outward normal on the right of the ring direction (material on the left) */
-      unsigned w1[3] = {(unsigned)(v0 + i), (unsigned)(v0 + j), (unsigned)(v0 + V + j)};
-      unsigned w2[3] = {(unsigned)(v0 + i), (unsigned)(v0 + V + j), (unsigned)(v0 + V + i)};
+      unsigned w1[3] = {(unsigned)(u0 + i), (unsigned)(u0 + j), (unsigned)(u1 + j)};
+      unsigned w2[3] = {(unsigned)(u0 + i), (unsigned)(u1 + j), (unsigned)(u1 + i)};
       memcpy(tm->tri + 3 * q++, w1, sizeof w1);
       memcpy(tm->tri + 3 * q++, w2, sizeof w2);
     }
-  tm->n_vertices = v0 + 2 * V, tm->n_triangles = q;
-  fea_mesh2d_free(&cdt);
-  *vol = v;
+  tm->n_vertices = v0 + V0 + V1, tm->n_triangles = q;
+  fea_mesh2d_free(&cdt[0]);
+  if (two) fea_mesh2d_free(&cdt[1]);
   return DOGBOX_OK;
+}
+
+/* A pocket's or dog's two sections (the contour c and its back-cut section
+ * f: the same segments) as polylines with the same points: each arc split
+ * in as many pieces as the longer of the two needs within tol, each line
+ * one. Returns the points written to a and b each, or -1 (cap). */
+static long twin_polylines(const geartooth_contour *c, const geartooth_contour *f, double tol,
+                           double *a, double *b, size_t cap) {
+  long n = 0;
+  for (size_t k = 0; k < c->n; ++k) {
+    int m = 1;
+    for (int w = 0; w < 2; ++w) {
+      const geartooth_seg *s = w ? &f->seg[k] : &c->seg[k];
+      if (s->kind != GEARTOOTH_SEG_ARC) continue;
+      double a0 = atan2(s->p0[1] - s->c[1], s->p0[0] - s->c[0]);
+      double a1 = atan2(s->p1[1] - s->c[1], s->p1[0] - s->c[0]);
+      double sw = fabs(a1 - a0);
+      if (s->ccw == (a1 - a0 <= 0)) sw = 2 * M_PI - sw;
+      double step = 2 * acos(fmax(-1.0, 1 - tol / s->radius));
+      int mk = (int)ceil(sw / step);
+      if (mk > m) m = mk;
+    }
+    for (int j = 0; j < m; ++j) {
+      if ((size_t)n >= cap) return -1;
+      geartooth_seg_eval(&c->seg[k], (double)j / m, a + 2 * n, NULL);
+      geartooth_seg_eval(&f->seg[k], (double)j / m, b + 2 * n, NULL);
+      ++n;
+    }
+  }
+  return n;
 }
 
 dogbox_status cad_mesh_write(const char *path, const char *format, const geartooth_outline *o,
                              double width, double tol, cad_mesh_stats *st, dogbox_error *err) {
-  return cad_mesh_write_dogs(path, format, o, width, 0, tol, st, err);
+  return cad_mesh_write_dogs(path, format, o, width, 0, 0, tol, st, err);
 }
 
 /* faces: bit 1 the dogs on z = width, bit 2 on z = 0 (a dog ring) */
 static dogbox_status mesh_dogs(const char *path, const char *format, const geartooth_outline *o,
-                               double width, double dog_height, int faces, double tol,
-                               cad_mesh_stats *st, dogbox_error *err);
+                               double width, double dog_height, int faces, double backcut,
+                               double tol, cad_mesh_stats *st, dogbox_error *err);
 
 dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const geartooth_outline *o,
-                                  double width, double dog_height, double tol, cad_mesh_stats *st,
-                                  dogbox_error *err) {
-  return mesh_dogs(path, format, o, width, dog_height, 1, tol, st, err);
+                                  double width, double dog_height, double backcut, double tol,
+                                  cad_mesh_stats *st, dogbox_error *err) {
+  return mesh_dogs(path, format, o, width, dog_height, 1, backcut, tol, st, err);
 }
 
 dogbox_status cad_mesh_write_ring(const char *path, const char *format, const geartooth_outline *o,
-                                  double width, double dog_height, int faces, double tol,
-                                  cad_mesh_stats *st, dogbox_error *err) {
-  return mesh_dogs(path, format, o, width, dog_height, faces, tol, st, err);
+                                  double width, double dog_height, int faces, double backcut,
+                                  double tol, cad_mesh_stats *st, dogbox_error *err) {
+  return mesh_dogs(path, format, o, width, dog_height, faces, backcut, tol, st, err);
 }
 
 static dogbox_status mesh_dogs(const char *path, const char *format, const geartooth_outline *o,
-                               double width, double dog_height, int faces, double tol,
-                               cad_mesh_stats *st, dogbox_error *err) {
+                               double width, double dog_height, int faces, double backcut,
+                               double tol, cad_mesh_stats *st, dogbox_error *err) {
   memset(st, 0, sizeof *st);
   if (!(width > 0)) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "face width must be > 0 (got %g mm)", width * 1e3);
@@ -278,63 +321,80 @@ static dogbox_status mesh_dogs(const char *path, const char *format, const geart
   if (!(dog_height >= 0)) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "dog height must be >= 0 (got %g mm)", dog_height * 1e3);
   }
-  /* rings: the material boundary of the body; each dog its own ring */
+  if (!(backcut >= 0 && backcut < M_PI / 4)) {
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "back-cut must be >= 0 and < 45 deg (got %g deg)",
+                       backcut * 180 / M_PI);
+  }
+  const double th = tan(backcut);
+  /* rings: the material boundary of the body (at z = width; far: at z = 0,
+   * where the back-cut pockets are widest); each dog its own ring (at its
+   * root; far: at its tip) */
   size_t cap = 1 << 20, n = 0, rings = 0, starts[257];
-  double *xy = malloc(2 * cap * sizeof *xy);
-  if (!xy) return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
+  double *xy = malloc(2 * cap * sizeof *xy), *far = malloc(2 * cap * sizeof *far);
+  if (!xy || !far) {
+    free(xy), free(far);
+    return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
+  }
   size_t ndogs = 0, dog_at[64];
+  int any_cut = 0;
+  dogbox_status rc = DOGBOX_OK;
   for (size_t k = 0; k < o->n && rings < 256; ++k) {
-    int dog = strcmp(o->contour[k].layer, "DOGS") == 0;
+    const geartooth_contour *c = &o->contour[k];
+    int dog = strcmp(c->layer, "DOGS") == 0;
     if (dog && !(dog_height > 0)) continue;
     if (dog && ndogs >= 64) continue;
-    long m = geartooth_contour_polyline(&o->contour[k], tol, xy + 2 * n, cap - n);
+    long m;
+    if (c->feature && c->drive && th > 0) { /* a back-cut pocket or dog */
+      geartooth_contour fc;
+      if ((rc = geartooth_feature_section(c, (dog ? dog_height : width) * th, &fc, err))) break;
+      m = twin_polylines(c, &fc, tol, xy + 2 * n, far + 2 * n, cap - n);
+      free(fc.seg);
+      any_cut = 1;
+    } else {
+      m = geartooth_contour_polyline(c, tol, xy + 2 * n, cap - n);
+      if (m > 0) memcpy(far + 2 * n, xy + 2 * n, 2 * (size_t)m * sizeof *xy);
+    }
     if (m < 3) {
-      free(xy);
-      return dogbox_fail(err, DOGBOX_NUMERICAL, "mesh: contour %s has too many points",
-                         o->contour[k].layer);
+      rc = dogbox_fail(err, DOGBOX_NUMERICAL, "mesh: contour %s has too many points", c->layer);
+      break;
     }
     if (dog) dog_at[ndogs++] = rings; /* the dogs go after the body: reorder below */
     starts[rings++] = n;
     n += (size_t)m;
   }
   starts[rings] = n;
-  /* the body's rings (all but the dogs) as one list */
-  double *bxy = malloc(2 * (n ? n : 1) * sizeof *bxy);
+  /* the body's rings (all but the dogs) as one list, at both faces */
+  double *bxy = rc ? NULL : malloc(4 * (n ? n : 1) * sizeof *bxy), *bfar = bxy ? bxy + 2 * (n ? n : 1) : NULL;
   size_t bst[257], br = 0, bn = 0;
-  if (!bxy) {
-    free(xy);
-    return dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
-  }
-  for (size_t r = 0; r < rings; ++r) {
+  if (!rc && !bxy) rc = dogbox_fail(err, DOGBOX_NO_MEMORY, "mesh: out of memory");
+  for (size_t r = 0; !rc && r < rings; ++r) {
     int dog = 0;
     for (size_t d = 0; d < ndogs; ++d) dog |= dog_at[d] == r;
     if (dog) continue;
     bst[br++] = bn;
     size_t len = starts[r + 1] - starts[r];
     memcpy(bxy + 2 * bn, xy + 2 * starts[r], 2 * len * sizeof *xy);
+    memcpy(bfar + 2 * bn, far + 2 * starts[r], 2 * len * sizeof *xy);
     bn += len;
   }
   bst[br] = bn;
   cad_trimesh tm = {NULL, 0, NULL, 0};
-  double vol = 0, v = 0;
-  dogbox_status rc = prism(bxy, bst, br, 0.0, width, &tm, &vol, err);
-  /* each dog a closed prism standing on the face z = width (shells that
+  /* the body: z = 0 (the pockets' far sections) to z = width (their mouths) */
+  if (!rc) rc = loft(bfar, any_cut ? bxy : NULL, bst, br, 0.0, width, &tm, err);
+  /* each dog a closed solid standing on the face z = width (shells that
    * touch the body's face: the volumes add; a CAD import unites them) */
   for (size_t d = 0; !rc && d < ndogs; ++d) {
     size_t r = dog_at[d], ds[2] = {0, starts[r + 1] - starts[r]};
-    if (faces & 1) {
-      rc = prism(xy + 2 * starts[r], ds, 1, width, width + dog_height, &tm, &v, err);
-      vol += v;
-    }
-    if (!rc && (faces & 2)) { /* and on the face z = 0 */
-      rc = prism(xy + 2 * starts[r], ds, 1, -dog_height, 0.0, &tm, &v, err);
-      vol += v;
-    }
+    const double *root = xy + 2 * starts[r], *tip = far + 2 * starts[r];
+    int cut = memcmp(root, tip, 2 * ds[1] * sizeof *xy) != 0;
+    if (faces & 1) rc = loft(root, cut ? tip : NULL, ds, 1, width, width + dog_height, &tm, err);
+    if (!rc && (faces & 2)) /* and on the face z = 0, the tip below */
+      rc = loft(tip, cut ? root : NULL, ds, 1, -dog_height, 0.0, &tm, err);
   }
   if (!rc) rc = cad_trimesh_write(path, format, &tm, st, err);
-  st->volume = vol; /* the exact prism sums, not the divergence sum of the facets */
   cad_trimesh_free(&tm);
   free(bxy);
   free(xy);
+  free(far);
   return rc;
 }

@@ -18,6 +18,7 @@
 #define _GNU_SOURCE /* dladdr */
 #include <dlfcn.h>
 #include <limits.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -197,13 +198,17 @@ static int edges_of(const geartooth_contour *c, curve_set *cs, cad_body_edge *e)
 }
 
 dogbox_status cad_body_step(const char *path, const char *product, const geartooth_outline *o,
-                            double width, double dog_height, int dog_faces, double tol,
-                            cad_step_info *made, dogbox_error *err) {
+                            double width, double dog_height, int dog_faces, double backcut,
+                            double tol, cad_step_info *made, dogbox_error *err) {
   memset(made, 0, sizeof *made);
+  if (!(backcut >= 0 && backcut < M_PI / 4))
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "STEP of %s: back-cut %g deg is not in [0, 45)",
+                       product, backcut * 180 / M_PI);
   const cad_occt_api *m = module();
   if (!m) return unavailable(err);
   size_t ne = 0;
   for (size_t k = 0; k < o->n; ++k) ne += o->contour[k].n;
+  ne *= 2; /* and the back-cut sections */
   cad_body_contour *c = calloc(o->n ? o->n : 1, sizeof *c);
   cad_body_edge *e = calloc(ne ? ne : 1, sizeof *e);
   curve_set *cs = calloc(1, sizeof *cs);
@@ -212,15 +217,31 @@ dogbox_status cad_body_step(const char *path, const char *product, const geartoo
     st = dogbox_fail(err, DOGBOX_NO_MEMORY, "STEP of %s: out of memory", product);
     goto done;
   }
-  for (size_t k = 0, at = 0; k < o->n; at += o->contour[k++].n) {
-    if (edges_of(&o->contour[k], cs, e + at)) {
+  for (size_t k = 0, at = 0; k < o->n; at += 2 * o->contour[k++].n) {
+    const geartooth_contour *ok = &o->contour[k];
+    if (edges_of(ok, cs, e + at)) {
       st = dogbox_fail(err, DOGBOX_NO_MEMORY, "STEP of %s: out of memory (or over %zu curves)",
                        product, sizeof cs->proto / sizeof *cs->proto);
       goto done;
     }
-    c[k].e = e + at, c[k].n = o->contour[k].n;
-    c[k].hole = o->contour[k].hole;
-    c[k].dog = strcmp(o->contour[k].layer, "DOGS") == 0;
+    c[k].e = e + at, c[k].n = ok->n;
+    c[k].hole = ok->hole;
+    c[k].dog = strcmp(ok->layer, "DOGS") == 0;
+    if (ok->feature && ok->drive && backcut > 0 && (!c[k].dog || dog_height > 0)) {
+      /* the section where the back-cut undercuts the most: a dog's tip, a
+       * pocket's face z = 0 (mesh.c draws the same) */
+      geartooth_contour fc;
+      if ((st = geartooth_feature_section(ok, (c[k].dog ? dog_height : width) * tan(backcut), &fc,
+                                          err)))
+        goto done;
+      int bad = edges_of(&fc, cs, e + at + ok->n);
+      free(fc.seg);
+      if (bad) {
+        st = dogbox_fail(err, DOGBOX_NO_MEMORY, "STEP of %s: out of memory", product);
+        goto done;
+      }
+      c[k].far = e + at + ok->n;
+    }
   }
   st = m->body_step(path, product, c, o->n, cs->curve, cs->n, tol, width, dog_height, dog_faces,
                     made, err);

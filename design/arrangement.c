@@ -472,6 +472,9 @@ dogbox_status design_ring_outline(const design_car *car, const design_arrangemen
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "slider %zu is not a dog ring", s + 1);
   geartooth_body_params bp = design_car_body(car, GEARTOOTH_BODY_DOGS);
   bp.feature_r_in = a->slider_band[s][0], bp.feature_r_out = a->slider_band[s][1];
+  /* a ring's loaded flanks face +φ on both faces (design_drive_side's model:
+   * the ring's own frame is the shafts', its z = width face to the right) */
+  bp.drive_side = 1;
   return geartooth_ring_outline_make(a->ring_outer, &bp, out, err);
 }
 

@@ -43,9 +43,53 @@ geartooth_body_params design_car_body(const design_car *car, int feature) {
   return b;
 }
 
+/* position of gear g (1-based) along the shafts, -1 if not in the order */
+static int position_of(const design_car *car, int g) {
+  for (size_t i = 0; i < car->shiftdrum.order_len; ++i)
+    if (car->shiftdrum.order[i] == g) return (int)i;
+  return -1;
+}
+
+/* Which flank of gear g's dogs or pockets drives (geartooth_body_params.
+ * drive_side), in the gear's own frame: its dogs or the face it is engaged
+ * from are at z = width.
+ * The model: the shaft axis points from position 0 to position n−1 (left to
+ * right) and the input shaft turns counter-clockwise about it, seen from the
+ * right end (ASSUMPTION: the engine's sense; a box turning the other way
+ * takes the mirrored parts). Under power a free gear on the output shaft
+ * drives its slider and one on the input shaft is driven by it; as the
+ * output shaft turns the other way, either way the free gear's loaded flank
+ * faces −φ and the slider's (a sliding gear, a dog ring) +φ, about the axis.
+ * Seen from its engaging face a part facing left (−x) is mirrored: a free
+ * gear with its slider on its right faces +x and keeps −φ (−1), one with the
+ * slider on its left +1; a sliding gear engaging to its right +1, to its
+ * left −1. 0 when gear g is engaged by no slider of the car's drum. */
+int design_drive_side(const design_car *car, int k, int gear) {
+  int g = k + 1, shaft = gear; /* gear 0 (pinion) on the input shaft, 1 on the output */
+  int pos = position_of(car, g);
+  for (size_t s = 0; pos >= 0 && s < car->shiftdrum.n_sliders; ++s) {
+    const design_drum_slider *sl = &car->shiftdrum.sliders[s];
+    if (sl->shaft != shaft) continue;
+    if (!sl->ring && sl->gear == g && sl->engages_len > 0) { /* the sliding gear itself */
+      int e = position_of(car, sl->engages[0]);
+      return e < 0 ? 0 : e > pos ? 1 : -1;
+    }
+    for (size_t i = 0; i < sl->engages_len; ++i) {
+      if (sl->engages[i] != g) continue;
+      int at; /* where the slider sits: a ring between two gears, a sliding gear at its own */
+      if (sl->ring) /* beside the other gear it sits between */
+        at = position_of(car, sl->between[sl->between[0] == g ? 1 : 0]);
+      else at = position_of(car, sl->gear);
+      return at < 0 ? 0 : at > pos ? -1 : 1;
+    }
+  }
+  return 0;
+}
+
 geartooth_body_params design_car_gear_body(const design_car *car, int k, int gear) {
   const design_gear_pair *gp = &car->gears.pairs[k];
   geartooth_body_params b = design_car_body(car, gp->body[gear]);
+  b.drive_side = design_drive_side(car, k, gear);
   b.feature_r_in = gp->band[gear][0], b.feature_r_out = gp->band[gear][1];
   /* pockets are wider than the dogs by the engagement window (§7.2) */
   if (gp->body[gear] == GEARTOOTH_BODY_POCKETS) b.feature_angle += car->gear_body.engagement_window;

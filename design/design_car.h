@@ -190,6 +190,10 @@ geartooth_limits design_car_limits(const design_car *car, double module);
 geartooth_body_params design_car_body(const design_car *car, int feature);
 /* The body of gear `gear` (0 pinion, 1 wheel) of pair k: its feature and band. */
 geartooth_body_params design_car_gear_body(const design_car *car, int k, int gear);
+/* Which flank of pair k's gear `gear` (0 pinion, 1 wheel) drives, as
+ * geartooth_body_params.drive_side: from the drum's sliders and order (the
+ * model and its assumption in design_car.c); 0 if no slider engages it. */
+int design_drive_side(const design_car *car, int k, int gear);
 
 /* The gear materials a car file may name (strength.material), in the order
  * of the enumeration: "calmax", "42crmo4_qt", "18crnimo7_6"; NULL outside.

@@ -268,6 +268,7 @@ typedef struct {
   double t0, t1, theta;
   int side;
   const geartooth_profile *profile;
+  int drive; /* a line: 1 if it is the drive flank of a dog or pocket */
 } geartooth_seg;
 
 typedef struct {
@@ -275,6 +276,13 @@ typedef struct {
   geartooth_seg *seg;
   size_t n;
   int hole; /* 1: material outside (clockwise) */
+  /* a pocket or dog (layer POCKETS, DOGS): its rounded sector r_in..r_out of
+   * angular width beta centred on phi, corners rc (m, rad), and the side
+   * whose line drives (the segment marked drive): +1 the side at
+   * phi + beta/2, −1 the one at phi − beta/2, 0 none marked */
+  int feature;
+  double r_in, r_out, phi, beta, rc, pitch; /* pitch: 2π / features */
+  int drive;
 } geartooth_contour;
 
 /* The gear body around the teeth, from the car file (lengths in m). */
@@ -297,6 +305,12 @@ typedef struct {
   /* the radial band of the pockets or dogs (a ring and its mate share one),
    * m; 0: from hub_min and rim_min. It must lie within those. */
   double feature_r_in, feature_r_out;
+  /* which flank of each dog or pocket drives (carries the torque under
+   * power; the one that gets the back-cut): +1 the flank that faces +φ
+   * (counter-clockwise) seen from the face z = width, where the dogs stand
+   * and the pockets are engaged; −1 the one facing −φ; 0 none marked. A
+   * dog's flank faces out of the dog, a pocket's wall out of the material. */
+  int drive_side;
 } geartooth_body_params;
 
 typedef struct {
@@ -334,6 +348,37 @@ void geartooth_outline_free(geartooth_outline *o);
  * hub_min and rim_min. area: the ring's, without the dogs. */
 dogbox_status geartooth_ring_outline_make(double r_outer, const geartooth_body_params *bp,
                                           geartooth_outline *out, dogbox_error *err);
+
+/* The section of a pocket or dog (a contour with feature set) whose drive
+ * flank is moved out by widen >= 0 parallel to itself, the corners kept
+ * tangent: at the distance ζ from the face where the dogs stand or the
+ * pockets are engaged, a back-cut (hook) angle h undercuts the drive flank by
+ * widen = ζ·tan h (the dog is wider at its tip, the pocket behind its
+ * mouth). The same segments in the same order as c (free out->seg). A contour
+ * without a marked drive flank comes back as it is. Fails (bad input) when
+ * the widened flank would reach the next feature at the band's inner radius
+ * (asin(widen / r_in) >= pitch − beta). */
+dogbox_status geartooth_feature_section(const geartooth_contour *c, double widen,
+                                        geartooth_contour *out, dogbox_error *err);
+/* Which way the marked drive flanks of o's dogs or pockets face: +1 +φ
+ * (counter-clockwise seen from z = width; a dog's flank out of the dog, a
+ * pocket's wall out of the material), −1 −φ, 0 none marked. */
+int geartooth_outline_drive_facing(const geartooth_outline *o);
+/* The exact area of a closed contour (m², counter-clockwise positive). */
+double geartooth_contour_area(const geartooth_contour *c);
+/* The volume of a pocket or dog whose drive flank is back-cut by the hook
+ * angle with tangent tan_hook over the length (m³): the ruled solid between
+ * the contour and its section at widen = length·tan_hook, segment joined to
+ * segment (uniform along lines, in angle along arcs) as a taper-cutting wire
+ * and the STEP's and STL's walls join them; in closed form from the two
+ * areas and their mixed area. Negative for a pocket. */
+double geartooth_feature_volume(const geartooth_contour *c, double length, double tan_hook);
+/* The volume of a body of outline o (m³): extruded to width, its pockets
+ * back-cut through the width from the face z = width, its dogs dog_height
+ * proud of the faces dog_faces names (bit 1: z = width, bit 2: z = 0),
+ * back-cut from their root. tan_hook 0: prisms (area·width + dogs_area·h). */
+double geartooth_outline_volume(const geartooth_outline *o, double width, double dog_height,
+                                int dog_faces, double tan_hook);
 
 /* Point and unit tangent (direction of travel) of a segment at fraction u in [0, 1]. */
 void geartooth_seg_eval(const geartooth_seg *s, double u, double p[2], double tangent[2]);

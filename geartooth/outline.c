@@ -226,36 +226,62 @@ static int spline(int n, double Ri, double Ro, double w, segbuf *b) {
   return 0;
 }
 
+/* One side of a rounded sector: the side line parallel to the radial line
+ * at angle A, moved by d along its outward normal n (the sector's width
+ * grows by d there), and the two corner circles of radius rc tangent to it
+ * and to the arcs R2 (inside) and R1 (outside). sgn +1: the side at
+ * phi + beta/2 (n = (−sin A, cos A)), −1 the side at phi − beta/2. Each
+ * corner centre is rc inside the line, at radius R2 − rc or R1 + rc. */
+typedef struct {
+  double c_o[2], c_i[2];   /* corner centres */
+  double t_o[2], t_i[2];   /* tangent points on the side line */
+  double a_o[2], a_i[2];   /* tangent points on the outer and inner arcs */
+} sector_side;
+
+static sector_side side_of(double R1, double R2, double A, int sgn, double d, double rc) {
+  sector_side q;
+  double n[2] = {-sgn * sin(A), sgn * cos(A)};
+  double to = A + sgn * asin((d - rc) / (R2 - rc)), ti = A + sgn * asin((d - rc) / (R1 + rc));
+  polar(R2 - rc, to, q.c_o);
+  polar(R1 + rc, ti, q.c_i);
+  polar(R2, to, q.a_o);
+  polar(R1, ti, q.a_i);
+  for (int k = 0; k < 2; ++k) q.t_o[k] = q.c_o[k] + rc * n[k], q.t_i[k] = q.c_i[k] + rc * n[k];
+  return q;
+}
+
 /* Annular sector R1..R2 of angular width beta centred on phi, corners rounded
  * by rc; counter-clockwise around its own interior. Each corner circle is
  * tangent to the radial side and to the arc: its centre sits at radius
- * R2 − rc (outer) or R1 + rc (inner), rc away from the side. */
-static int sector(double R1, double R2, double phi, double beta, double rc, segbuf *b) {
+ * R2 − rc (outer) or R1 + rc (inner), rc away from the side.
+ * drive (+1: the side at phi + beta/2, −1 the other, 0 none) marks that side's
+ * line as the drive flank and moves it out by widen, parallel to itself
+ * (the section of a back-cut flank, see geartooth_feature_section). */
+static int sector_cut(double R1, double R2, double phi, double beta, double rc, int drive,
+                      double widen, segbuf *b) {
   const double O[2] = {0, 0};
-  double go = asin(rc / (R2 - rc)), gi = asin(rc / (R1 + rc));
-  double lo = sqrt((R2 - rc) * (R2 - rc) - rc * rc), li = sqrt((R1 + rc) * (R1 + rc) - rc * rc);
-  double L = phi + beta / 2, Rt = phi - beta / 2; /* left and right side angles */
-  double oa0[2], oa1[2], cl_o[2], sl_o[2], sl_i[2], cl_i[2], ia0[2], ia1[2];
-  double sr_i[2], cr_i[2], sr_o[2], cr_o[2];
-  polar(R2, Rt + go, oa0);         /* outer arc start (after the right corner) */
-  polar(R2, L - go, oa1);          /* outer arc end */
-  polar(R2 - rc, L - go, cl_o);    /* left outer corner centre */
-  polar(lo, L, sl_o);              /* left side, outer tangent */
-  polar(li, L, sl_i);              /* left side, inner tangent */
-  polar(R1 + rc, L - gi, cl_i);    /* left inner corner centre */
-  polar(R1, L - gi, ia0);          /* inner arc start */
-  polar(R1, Rt + gi, ia1);         /* inner arc end */
-  polar(R1 + rc, Rt + gi, cr_i);   /* right inner corner centre */
-  polar(li, Rt, sr_i);             /* right side, inner tangent */
-  polar(lo, Rt, sr_o);             /* right side, outer tangent */
-  polar(R2 - rc, Rt + go, cr_o);   /* right outer corner centre */
-  if (push(b, arc_seg(O, R2, oa0, oa1, 1)) || push(b, arc_seg(cl_o, rc, oa1, sl_o, 1)) ||
-      push(b, line_seg(sl_o, sl_i)) || push(b, arc_seg(cl_i, rc, sl_i, ia0, 1)) ||
-      push(b, arc_seg(O, R1, ia0, ia1, 0)) || push(b, arc_seg(cr_i, rc, ia1, sr_i, 1)) ||
-      push(b, line_seg(sr_i, sr_o)) || push(b, arc_seg(cr_o, rc, sr_o, oa0, 1)))
+  sector_side l = side_of(R1, R2, phi + beta / 2, +1, drive > 0 ? widen : 0, rc);
+  sector_side r = side_of(R1, R2, phi - beta / 2, -1, drive < 0 ? widen : 0, rc);
+  geartooth_seg ll = line_seg(l.t_o, l.t_i), rl = line_seg(r.t_i, r.t_o);
+  ll.drive = drive > 0, rl.drive = drive < 0;
+  if (push(b, arc_seg(O, R2, r.a_o, l.a_o, 1)) || push(b, arc_seg(l.c_o, rc, l.a_o, l.t_o, 1)) ||
+      push(b, ll) || push(b, arc_seg(l.c_i, rc, l.t_i, l.a_i, 1)) ||
+      push(b, arc_seg(O, R1, l.a_i, r.a_i, 0)) || push(b, arc_seg(r.c_i, rc, r.a_i, r.t_i, 1)) ||
+      push(b, rl) || push(b, arc_seg(r.c_o, rc, r.t_o, r.a_o, 1)))
     return -1;
   close_chain(b);
   return 0;
+}
+
+static int sector(double R1, double R2, double phi, double beta, double rc, int drive, segbuf *b) {
+  return sector_cut(R1, R2, phi, beta, rc, drive, 0.0, b);
+}
+
+static void mark_feature(geartooth_contour *c, double R1, double R2, double phi, double beta,
+                         double rc, double pitch, int drive) {
+  c->feature = 1;
+  c->r_in = R1, c->r_out = R2, c->phi = phi, c->beta = beta, c->rc = rc, c->pitch = pitch;
+  c->drive = drive;
 }
 
 /* ------------------------------------------------------------------ area */
@@ -307,7 +333,7 @@ static double seg_area(const geartooth_seg *s, gsl_integration_workspace *ws) {
   return 0;
 }
 
-static double contour_area(const geartooth_contour *c) {
+double geartooth_contour_area(const geartooth_contour *c) {
   gsl_integration_workspace *ws = gsl_integration_workspace_alloc(200);
   if (!ws) return NAN;
   double A = 0;
@@ -390,6 +416,117 @@ long geartooth_contour_polyline_max(const geartooth_contour *c, double tol, doub
     n = emit(s, 0.0, 1.0, tol, max_len, pts, cap, n, 0);
   }
   return n;
+}
+
+/* ------------------------------------------------------------- back-cut */
+
+dogbox_status geartooth_feature_section(const geartooth_contour *c, double widen,
+                                        geartooth_contour *out, dogbox_error *err) {
+  *out = *c;
+  out->seg = NULL;
+  if (!(widen >= 0) ||
+      (c->feature && c->drive && !(widen < c->r_in && asin(widen / c->r_in) < c->pitch - c->beta)))
+    return dogbox_fail(err, DOGBOX_BAD_INPUT,
+                       "a back-cut undercutting the %s' drive flanks by %.3f mm reaches the next "
+                       "one at r %.2f mm (%.1f deg between them); lower gear_body.dog_backcut_deg "
+                       "or the face width",
+                       strcmp(c->layer, "DOGS") ? "pockets" : "dogs", widen * 1e3, c->r_in * 1e3,
+                       (c->pitch - c->beta) * 180 / M_PI);
+  segbuf b = {0};
+  if (c->feature && c->drive) {
+    if (sector_cut(c->r_in, c->r_out, c->phi, c->beta, c->rc, c->drive, widen, &b)) goto oom;
+    if (c->hole) reverse(&b);
+    if (b.n != c->n) {
+      free(b.seg);
+      return dogbox_fail(err, DOGBOX_NUMERICAL, "the back-cut section has other segments");
+    }
+    out->seg = b.seg;
+    return DOGBOX_OK;
+  }
+  out->seg = malloc((c->n ? c->n : 1) * sizeof *out->seg);
+  if (!out->seg) goto oom;
+  memcpy(out->seg, c->seg, c->n * sizeof *c->seg);
+  return DOGBOX_OK;
+oom:
+  return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+}
+
+/* Point and derivative in u of a line or arc at u in [0, 1] (the
+ * parameter the files' ruled walls join the two sections by: uniform along a
+ * line, in angle along an arc). */
+static void line_arc_at(const geartooth_seg *s, double u, double p[2], double d[2]) {
+  if (s->kind == GEARTOOTH_SEG_ARC) {
+    double a0 = atan2(s->p0[1] - s->c[1], s->p0[0] - s->c[0]);
+    double a1 = atan2(s->p1[1] - s->c[1], s->p1[0] - s->c[0]);
+    double sw = a1 - a0;
+    if (s->ccw && sw <= 0) sw += 2 * M_PI;
+    if (!s->ccw && sw >= 0) sw -= 2 * M_PI;
+    double a = a0 + u * sw;
+    p[0] = s->c[0] + s->radius * cos(a), p[1] = s->c[1] + s->radius * sin(a);
+    d[0] = -s->radius * sw * sin(a), d[1] = s->radius * sw * cos(a);
+  } else {
+    d[0] = s->p1[0] - s->p0[0], d[1] = s->p1[1] - s->p0[1];
+    p[0] = s->p0[0] + u * d[0], p[1] = s->p0[1] + u * d[1];
+  }
+}
+
+/* The volume between two sections a (z = 0) and b (z = length) of the same
+ * segments, joined by ruled walls segment by segment (the wire of a taper
+ * cut, OpenCASCADE's ruled ThruSections, mesh.c's walls): the section at
+ * t in [0, 1] is c = (1 − t) a + t b, its area (1 − t)² A_a + t² A_b +
+ * t (1 − t) B with B = ½ ∮ (a × b' + b × a') du, so the volume is
+ * length · (A_a / 3 + A_b / 3 + B / 6); B by 8-point Gauss-Legendre on each
+ * segment (lines and arcs: exact to rounding). */
+static double ruled_volume(const geartooth_contour *a, const geartooth_contour *b, double length,
+                           const gsl_integration_glfixed_table *t) {
+  double B = 0;
+  for (size_t k = 0; k < a->n; ++k) {
+    if (a->seg[k].kind > GEARTOOTH_SEG_ARC) return NAN; /* features are lines and arcs */
+    for (size_t i = 0; i < 8; ++i) {
+      double u, w, pa[2], da[2], pb[2], db[2];
+      gsl_integration_glfixed_point(0, 1, i, &u, &w, t);
+      line_arc_at(&a->seg[k], u, pa, da);
+      line_arc_at(&b->seg[k], u, pb, db);
+      B += w * 0.5 * (pa[0] * db[1] - pa[1] * db[0] + pb[0] * da[1] - pb[1] * da[0]);
+    }
+  }
+  return length * (geartooth_contour_area(a) / 3 + geartooth_contour_area(b) / 3 + B / 6);
+}
+
+double geartooth_feature_volume(const geartooth_contour *c, double length, double tan_hook) {
+  double A0 = geartooth_contour_area(c);
+  if (!(c->feature && c->drive && tan_hook > 0 && length > 0)) return A0 * length;
+  gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(8);
+  geartooth_contour f;
+  dogbox_error e;
+  if (!t || geartooth_feature_section(c, length * tan_hook, &f, &e)) {
+    if (t) gsl_integration_glfixed_table_free(t);
+    return NAN;
+  }
+  double v = ruled_volume(c, &f, length, t);
+  free(f.seg);
+  gsl_integration_glfixed_table_free(t);
+  return v;
+}
+
+int geartooth_outline_drive_facing(const geartooth_outline *o) {
+  for (size_t k = 0; k < o->n; ++k) {
+    const geartooth_contour *c = &o->contour[k];
+    if (c->feature && c->drive) return c->hole ? -c->drive : c->drive;
+  }
+  return 0;
+}
+
+double geartooth_outline_volume(const geartooth_outline *o, double width, double dog_height,
+                                int dog_faces, double tan_hook) {
+  int nf = (dog_faces & 1) + ((dog_faces >> 1) & 1);
+  double v = 0;
+  for (size_t k = 0; k < o->n; ++k) {
+    const geartooth_contour *c = &o->contour[k];
+    if (strcmp(c->layer, "DOGS") == 0) v += nf * geartooth_feature_volume(c, dog_height, tan_hook);
+    else v += geartooth_feature_volume(c, width, tan_hook); /* a pocket's is negative */
+  }
+  return v;
 }
 
 /* ----------------------------------------------------------------- public */
@@ -494,20 +631,24 @@ dogbox_status geartooth_outline_make(const geartooth_pair *pair, int gear,
                geartooth_feature_name(bp->feature), beta * 180 / M_PI,
                rc * 1e3, Rhub * 1e3, bp->hub_min * 1e3, pr->rf * 1e3, bp->rim_min * 1e3));
     }
+    int pocket = bp->feature == GEARTOOTH_BODY_POCKETS;
+    /* a dog's flank facing +φ is the side at phi + beta/2, a pocket's wall
+     * facing +φ (out of the material) the side at phi − beta/2 */
+    int drive = bp->drive_side == 0 ? 0 : (pocket ? -bp->drive_side : bp->drive_side) > 0 ? 1 : -1;
     for (int j = 0; j < bp->feature_count; ++j) {
       double phi = pitch * (j + 0.5);
-      if (sector(R1, R2, phi, beta, rc, &b)) return oom(o, err);
-      int pocket = bp->feature == GEARTOOTH_BODY_POCKETS;
+      if (sector(R1, R2, phi, beta, rc, drive, &b)) return oom(o, err);
       if (pocket) reverse(&b);
       if (add_contour(o, pocket ? "POCKETS" : "DOGS", &b, pocket)) return oom(o, err);
+      mark_feature(&o->contour[o->n - 1], R1, R2, phi, beta, rc, pitch, drive);
     }
     o->rim = pr->rf - R2;
     o->hub = R1 - Rhub;
   }
   o->area = 0;
   for (size_t k = 0; k < o->n; ++k)
-    if (strcmp(o->contour[k].layer, "DOGS") != 0) o->area += contour_area(&o->contour[k]);
-    else o->dogs_area += contour_area(&o->contour[k]);
+    if (strcmp(o->contour[k].layer, "DOGS") != 0) o->area += geartooth_contour_area(&o->contour[k]);
+    else o->dogs_area += geartooth_contour_area(&o->contour[k]);
   if (!isfinite(o->area)) {
     geartooth_outline_free(o);
     return dogbox_fail(err, DOGBOX_NUMERICAL,
@@ -543,14 +684,17 @@ dogbox_status geartooth_ring_outline_make(double r_outer, const geartooth_body_p
                                bp->hub_min * 1e3, r_outer * 1e3, bp->rim_min * 1e3));
   double pitch = 2 * M_PI / bp->feature_count;
   for (int j = 0; j < bp->feature_count; ++j) {
-    if (sector(R1, R2, pitch * (j + 0.5), beta, bp->corner_radius, &b)) return oom(o, err);
+    int drive = bp->drive_side > 0 ? 1 : bp->drive_side < 0 ? -1 : 0;
+    if (sector(R1, R2, pitch * (j + 0.5), beta, bp->corner_radius, drive, &b)) return oom(o, err);
     if (add_contour(o, "DOGS", &b, 0)) return oom(o, err);
+    mark_feature(&o->contour[o->n - 1], R1, R2, pitch * (j + 0.5), beta, bp->corner_radius, pitch,
+                 drive);
   }
   o->feature_r_in = R1, o->feature_r_out = R2;
   o->hub = R1 - Rhub, o->rim = r_outer - R2;
   for (size_t k = 0; k < o->n; ++k)
-    if (strcmp(o->contour[k].layer, "DOGS") != 0) o->area += contour_area(&o->contour[k]);
-    else o->dogs_area += contour_area(&o->contour[k]);
+    if (strcmp(o->contour[k].layer, "DOGS") != 0) o->area += geartooth_contour_area(&o->contour[k]);
+    else o->dogs_area += geartooth_contour_area(&o->contour[k]);
   if (!isfinite(o->area)) {
     geartooth_outline_free(o);
     return dogbox_fail(err, DOGBOX_NUMERICAL, "the area of the dog ring is not a finite number");

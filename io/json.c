@@ -390,6 +390,10 @@ json_t *io_json_pair_design(const design_car *car, const design_pairs_result *pa
   /* what the STL and STEP of each gear hold: outline area × width + dogs */
   json_object_set_new(o, "volume_mm3", json_pack("[ff]", io_gear_volume(car, gp, 0) * 1e9,
                                                  io_gear_volume(car, gp, 1) * 1e9));
+  /* which way the back-cut drive flanks face (+1: +φ seen from the dog face z = width) */
+  json_object_set_new(o, "drive_flank_faces",
+                      json_pack("[ii]", geartooth_outline_drive_facing(&gp->outline[0]),
+                                geartooth_outline_drive_facing(&gp->outline[1])));
   /* the stock pair (§7.1) is rated and checked, not redrawn: no files */
   json_object_set_new(o, "stock", json_boolean(gp->stock));
   json_object_set_new(o, "tolerances", io_json_sheet(car, gp));

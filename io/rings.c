@@ -18,8 +18,8 @@ int io_ring_faces(const design_drum_slider *sl) {
 
 double io_ring_volume(const design_car *car, const design_drum_slider *sl,
                       const geartooth_outline *o) {
-  int f = io_ring_faces(sl), n = (f & 1) + ((f >> 1) & 1);
-  return o->area * car->shiftdrum.ring_width + n * o->dogs_area * car->gear_body.dog_height;
+  return geartooth_outline_volume(o, car->shiftdrum.ring_width, car->gear_body.dog_height,
+                                  io_ring_faces(sl), tan(car->gear_body.dog_backcut));
 }
 
 /* the data block on the layer DATA, as the gears carry their data sheet */
@@ -73,7 +73,8 @@ dogbox_status io_rings_write(const design_result *d, io_outdir *od, dogbox_error
     st = cad_dxf_write_sheet(pd, &o, car->gears.dxf_tolerance, lp, nl, &fs, err);
     if (!st)
       st = cad_mesh_write_ring(ps, "stlb", &o, car->shiftdrum.ring_width, car->gear_body.dog_height,
-                               io_ring_faces(&a->sliders[s]), car->gears.dxf_tolerance, &ms, err);
+                               io_ring_faces(&a->sliders[s]), car->gear_body.dog_backcut,
+                               car->gears.dxf_tolerance, &ms, err);
     if (!st) { /* and the same ring as one STEP solid */
       char step[1400], product[64];
       snprintf(fn, sizeof fn, "%s.step", name);
@@ -81,7 +82,8 @@ dogbox_status io_rings_write(const design_result *d, io_outdir *od, dogbox_error
       const char *pp = io_outdir_file(od, fn, step, sizeof step);
       cad_step_info made;
       st = pp ? cad_body_step(pp, product, &o, car->shiftdrum.ring_width, car->gear_body.dog_height,
-                              io_ring_faces(&a->sliders[s]), car->gears.dxf_tolerance, &made, err)
+                              io_ring_faces(&a->sliders[s]), car->gear_body.dog_backcut,
+                              car->gears.dxf_tolerance, &made, err)
               : dogbox_fail(err, DOGBOX_IO, "too many files in the output folder");
     }
     geartooth_outline_free(&o);
@@ -120,6 +122,7 @@ json_t *io_json_rings(const design_result *d) {
     json_object_set_new(r, "area_mm2", json_real(o.area * 1e6));
     json_object_set_new(r, "dogs_area_mm2", json_real(o.dogs_area * 1e6));
     json_object_set_new(r, "volume_mm3", json_real(io_ring_volume(car, sl, &o) * 1e9));
+    json_object_set_new(r, "drive_flank_faces", json_integer(geartooth_outline_drive_facing(&o)));
     static const char *const EXT[] = {"dxf", "stl", "step"};
     for (size_t k = 0; k < sizeof EXT / sizeof *EXT; ++k) {
       snprintf(fn, sizeof fn, "%s.%s", name, EXT[k]);

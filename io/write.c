@@ -49,8 +49,9 @@ static dogbox_status unwrite(written_files *w, dogbox_status st) {
 }
 
 double io_gear_volume(const design_car *car, const design_pair *p, int gear) {
-  const geartooth_outline *o = &p->outline[gear];
-  return o->area * p->face_width + o->dogs_area * car->gear_body.dog_height;
+  /* the dogs on the face z = width, the drive flanks back-cut (cad_out.h) */
+  return geartooth_outline_volume(&p->outline[gear], p->face_width, car->gear_body.dog_height, 1,
+                                  tan(car->gear_body.dog_backcut));
 }
 
 dogbox_status io_pair_step(const design_car *car, const design_pair *s, size_t k,
@@ -61,8 +62,8 @@ dogbox_status io_pair_step(const design_car *car, const design_pair *s, size_t k
     snprintf(product, sizeof product, "dogbox gear %zu-%d", k, i + 1);
     cad_step_info made;
     dogbox_status st = cad_body_step(step[i], product, &s->outline[i], s->face_width,
-                                     car->gear_body.dog_height, 1, car->gears.dxf_tolerance,
-                                     &made, err);
+                                     car->gear_body.dog_height, 1, car->gear_body.dog_backcut,
+                                     car->gears.dxf_tolerance, &made, err);
     if (st) {
       if (i && step[0]) remove(step[0]);
       return st;
@@ -91,7 +92,8 @@ dogbox_status io_pair_files(const design_car *car, const design_pair *s, const c
     cad_mesh_stats ms;
     if (stl && stl[i]) {
       if ((st = cad_mesh_write_dogs(stl[i], "stlb", &s->outline[i], s->face_width,
-                                    car->gear_body.dog_height, car->gears.dxf_tolerance, &ms, err)))
+                                    car->gear_body.dog_height, car->gear_body.dog_backcut,
+                                    car->gears.dxf_tolerance, &ms, err)))
         return unwrite(&w, st);
       wrote(&w, stl[i]);
     }

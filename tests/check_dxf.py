@@ -207,9 +207,13 @@ def main():
     msp = doc.modelspace()
     by_layer = {}
     data_lines = []
+    drive_lines = []
     for e in msp:
         if e.dxftype() == "TEXT" and e.dxf.layer == "DATA":
             data_lines.append(e.dxf.text)
+            continue
+        if e.dxftype() == "LINE" and e.dxf.layer == "DRIVE":
+            drive_lines.append(e)
             continue
         if e.dxftype() != "POLYLINE":
             problems.append("unexpected entity %s" % e.dxftype())
@@ -224,6 +228,22 @@ def main():
     if len(by_layer.get("POCKETS", [])) != a.pockets:
         problems.append("expected %d POCKETS contours, got %d" % (a.pockets, len(by_layer.get("POCKETS", []))))
 
+    # the drive flanks (layer DRIVE): one per pocket when they are marked,
+    # each over a straight segment (bulge 0) of a POCKETS contour
+    if drive_lines:
+        if len(drive_lines) != a.pockets:
+            problems.append("expected %d DRIVE lines (one per pocket), got %d" % (a.pockets, len(drive_lines)))
+        segs = []
+        for pl in by_layer.get("POCKETS", []):
+            vs = list(pl.vertices)
+            for i, v in enumerate(vs):
+                if v.dxf.get("bulge", 0) == 0:
+                    q = vs[(i + 1) % len(vs)].dxf.location
+                    segs.append((v.dxf.location, q))
+        for ln in drive_lines:
+            s0, s1 = ln.dxf.start, ln.dxf.end
+            if not any(math.dist(s0, p) < 1e-6 and math.dist(s1, q) < 1e-6 for p, q in segs):
+                problems.append("DRIVE line %s-%s is not a straight pocket segment" % (s0, s1))
     P = Profile(a.m, a.z, a.x, math.radians(a.alpha), ha, hf, rho, a.da, a.df)
     worst, arcs, kinks = 0.0, 0, 0
     if by_layer.get("TEETH"):

@@ -90,6 +90,68 @@ def solid_checks(d, reader, name, volume, height):
           (name, v_stl, ntri, closed, s['volume_mm3'], s['faces'], volume))
 
 
+def drive_flanks(path, z_lo, z_hi):
+    """The plane tilted walls of an STL between z_lo and z_hi (the back-cut
+    drive flanks of the dogs or pockets there), one per feature: the
+    triangles that share one normal (to 2e-5) and are neither caps nor
+    upright walls, grouped, the largest group around each angle (a flank is
+    one plane quad; the ruled corners beside it twist from triangle to
+    triangle). Each as (angle of the normal from the horizontal, degrees and
+    signed: < 0 facing down, +1/-1 facing +phi/-phi, its polar angle, degrees)."""
+    import numpy as np
+    v = stl_mesh.Mesh.from_file(path).vectors.astype(float)
+    n = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    area = 0.5 * np.linalg.norm(n, axis=1)
+    ok = area > 0
+    v, n, area = v[ok], n[ok] / (2 * area[ok])[:, None], area[ok]
+    c = v.mean(axis=1)
+    sel = (c[:, 2] > z_lo) & (c[:, 2] < z_hi) & (np.abs(n[:, 2]) > 1e-4) & (np.abs(n[:, 2]) < 0.7)
+    idx = np.where(sel)[0]
+    idx = idx[np.argsort(-area[idx])]
+    free, planes = np.ones(len(idx), bool), []
+    for a in range(len(idx)):
+        if not free[a]:
+            continue
+        near = free & (np.linalg.norm(n[idx] - n[idx[a]], axis=1) < 2e-5)
+        free &= ~near
+        if near.sum() >= 2:
+            planes.append(list(idx[near]))
+    planes.sort(key=lambda g: -sum(area[i] for i in g))
+    out, seen = [], []
+    for g in planes:
+        ctr = sum(c[i] * area[i] for i in g) / sum(area[i] for i in g)
+        phi = math.degrees(math.atan2(ctr[1], ctr[0]))
+        if any(abs((phi - q + 180) % 360 - 180) < 10 for q in seen):
+            continue  # the same feature's smaller planes
+        seen.append(phi)
+        nn = n[g[0]]
+        tang = np.array([-ctr[1], ctr[0]]) / math.hypot(ctr[0], ctr[1])
+        out.append((math.degrees(math.asin(nn[2])), 1 if (nn[:2] * tang).sum() > 0 else -1, phi))
+    return out
+
+
+def flank_checks(name, path, hook, faces, regions):
+    """regions: (z_lo, z_hi, features, down) for each band of the part that
+    holds back-cut features: every one of them has exactly one drive flank,
+    leaning by the hook angle (to 0.01 deg: the STL's float coordinates hold
+    the flank's plane to ~1e-5 deg), facing `faces` (+1/-1 about the axis),
+    its normal pointing down (undercut on the z = width side) if down."""
+    if not os.path.isfile(path):
+        return
+    for z_lo, z_hi, count, down in regions:
+        fl = drive_flanks(path, z_lo, z_hi)
+        check(len(fl) == count, '%s: %d back-cut drive flanks in z %.2f..%.2f mm (got %d)' %
+              (name, count, z_lo, z_hi, len(fl)))
+        for ang, side, phi in fl:
+            check(abs(abs(ang) - hook) < 0.01 and (ang < 0) == down and side == faces,
+                  '%s: the drive flank at %.1f deg leans %.4f deg facing %+d (the key: %.4f deg, '
+                  'facing %+d, %s)' % (name, phi, ang, side, hook, faces, 'down' if down else 'up'))
+        if fl:
+            print('%-10s %d drive flanks in z %.2f..%.2f mm: %.4f..%.4f deg (key %.4f), facing %+d' %
+                  (name, len(fl), z_lo, z_hi, min(abs(a) for a, _, _ in fl),
+                   max(abs(a) for a, _, _ in fl), hook, faces))
+
+
 def polylines(doc, layer):
     return [e for e in doc.modelspace() if e.dxftype() == 'POLYLINE' and e.dxf.layer == layer]
 
@@ -99,6 +161,7 @@ def main():
     r = json.load(open(os.path.join(d, 'results.json')))
     car = r['car']
     dog_h = car['gear_body']['dog_height_mm']
+    hook = car['gear_body']['dog_backcut_deg']
     for k, g in enumerate(r['gears']):
         if g.get('stock'):
             check(not any(f.endswith('.step') for f in g['files']), 'the stock pair has no STEP')
@@ -108,6 +171,15 @@ def main():
             check(name + '.step' in g['files'], 'results.json lists %s.step' % name)
             dogs = g['body'][i] == 'dogs'
             solid_checks(d, reader, name, g['volume_mm3'][i], g['face_width_mm'] + (dog_h if dogs else 0))
+            # the back-cut: the dogs' drive flanks above the face z = width,
+            # or the pockets' walls through the width
+            w, nfeat = g['face_width_mm'], car['gear_body']['feature_count']
+            faces = g['drive_flank_faces'][i]
+            if g['body'][i] in ('dogs', 'pockets') and hook > 0:
+                check(faces in (1, -1), '%s: its drive flanks are marked (got %s)' % (name, faces))
+                z = (w + 1e-3, w + dog_h) if dogs else (1e-3, w - 1e-3)
+                flank_checks(name, os.path.join(d, name + '.stl'), hook, faces, [z + (nfeat, True)])
+    hook = car['gear_body']['dog_backcut_deg']
     rings = r['drum']['dog_rings']
     for ring in rings:
         name = ring['name']
@@ -138,6 +210,26 @@ def main():
         nf = int(ring['dog_faces']['towards_first']) + int(ring['dog_faces']['towards_second'])
         check(nf >= 1, '%s carries dogs towards a gear it engages' % name)
         solid_checks(d, reader, name, ring['volume_mm3'], ring['width_mm'] + nf * ring['dog_height_mm'])
+        # mates: in the shafts' frame the ring's loaded flanks face +phi and
+        # the gear's -phi; seen from its own engaging face, a gear right of
+        # the ring (between[1], facing it with its z = width face turned
+        # round) has +1, one left of it -1
+        shaft = 0 if ring['shaft'] == 'input' else 1
+        for g in ring['engages']:
+            gj = r['gears'][g - 1]
+            if hook > 0 and not gj.get('stock'):
+                want = 1 if g == ring['between'][1] else -1
+                got = gj['drive_flank_faces'][shaft]
+                check(got == want, 'gear%d-%d, engaged by %s from its %s: drive flanks face %+d (got %+d)' %
+                      (g, shaft + 1, name, 'left' if want > 0 else 'right', want, got))
+        # the ring's dogs: back-cut from each face it carries them on
+        w, h, regions = ring['width_mm'], ring['dog_height_mm'], []
+        if ring['dog_faces']['towards_first']:  # on z = 0, standing down to -h
+            regions.append((-h, -1e-3, ring['dogs'], False))
+        if ring['dog_faces']['towards_second']:
+            regions.append((w + 1e-3, w + h, ring['dogs'], True))
+        if hook > 0:
+            flank_checks(name, os.path.join(d, name + '.stl'), hook, ring['drive_flank_faces'], regions)
     print('%s: %d gears, %d dog rings checked' % (d, 2 * sum(1 for g in r['gears'] if not g.get('stock')), len(rings)))
     if failures:
         print('%d failures' % len(failures))

@@ -36,14 +36,14 @@ typedef struct {
 
 static const gear_case CASES[] = {
     {"stock first pair, pockets in the wheel", 62.5e-3, 0.2011, 20, 1.0, 1.25, 0.38, 14, 36,
-     {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0},
-      {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0}}},
+     {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0},
+      {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0, -1}}},
     {"25 degrees, short rack, spline bore, dogs", 62.5e-3, 0.35, 25, 0.9, 1.2, 0.25, 17, 32,
-     {{16e-3, 6, 20e-3, 4e-3, 3e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0},
-      {22e-3, 8, 26e-3, 4e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 4, 30 * DEG, 4e-3, 0, 0}}},
+     {{16e-3, 6, 20e-3, 4e-3, 3e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0},
+      {22e-3, 8, 26e-3, 4e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 4, 30 * DEG, 4e-3, 0, 0, 1}}},
     {"negative pinion shift, fillets meeting in the space", 60e-3, -0.1, 20, 1.0, 1.4, 0.39, 30,
-     31, {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0},
-          {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 6, 30 * DEG, 4e-3, 0, 0}}},
+     31, {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0},
+          {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 6, 30 * DEG, 4e-3, 0, 0, -1}}},
 };
 
 /* this program's scratch folder (test_util.h), for the files it writes */
@@ -239,7 +239,7 @@ static void stl_reimported_closed_with_the_right_volume(void **state) {
     snprintf(path, sizeof path, "/tmp/dogbox-cad-dogs-%d.stl", (int)getpid());
     cad_mesh_stats ms;
     dogbox_error ce;
-    if (cad_mesh_write_dogs(path, "stlb", &o[1], w, h, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
+    if (cad_mesh_write_dogs(path, "stlb", &o[1], w, h, 0, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
     const struct aiScene *sc = aiImportFile(path, 0);
     if (!sc) fail_msg("assimp cannot read %s: %s", path, aiGetErrorString());
     const struct aiMesh *me = sc->mMeshes[0];
@@ -292,7 +292,7 @@ static void step_solids_with_the_outline_volume(void **state) {
     for (int i = 0; i < 2; ++i) {
       snprintf(path, sizeof path, "/tmp/dogbox-cad-step-%d-%zu-%d.step", (int)getpid(), k, i);
       cad_step_info made, back;
-      if (cad_body_step(path, "test gear", &o[i], w, h, 1, tol, &made, &ce) != 0)
+      if (cad_body_step(path, "test gear", &o[i], w, h, 1, 0, tol, &made, &ce) != 0)
         fail_msg("%s gear %d: %s", CASES[k].name, i + 1, ce.msg);
       if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
       assert_int_equal(back.solids, 1);
@@ -309,7 +309,7 @@ static void step_solids_with_the_outline_volume(void **state) {
   }
   /* a ring of 35 mm radius on a 6-spline shaft, 5 dogs of 36° in r 22..31 mm */
   geartooth_body_params rb = {20e-3, 6, 24e-3, 5e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 5, 36 * DEG,
-                              3e-3, 22e-3, 31e-3};
+                              3e-3, 22e-3, 31e-3, 1};
   geartooth_outline ring;
   if (geartooth_ring_outline_make(35e-3, &rb, &ring, &ce) != 0) fail_msg("%s", ce.msg);
   /* the dogs' area: 5 rounded sectors, less than the plain sectors */
@@ -320,7 +320,7 @@ static void step_solids_with_the_outline_volume(void **state) {
     double exact = ring.area * w + nf * ring.dogs_area * h;
     cad_step_info made, back;
     snprintf(path, sizeof path, "/tmp/dogbox-cad-ring-%d-%d.step", (int)getpid(), faces);
-    if (cad_body_step(path, "test ring", &ring, w, h, faces, tol, &made, &ce) != 0) fail_msg("%s", ce.msg);
+    if (cad_body_step(path, "test ring", &ring, w, h, faces, 0, tol, &made, &ce) != 0) fail_msg("%s", ce.msg);
     if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
     assert_int_equal(back.solids, 1);
     assert_true(back.valid);
@@ -329,7 +329,7 @@ static void step_solids_with_the_outline_volume(void **state) {
     unlink(path);
     snprintf(path, sizeof path, "/tmp/dogbox-cad-ring-%d-%d.stl", (int)getpid(), faces);
     cad_mesh_stats ms;
-    if (cad_mesh_write_ring(path, "stlb", &ring, w, h, faces, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
+    if (cad_mesh_write_ring(path, "stlb", &ring, w, h, faces, 0, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
     const struct aiScene *sc = aiImportFile(path, 0);
     if (!sc) fail_msg("assimp cannot read %s", path);
     const struct aiMesh *me = sc->mMeshes[0];
