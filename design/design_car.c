@@ -13,6 +13,8 @@ void design_car_derive(design_car *car) {
   car->lap.telemetry_dt = 1.0 / car->telemetry_rate;
   car->track.kappa_min = 1.0 / car->turn_radius_max;
   car->track.closed = 1;
+  /* eq. (209)'s dog length is the dogs' height (io/car.c: one key) */
+  car->shiftdrum.dog_length = car->gear_body.dog_height;
 }
 
 geartooth_rack design_car_rack(const design_car *car) {

@@ -50,7 +50,8 @@ dogbox_status design_drum(dogbox_ctx *ctx, const design_car *car, const design_d
   double m_min = HUGE_VAL;
   for (size_t k = 0; k < n; ++k) m_min = fmin(m_min, gp[k].pair.p.m);
   p.clearance_min = car->gears.clearance_min_module * m_min;
-  p.dog_length = car->shiftdrum.dog_length, p.initial_clearance = car->shiftdrum.initial_clearance;
+  /* eq. (209)'s dog length: the dogs' height, the one key of both (io/car.c) */
+  p.dog_length = car->gear_body.dog_height, p.initial_clearance = car->shiftdrum.initial_clearance;
   p.final_clearance = car->shiftdrum.final_clearance, p.shift_clearance = car->shiftdrum.shift_clearance;
   p.gear_gap = car->shiftdrum.gear_gap, p.angle_per_shift = car->shiftdrum.angle_per_shift;
   p.drum_diameter = car->shiftdrum.drum_diameter, p.follower_diameter = car->shiftdrum.follower_diameter;

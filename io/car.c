@@ -627,8 +627,11 @@ static const key_def SCHEMA[] = {
     {"shiftdrum.sliders", T_TABLE, OFF(shiftdrum.sliders), OFF(shiftdrum.n_sliders), 1, 0, 0, 0,
      1, DESIGN_MAX_PAIRS, NULL, "", "gear, shaft, engages", SLIDER_COLUMNS,
      sizeof SLIDER_COLUMNS / sizeof SLIDER_COLUMNS[0], sizeof(design_drum_slider)},
-    NUM("shiftdrum.dog_length_mm", shiftdrum.dog_length, 1e-3, 0, 50, F_MIN_EXCL, "mm",
-        "Axial length of the dogs, eq. (209). ASSUMPTION: 4."),
+    NUM("shiftdrum.dog_length_mm", shiftdrum.dog_length, 1e-3, 0, 50, F_MIN_EXCL | F_OPTIONAL, "mm",
+        "Old name of gear_body.dog_height_mm, the dogs' axial length (eq. (209)'s dog length): "
+        "leave it out. A car file that still gives it must give the same length as "
+        "gear_body.dog_height_mm, or it is refused; the drum's travel takes "
+        "gear_body.dog_height_mm."),
     NUM("shiftdrum.initial_clearance_mm", shiftdrum.initial_clearance, 1e-3, 0, 20, 0, "mm",
         "Dog tip to the engaged gear's face in neutral, eq. (209). ASSUMPTION: 1."),
     NUM("shiftdrum.final_clearance_mm", shiftdrum.final_clearance, 1e-3, 0, 20, 0, "mm",
@@ -676,8 +679,10 @@ static const key_def SCHEMA[] = {
      "faster; or `direct`, CHOLMOD's supernodal Cholesky of the whole matrix. TET4 is always "
      "solved directly.", NULL, 0, 0},
     NUM("gear_body.dog_height_mm", gear_body.dog_height, 1e-3, 0, 50, F_MIN_EXCL, "mm",
-        "How far the dogs of a `dogs` gear stand proud of its face; the FE model meshes them to "
-        "this height. ASSUMPTION: 5 (not given by the thesis)."),
+        "The dogs' axial length: how far the dogs of a `dogs` gear or a dog ring stand proud of "
+        "its face, and the dog length of eq. (209) by which the drum moves the fork to engage "
+        "them; the STL, STEP and FE model draw them to this height. ASSUMPTION: 5 (not given by "
+        "the thesis)."),
 };
 #define N_SCHEMA (sizeof SCHEMA / sizeof SCHEMA[0])
 
@@ -1244,6 +1249,18 @@ static void cross_checks(const node *root, const seen_t *s, design_car *car, io_
     pos(sl, w->at_sliders, sizeof w->at_sliders);
     for (size_t i = 0; i < sl->n && i < DESIGN_MAX_PAIRS; ++i)
       pos(sl->kids[i], w->at_slider[i], sizeof w->at_slider[i]);
+  }
+  /* one length, two names: eq. (209)'s dog length is the dogs' height (the
+   * old shiftdrum.dog_length_mm must agree with gear_body.dog_height_mm) */
+  const node *dl = seen_node(s, "shiftdrum.dog_length_mm"), *dh = seen_node(s, "gear_body.dog_height_mm");
+  if (dl && dh && fabs(car->shiftdrum.dog_length - car->gear_body.dog_height) > 1e-12) {
+    char q[600];
+    pos(dl, p, sizeof p);
+    pos(dh, q, sizeof q);
+    add_err(errs, "%s: shiftdrum.dog_length_mm (%g mm) and gear_body.dog_height_mm (%g mm, %s) are "
+                  "one length, the dogs' axial length that eq. (209) moves the fork by: give "
+                  "gear_body.dog_height_mm only", p, car->shiftdrum.dog_length * 1e3,
+            car->gear_body.dog_height * 1e3, q);
   }
   const node *tr = seen_node(s, "optimiser.tracks");
   for (size_t i = 0; i < DESIGN_MAX_TRACKS; ++i) w->at_track[i][0] = 0;

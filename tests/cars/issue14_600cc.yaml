@@ -161,7 +161,7 @@ gear_body:                               # section 7.3 and 7.4
   feature_count: 5                       # ASSUMPTION
   feature_angle_deg: 36                  # ASSUMPTION
   corner_radius_mm: 4                    # section 7.3: pocket radius >= 4 mm
-  dog_height_mm: 5                       # ASSUMPTION: dogs proud of the face (not in the thesis)
+  dog_height_mm: 5                       # ASSUMPTION: the dogs' axial length, proud of the face and eq. (209)'s dog length (not in the thesis)
 
 analytic:                                # section 2.2 and 5.2
   gears_min: 3                           # Table 9 examines 3 to 6 gears
@@ -270,7 +270,6 @@ shiftdrum:                               # section 7.2: gear arrangement and shi
     - {gear: 5, shaft: output, engages: [2]}
     - {gear: 3, shaft: input, engages: [5, 4]}
     - {gear: 4, shaft: output, engages: [3, 1]}
-  dog_length_mm: 4                       # ASSUMPTION (eq. 209)
   initial_clearance_mm: 1                # ASSUMPTION (eq. 209)
   final_clearance_mm: 0.5                # ASSUMPTION (eq. 209)
   shift_clearance_mm: 0.5                # ASSUMPTION: both dogs' clearance at dphi/2
