@@ -14,7 +14,7 @@ report_design fixtures of tests/CMakeLists.txt):
   directions (closed and oriented: watertight), and its volume is
   results.json's exact one (outline area × width + dogs) within 0.1 %;
 - STEP (STEP_READ, tests/step_read.cpp: OpenCASCADE's STEPControl_Reader in
-  a program that does not link libdogbox): one solid that BRepCheck_Analyzer
+  a program that does not link libdogbox, one run for all files): one solid that BRepCheck_Analyzer
   accepts, its volume within 0.1 % of the exact one and of the STL's, its
   height the width plus the dogs.
 The tolerance: the STL's polylines stay within the 1 µm chord tolerance and
@@ -43,24 +43,36 @@ def check(ok, what):
 
 
 def stl_figures(path):
-    """(closed and oriented, volume mm³, z range) of a binary or ASCII STL"""
+    """(closed and oriented, volume mm³, z range, triangles) of a binary or
+    ASCII STL: every directed edge, its vertices merged to 0.1 µm, appears
+    once and its reverse once (numpy: the edges as pairs of vertex ids)"""
+    import numpy as np
     m = stl_mesh.Mesh.from_file(path)
     vol, _, _ = m.get_mass_properties()
-    key = lambda p: tuple(int(round(c * 1e4)) for c in p)  # 0.1 µm in mm
-    edges = collections.Counter()
-    for tri in m.vectors:
-        k = [key(p) for p in tri]
-        for i in range(3):
-            edges[(k[i], k[(i + 1) % 3])] += 1
-    closed = all(n == 1 and edges.get((b, a), 0) == 1 for (a, b), n in edges.items())
+    q = np.rint(m.vectors.reshape(-1, 3).astype(float) * 1e4).astype(np.int64)  # 0.1 µm in mm
+    _, vid = np.unique(q, axis=0, return_inverse=True)
+    t = vid.reshape(-1, 3).astype(np.int64)
+    a, b = t.ravel(), t[:, [1, 2, 0]].ravel()  # edges a -> b of every triangle
+    nv = int(t.max()) + 1
+    code, rev = a * nv + b, b * nv + a
+    codes, counts = np.unique(code, return_counts=True)
+    closed = bool((counts == 1).all() and np.isin(rev, codes).all() and len(codes) == len(code))
     return closed, float(vol), (float(m.z.min()), float(m.z.max())), len(m.vectors)
 
 
-def step_figures(reader, path):
-    out = subprocess.run([reader, path], capture_output=True, text=True)
-    if out.returncode != 0:
-        return None
-    return json.loads(out.stdout)
+def step_figures(reader, paths):
+    """{path: what tests/step_read printed} for all STEP files at once: one
+    reader process for them all (OpenCASCADE's libraries are loaded once),
+    or None for a file it could not read"""
+    out = subprocess.run([reader] + paths, capture_output=True, text=True)
+    got = {}
+    for line in out.stdout.splitlines():
+        j = json.loads(line)
+        got[j['file']] = j
+    return got
+
+
+STEP = {}  # every STEP file of the folder, read once (main)
 
 
 def solid_checks(d, reader, name, volume, height):
@@ -75,7 +87,7 @@ def solid_checks(d, reader, name, volume, height):
     check(abs(v_stl - volume) <= REL * volume,
           '%s.stl volume %.1f mm³ against %.1f mm³' % (name, v_stl, volume))
     check(abs((z1 - z0) - height) < 1e-6, '%s.stl height %.4f mm against %.4f' % (name, z1 - z0, height))
-    s = step_figures(reader, step)
+    s = STEP.get(step)
     check(s is not None, '%s.step read by STEPControl_Reader' % name)
     if s is None:
         return
@@ -159,6 +171,9 @@ def polylines(doc, layer):
 def main():
     d, reader = sys.argv[1], sys.argv[2]
     r = json.load(open(os.path.join(d, 'results.json')))
+    steps = sorted(os.path.join(d, f) for f in os.listdir(d)
+                   if f.endswith('.step') and f != 'drum.step')
+    STEP.update(step_figures(reader, steps))
     car = r['car']
     dog_h = car['gear_body']['dog_height_mm']
     hook = car['gear_body']['dog_backcut_deg']
