@@ -228,13 +228,15 @@ def main():
     if len(by_layer.get("POCKETS", [])) != a.pockets:
         problems.append("expected %d POCKETS contours, got %d" % (a.pockets, len(by_layer.get("POCKETS", []))))
 
-    # the drive flanks (layer DRIVE): one per pocket when they are marked,
-    # each over a straight segment (bulge 0) of a POCKETS contour
+    # the drive flanks (layer DRIVE): one per pocket or dog when they are
+    # marked, each over a straight segment (bulge 0) of its contour
     if drive_lines:
-        if len(drive_lines) != a.pockets:
-            problems.append("expected %d DRIVE lines (one per pocket), got %d" % (a.pockets, len(drive_lines)))
+        feats = by_layer.get("POCKETS", []) + by_layer.get("DOGS", [])
+        if len(drive_lines) != len(feats):
+            problems.append("expected %d DRIVE lines (one per pocket or dog), got %d" %
+                            (len(feats), len(drive_lines)))
         segs = []
-        for pl in by_layer.get("POCKETS", []):
+        for pl in feats:
             vs = list(pl.vertices)
             for i, v in enumerate(vs):
                 if v.dxf.get("bulge", 0) == 0:
@@ -243,7 +245,7 @@ def main():
         for ln in drive_lines:
             s0, s1 = ln.dxf.start, ln.dxf.end
             if not any(math.dist(s0, p) < 1e-6 and math.dist(s1, q) < 1e-6 for p, q in segs):
-                problems.append("DRIVE line %s-%s is not a straight pocket segment" % (s0, s1))
+                problems.append("DRIVE line %s-%s is not a straight pocket or dog segment" % (s0, s1))
     P = Profile(a.m, a.z, a.x, math.radians(a.alpha), ha, hf, rho, a.da, a.df)
     worst, arcs, kinks = 0.0, 0, 0
     if by_layer.get("TEETH"):

@@ -301,6 +301,28 @@ static void step_solids_with_the_outline_volume(void **state) {
       if (!(fabs(back.volume - exact) < 1e-4 * exact))
         fail_msg("%s gear %d: STEP %.9g m³, exact %.9g m³", CASES[k].name, i + 1, back.volume, exact);
       assert_true(fabs(made.volume - back.volume) < 1e-6 * exact);
+      /* the same gear with its drive flanks back-cut by 8°: dogs wider at the
+       * tip, pockets tapered through the width; the STEP and the STL both
+       * hold the ruled solid's exact volume */
+      if (CASES[k].body[i].feature != GEARTOOTH_BODY_NONE) {
+        double hook = 8 * DEG, ex = geartooth_outline_volume(&o[i], w, h, 1, tan(hook));
+        if (cad_body_step(path, "test gear", &o[i], w, h, 1, hook, tol, &made, &ce) != 0)
+          fail_msg("%s gear %d back-cut: %s", CASES[k].name, i + 1, ce.msg);
+        if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
+        assert_int_equal(back.solids, 1);
+        assert_true(back.valid);
+        if (!(fabs(back.volume - ex) < 1e-4 * ex))
+          fail_msg("%s gear %d back-cut: STEP %.9g m³, exact %.9g m³", CASES[k].name, i + 1,
+                   back.volume, ex);
+        assert_true(fabs(ex - exact) > 1e-3 * exact); /* the back-cut is there */
+        char sp[128];
+        snprintf(sp, sizeof sp, "%s.stl", path);
+        cad_mesh_stats ms;
+        if (cad_mesh_write_dogs(sp, "stlb", &o[i], w, h, hook, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
+        if (!(fabs(ms.volume - ex) < 2e-4 * ex))
+          fail_msg("%s gear %d back-cut: STL %.9g m³, exact %.9g m³", CASES[k].name, i + 1, ms.volume, ex);
+        unlink(sp);
+      }
       assert_true((o[i].dogs_area > 0) == (CASES[k].body[i].feature == GEARTOOTH_BODY_DOGS));
       unlink(path);
     }
@@ -315,12 +337,18 @@ static void step_solids_with_the_outline_volume(void **state) {
   /* the dogs' area: 5 rounded sectors, less than the plain sectors */
   double sector = 5 * 0.5 * 36 * DEG * (31e-3 * 31e-3 - 22e-3 * 22e-3);
   assert_true(ring.dogs_area < sector && ring.dogs_area > 0.9 * sector);
+  /* prisms (hook 0) and back-cut dogs (10°: the ruled solid of
+   * geartooth_outline_volume, its exact volume) */
+  for (int cut = 0; cut < 2; ++cut)
   for (int faces = 1; faces <= 3; ++faces) {
     int nf = (faces & 1) + (faces >> 1);
-    double exact = ring.area * w + nf * ring.dogs_area * h;
+    double hook = cut ? 10 * DEG : 0;
+    double exact = cut ? geartooth_outline_volume(&ring, w, h, faces, tan(hook))
+                       : ring.area * w + nf * ring.dogs_area * h;
+    if (cut) assert_true(exact > ring.area * w + nf * ring.dogs_area * h * 1.01); /* wider at the tips */
     cad_step_info made, back;
     snprintf(path, sizeof path, "/tmp/dogbox-cad-ring-%d-%d.step", (int)getpid(), faces);
-    if (cad_body_step(path, "test ring", &ring, w, h, faces, 0, tol, &made, &ce) != 0) fail_msg("%s", ce.msg);
+    if (cad_body_step(path, "test ring", &ring, w, h, faces, hook, tol, &made, &ce) != 0) fail_msg("%s", ce.msg);
     if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
     assert_int_equal(back.solids, 1);
     assert_true(back.valid);
@@ -329,7 +357,7 @@ static void step_solids_with_the_outline_volume(void **state) {
     unlink(path);
     snprintf(path, sizeof path, "/tmp/dogbox-cad-ring-%d-%d.stl", (int)getpid(), faces);
     cad_mesh_stats ms;
-    if (cad_mesh_write_ring(path, "stlb", &ring, w, h, faces, 0, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
+    if (cad_mesh_write_ring(path, "stlb", &ring, w, h, faces, hook, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
     const struct aiScene *sc = aiImportFile(path, 0);
     if (!sc) fail_msg("assimp cannot read %s", path);
     const struct aiMesh *me = sc->mMeshes[0];

@@ -243,6 +243,70 @@ static void bad_inputs(void **state) {
   assert_non_null(strstr(err.msg, "does not fit inside the root circle"));
 }
 
+/* The back-cut section (geartooth_feature_section): for a dog whose flank
+ * facing +φ drives and for a pocket whose wall facing −φ does, the marked
+ * drive line moves out parallel to itself by exactly the widening, the
+ * other flank's line stays where it was, the contour stays closed, and the
+ * area grows by the widening times the flank length to first order. A
+ * widening that reaches the next feature is refused. */
+static void backcut_section(void **state) {
+  (void)state;
+  dogbox_error err;
+  geartooth_pair q = make(2.5e-3, 30, 36, 0.0, 0, 0, &ISO53A);
+  const struct {
+    geartooth_feature f;
+    int side;
+  } rows[] = {{GEARTOOTH_BODY_DOGS, 1}, {GEARTOOTH_BODY_DOGS, -1}, {GEARTOOTH_BODY_POCKETS, -1},
+              {GEARTOOTH_BODY_POCKETS, 1}};
+  for (size_t r = 0; r < sizeof rows / sizeof *rows; ++r) {
+    geartooth_body_params b = {20e-3, 0, 0, 0, 4e-3, 4e-3, rows[r].f, 5, 36 * DEG, 4e-3, 0, 0,
+                               rows[r].side};
+    geartooth_outline o;
+    if (geartooth_outline_make(&q, 0, &b, &o, &err)) fail_msg("%s", err.msg);
+    assert_int_equal(geartooth_outline_drive_facing(&o), rows[r].side);
+    const geartooth_contour *c = &o.contour[2]; /* after TEETH and BORE */
+    assert_true(c->feature && c->drive != 0);
+    const double d = 0.7e-3;
+    geartooth_contour f;
+    if (geartooth_feature_section(c, d, &f, &err)) fail_msg("%s", err.msg);
+    assert_int_equal(f.n, c->n);
+    int drives = 0;
+    for (size_t i = 0; i < c->n; ++i) {
+      const geartooth_seg *a = &c->seg[i], *g = &f.seg[i];
+      const geartooth_seg *next = &f.seg[(i + 1) % f.n];
+      assert_true(hypot(g->p1[0] - next->p0[0], g->p1[1] - next->p0[1]) < 1e-15); /* closed */
+      assert_int_equal(a->kind, g->kind);
+      if (a->kind != GEARTOOTH_SEG_LINE) continue;
+      double ux = a->p1[0] - a->p0[0], uy = a->p1[1] - a->p0[1], L = hypot(ux, uy);
+      /* signed distance of the new line's ends from the old line */
+      double e0 = ((g->p0[0] - a->p0[0]) * uy - (g->p0[1] - a->p0[1]) * ux) / L;
+      double e1 = ((g->p1[0] - a->p0[0]) * uy - (g->p1[1] - a->p0[1]) * ux) / L;
+      if (a->drive) {
+        ++drives;
+        assert_true(fabs(fabs(e0) - d) < 1e-15 && fabs(e1 - e0) < 1e-15);
+      } else {
+        assert_true(fabs(e0) < 1e-15 && fabs(e1) < 1e-15);
+      }
+    }
+    assert_int_equal(drives, 1);
+    /* the area grows by the strip the side sweeps between the band's arcs,
+     * d (r_out − r_in) to first order (the corners move with the line) */
+    double L = c->r_out - c->r_in;
+    double dA = fabs(geartooth_contour_area(&f)) - fabs(geartooth_contour_area(c));
+    if (!(fabs(dA - d * L) < 0.01 * d * L))
+      fail_msg("row %zu: area +%.6g mm², d (r_out - r_in) %.6g mm²", r, dA * 1e6, d * L * 1e6);
+    /* the volume of a prism when nothing is cut, more when it is */
+    double A0 = geartooth_contour_area(c), h = 5e-3;
+    assert_true(fabs(geartooth_feature_volume(c, h, 0) - A0 * h) < 1e-18);
+    assert_true(fabs(geartooth_feature_volume(c, h, tan(6 * DEG))) > fabs(A0) * h);
+    free(f.seg);
+    /* a widening that reaches the next one */
+    assert_int_equal(geartooth_feature_section(c, 30e-3, &f, &err), DOGBOX_BAD_INPUT);
+    assert_non_null(strstr(err.msg, "gear_body.dog_backcut_deg"));
+    geartooth_outline_free(&o);
+  }
+}
+
 /* Free module (eq. 211–212): the module fills the given centre distance. */
 static void free_module(void **state) {
   (void)state;
@@ -499,6 +563,7 @@ int main(void) {
       cmocka_unit_test(undercut_limit),
       cmocka_unit_test(fillet_joins_root_and_flank),
       cmocka_unit_test(outline_area),
+      cmocka_unit_test(backcut_section),
       cmocka_unit_test(bad_inputs),
       cmocka_unit_test(free_module),
       cmocka_unit_test(free_module_design_procedure),
