@@ -108,6 +108,15 @@ size_t io_sheet_lines(const design_car *car, const design_pair *p, int i,
        p->A_a[0] * UM, p->A_a[1] * UM);
   LINE("backlash j_t %.0f..%.0f um, j_n %.0f..%.0f um", p->backlash.jt[0] * UM,
        p->backlash.jt[1] * UM, p->backlash.jn[0] * UM, p->backlash.jn[1] * UM);
+  /* the back-cut of the dogs or pockets (cad_out.h: the STL and STEP draw it) */
+  int facing = geartooth_outline_drive_facing(&p->outline[i]);
+  if (facing && car->gear_body.dog_backcut > 0) {
+    int dogs = p->outline[i].dogs_area > 0;
+    double h = dogs ? car->gear_body.dog_height : p->face_width;
+    LINE("back-cut %.1f deg, drive flanks on DRIVE facing %s: %s +%.3f",
+         car->gear_body.dog_backcut * 180 / M_PI, facing > 0 ? "ccw" : "cw",
+         dogs ? "dog tip" : "pocket back face", h * tan(car->gear_body.dog_backcut) * MM);
+  }
 #undef LINE
   return n;
 }
