@@ -125,6 +125,18 @@ TopoDS_Shape dog(const cad_body_contour &k, double z0, double h,
   return prism(f.Face(), std::fabs(h));
 }
 
+// the Boolean op of the body with the tools, all at once
+TopoDS_Shape boolean(BRepAlgoAPI_BooleanOperation &op, const TopoDS_Shape &body,
+                     const TopTools_ListOfShape &tools, const char *failed) {
+  TopTools_ListOfShape args;
+  args.Append(body);
+  op.SetArguments(args);
+  op.SetTools(tools);
+  op.Build();
+  if (!op.IsDone()) throw Standard_Failure(failed);
+  return op.Shape();
+}
+
 }  // namespace
 
 // cad_body_step's work, in the module's table (occt_module.h)
@@ -161,13 +173,7 @@ dogbox_status occt_body_step(const char *path, const char *product, const cad_bo
                           contour_wire(c[k].far, c[k].n, 0, curves)));
     if (!cuts.IsEmpty()) {
       BRepAlgoAPI_Cut cut;
-      TopTools_ListOfShape args;
-      args.Append(body);
-      cut.SetArguments(args);
-      cut.SetTools(cuts);
-      cut.Build();
-      if (!cut.IsDone()) throw Standard_Failure("cutting the pockets from the body failed");
-      body = cut.Shape();
+      body = boolean(cut, body, cuts, "cutting the pockets from the body failed");
     }
     TopTools_ListOfShape dogs;
     for (size_t k = 0; H > 0 && k < n; ++k) {
@@ -178,13 +184,7 @@ dogbox_status occt_body_step(const char *path, const char *product, const cad_bo
     TopoDS_Shape solid = body;
     if (!dogs.IsEmpty()) {
       BRepAlgoAPI_Fuse fuse;
-      TopTools_ListOfShape args;
-      args.Append(body);
-      fuse.SetArguments(args);
-      fuse.SetTools(dogs);
-      fuse.Build();
-      if (!fuse.IsDone()) throw Standard_Failure("fusing the dogs to the body failed");
-      solid = fuse.Shape();
+      solid = boolean(fuse, body, dogs, "fusing the dogs to the body failed");
     }
     ShapeUpgrade_UnifySameDomain unify(solid, Standard_True, Standard_True, Standard_False);
     unify.Build();

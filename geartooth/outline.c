@@ -38,6 +38,16 @@ static void curve_xy(const geartooth_seg *s, double t, double p[2], double d[2])
   }
 }
 
+/* An arc's start angle about its centre (in *a0) and its signed sweep. */
+static double arc_sweep(const geartooth_seg *s, double *a0) {
+  *a0 = atan2(s->p0[1] - s->c[1], s->p0[0] - s->c[0]);
+  double a1 = atan2(s->p1[1] - s->c[1], s->p1[0] - s->c[0]);
+  double sw = a1 - *a0;
+  if (s->ccw && sw <= 0) sw += 2 * M_PI;
+  if (!s->ccw && sw >= 0) sw -= 2 * M_PI;
+  return sw;
+}
+
 void geartooth_seg_eval(const geartooth_seg *s, double u, double p[2], double tangent[2]) {
   double d[2];
   if (s->kind == GEARTOOTH_SEG_LINE) {
@@ -45,11 +55,7 @@ void geartooth_seg_eval(const geartooth_seg *s, double u, double p[2], double ta
     p[1] = s->p0[1] + u * (s->p1[1] - s->p0[1]);
     d[0] = s->p1[0] - s->p0[0], d[1] = s->p1[1] - s->p0[1];
   } else if (s->kind == GEARTOOTH_SEG_ARC) {
-    double a0 = atan2(s->p0[1] - s->c[1], s->p0[0] - s->c[0]);
-    double a1 = atan2(s->p1[1] - s->c[1], s->p1[0] - s->c[0]);
-    double sweep = a1 - a0;
-    if (s->ccw && sweep <= 0) sweep += 2 * M_PI;
-    if (!s->ccw && sweep >= 0) sweep -= 2 * M_PI;
+    double a0, sweep = arc_sweep(s, &a0);
     double a = a0 + u * sweep;
     p[0] = s->c[0] + s->radius * cos(a), p[1] = s->c[1] + s->radius * sin(a);
     d[0] = -sin(a) * sweep, d[1] = cos(a) * sweep;
@@ -456,11 +462,7 @@ oom:
  * line, in angle along an arc). */
 static void line_arc_at(const geartooth_seg *s, double u, double p[2], double d[2]) {
   if (s->kind == GEARTOOTH_SEG_ARC) {
-    double a0 = atan2(s->p0[1] - s->c[1], s->p0[0] - s->c[0]);
-    double a1 = atan2(s->p1[1] - s->c[1], s->p1[0] - s->c[0]);
-    double sw = a1 - a0;
-    if (s->ccw && sw <= 0) sw += 2 * M_PI;
-    if (!s->ccw && sw >= 0) sw -= 2 * M_PI;
+    double a0, sw = arc_sweep(s, &a0);
     double a = a0 + u * sw;
     p[0] = s->c[0] + s->radius * cos(a), p[1] = s->c[1] + s->radius * sin(a);
     d[0] = -s->radius * sw * sin(a), d[1] = s->radius * sw * cos(a);
