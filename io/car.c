@@ -681,8 +681,9 @@ static const key_def SCHEMA[] = {
     NUM("gear_body.dog_height_mm", gear_body.dog_height, 1e-3, 0, 50, F_MIN_EXCL, "mm",
         "The dogs' axial length: how far the dogs of a `dogs` gear or a dog ring stand proud of "
         "its face, and the dog length of eq. (209) by which the drum moves the fork to engage "
-        "them; the STL, STEP and FE model draw them to this height. ASSUMPTION: 5 (not given by "
-        "the thesis)."),
+        "them; the STL, STEP and FE model draw them to this height. ASSUMPTION: 4 (not given by "
+        "the thesis): the cars' drums were laid out with 4 mm, and with 5 the default car's "
+        "groove exceeds its 35 deg pressure angle."),
 };
 #define N_SCHEMA (sizeof SCHEMA / sizeof SCHEMA[0])
 

@@ -238,14 +238,14 @@ static void overrides(void **state) {
   /* issue 15: eq. (209)'s dog length is gear_body.dog_height_mm; the old key
    * shiftdrum.dog_length_mm is taken when it agrees and refused, naming
    * both keys and where they are, when it does not */
-  io_override dl_same[] = {{"shiftdrum.dog_length_mm=5"}};
+  io_override dl_same[] = {{"shiftdrum.dog_length_mm=4"}};
   if (io_car_load(NULL, dl_same, 1, &car, NULL, &errs) != 0) fail_msg("%s", errs.lines[0]);
-  assert_true(fabs(car.shiftdrum.dog_length - 5e-3) < 1e-15);
+  assert_true(fabs(car.shiftdrum.dog_length - 4e-3) < 1e-15);
   io_override dh[] = {{"gear_body.dog_height_mm=4.5"}};
   if (io_car_load(NULL, dh, 1, &car, NULL, &errs) != 0) fail_msg("%s", errs.lines[0]);
   assert_true(fabs(car.shiftdrum.dog_length - 4.5e-3) < 1e-15); /* the drum follows the dogs */
-  io_override dl_conflict[] = {{"shiftdrum.dog_length_mm=4"}};
-  expect_error(NULL, dl_conflict, 1, "shiftdrum.dog_length_mm (4 mm) and gear_body.dog_height_mm (5 mm, ",
+  io_override dl_conflict[] = {{"shiftdrum.dog_length_mm=5"}};
+  expect_error(NULL, dl_conflict, 1, "shiftdrum.dog_length_mm (5 mm) and gear_body.dog_height_mm (4 mm, ",
                "prom2019.yaml:", "give gear_body.dog_height_mm only");
 }
 

@@ -155,7 +155,7 @@ gear_body:                               # section 7.3 and 7.4
   feature_count: 5                       # ASSUMPTION
   feature_angle_deg: 36                  # ASSUMPTION
   corner_radius_mm: 4                    # section 7.3: pocket radius >= 4 mm
-  dog_height_mm: 5                       # ASSUMPTION: the dogs' axial length, proud of the face and eq. (209)'s dog length (not in the thesis)
+  dog_height_mm: 4                       # ASSUMPTION: the dogs' axial length, proud of the face and eq. (209)'s dog length (not in the thesis; the 4 mm the drum was laid out with)
   dog_engagement_fraction: 0.3            # in this share of the height before the flank comes: Simscape Dog Clutch's 3 of 10 mm
 
 analytic:                                # section 2.2 and 5.2

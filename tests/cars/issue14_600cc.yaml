@@ -161,7 +161,7 @@ gear_body:                               # section 7.3 and 7.4
   feature_count: 5                       # ASSUMPTION
   feature_angle_deg: 36                  # ASSUMPTION
   corner_radius_mm: 4                    # section 7.3: pocket radius >= 4 mm
-  dog_height_mm: 5                       # ASSUMPTION: the dogs' axial length, proud of the face and eq. (209)'s dog length (not in the thesis)
+  dog_height_mm: 4                       # ASSUMPTION: the dogs' axial length, proud of the face and eq. (209)'s dog length (not in the thesis; the 4 mm the drum was laid out with)
 
 analytic:                                # section 2.2 and 5.2
   gears_min: 3                           # Table 9 examines 3 to 6 gears
