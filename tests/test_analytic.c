@@ -26,6 +26,18 @@ static sim_analytic_params default_params(double Tr) {
 
 static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(b), 1e-300); }
 
+/* the fixture car and engine, made, and the analytic parameters at the
+ * thesis car's T_r,max of 561 N·m, as most tests here start */
+static sim_engine *thesis_case(sim_vehicle_params *v, sim_engine_params *ep,
+                               sim_analytic_params *p) {
+  *v = fixture_vehicle();
+  *ep = fixture_engine();
+  sim_engine *e;
+  assert_int_equal(sim_engine_create(ep, &e, NULL), 0);
+  *p = default_params(561.0);
+  return e;
+}
+
 /* the fixture car and engine, and T_r,max at the thesis' traction limit 0.8 */
 static double thesis_car_at_traction_limit(sim_vehicle_params *v, sim_engine_params *ep,
                                            sim_engine **e) {
@@ -130,11 +142,10 @@ static void assert_eq14_root(const sim_engine *e, const sim_engine_params *ep, d
  * eq. (14) decides, its residual vanishes and condition (15) holds. */
 static void upshift_at_n_max_unless_step_near_one(void **state) {
   (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  sim_engine_params ep = fixture_engine();
-  sim_engine *e;
-  assert_int_equal(sim_engine_create(&ep, &e, NULL), 0);
-  sim_analytic_params p = default_params(561.0);
+  sim_vehicle_params v;
+  sim_engine_params ep;
+  sim_analytic_params p;
+  sim_engine *e = thesis_case(&v, &ep, &p);
   double im = sim_analytic_last_ratio(e, &v, &p);
   const double steps[] = {1.35, 1.25, 1.15, 1.10, 1.05, 1.02};
   int saw_eq14 = 0;
@@ -165,11 +176,10 @@ static void upshift_at_n_max_unless_step_near_one(void **state) {
  * condition (15) on a 5 rad/s grid below the root. */
 static void shift_speeds_without_u_max(void **state) {
   (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  sim_engine_params ep = fixture_engine();
-  sim_engine *e;
-  assert_int_equal(sim_engine_create(&ep, &e, NULL), 0);
-  sim_analytic_params p = default_params(561.0);
+  sim_vehicle_params v;
+  sim_engine_params ep;
+  sim_analytic_params p;
+  sim_engine *e = thesis_case(&v, &ep, &p);
   double im = sim_analytic_last_ratio(e, &v, &p);
   const double good[3] = {im * 1.04, im * 1.02, im}; /* steps near one: eq. (14) roots */
   sim_analytic_eval ev;
@@ -240,11 +250,10 @@ static void start_speed_cases(void **state) {
  * differences, in all three n_start cases. */
 static void gradient_matches_finite_differences(void **state) {
   (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  sim_engine_params ep = fixture_engine();
-  sim_engine *e;
-  assert_int_equal(sim_engine_create(&ep, &e, NULL), 0);
-  sim_analytic_params p = default_params(561.0);
+  sim_vehicle_params v;
+  sim_engine_params ep;
+  sim_analytic_params p;
+  sim_engine *e = thesis_case(&v, &ep, &p);
   const double sets[][4] = {
       {12.9, 10.3, 8.5, 7.0},  /* eq. (27) start, upshifts at n_max */
       {13.6, 11.0, 8.0, 7.1},  /* eq. (27) */
@@ -511,11 +520,10 @@ static void launch_first_gear_eq208(void **state) {
 /* The launch at constant force F against drag c u²: u(t) = √(F/c) tanh(t √(Fc) / m). */
 static void launch_time_against_tanh(void **state) {
   (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  sim_engine_params ep = fixture_engine();
-  sim_engine *e;
-  assert_int_equal(sim_engine_create(&ep, &e, NULL), 0);
-  sim_analytic_params p = default_params(561.0);
+  sim_vehicle_params v;
+  sim_engine_params ep;
+  sim_analytic_params p;
+  sim_engine *e = thesis_case(&v, &ep, &p);
   double r[3] = {13.0, 9.5, sim_analytic_last_ratio(e, &v, &p)};
   sim_analytic_eval ev;
   assert_int_equal(sim_analytic_evaluate(e, &v, &p, 3, r, &ev, NULL, NULL), 0);
@@ -528,12 +536,11 @@ static void launch_time_against_tanh(void **state) {
 
 static void error_paths(void **state) {
   (void)state;
-  sim_vehicle_params v = fixture_vehicle();
-  sim_engine_params ep = fixture_engine();
-  sim_engine *e;
+  sim_vehicle_params v;
+  sim_engine_params ep;
+  sim_analytic_params p;
+  sim_engine *e = thesis_case(&v, &ep, &p);
   dogbox_error err;
-  assert_int_equal(sim_engine_create(&ep, &e, NULL), 0);
-  sim_analytic_params p = default_params(561.0);
   sim_analytic_eval ev;
   sim_analytic_result res;
   double up[3] = {9.0, 10.0, 7.1};
