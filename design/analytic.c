@@ -24,6 +24,7 @@ dogbox_status design_analytic(dogbox_ctx *ctx, const design_car *car,
   dogbox_status st = sim_engine_create(&car->engine, &out->engine, err);
   if (st) return st;
   out->params.objective = (sim_analytic_objective)car->analytic.objective;
+  out->params.solver = (sim_analytic_solver)car->analytic.solver;
   out->params.u_max = car->analytic.u_max;
   out->rolling_radius = car->vehicle.tyre.rolling_radius;
   out->params.ratio_crit = car->gearbox.ratio_crit;

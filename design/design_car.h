@@ -80,6 +80,7 @@ typedef struct {
   struct {
     int gears_min, gears_max;
     int objective;           /* sim_analytic_objective */
+    int solver;              /* sim_analytic_solver */
     double u_max;            /* m/s */
     double wheel_torque_max; /* N·m; NAN means "auto": eq. (207) */
     double w_disengaged;     /* rad/s */

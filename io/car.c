@@ -56,6 +56,7 @@ static const char *E_source(int k) { return sim_torque_source_name((sim_torque_s
 static const char *E_objective(int k) {
   return sim_analytic_objective_name((sim_analytic_objective)k);
 }
+static const char *E_analytic_solver(int k) { return sim_analytic_solver_name((sim_analytic_solver)k); }
 static const char *E_material(int k) { return design_material_name(k); }
 static const char *E_hardness(int k) {
   return strength_hardness_policy_name((strength_hardness_policy)k);
@@ -400,6 +401,12 @@ static const key_def SCHEMA[] = {
      "or `delta_t`, eq. (21) alone as the thesis writes it. Eq. (21) starts at n_start in "
      "first gear, a speed the launch already reached, so alone it favours a first gear next "
      "to the last.", NULL, 0, 0},
+    {"analytic.solver", T_ENUM, OFF(analytic.solver), 0, 1, 0, 0, F_DEFAULT, 0, 0, E_analytic_solver, "",
+     "How the optimum is searched: `ipopt` (the default) with eq. (24)'s exact gradient from "
+     "three starts, falling back to GSL's Nelder-Mead simplex when it converges from none, or "
+     "`simplex`, the derivative-free simplex alone from the same starts (for an engine table "
+     "whose kinks stop Ipopt's line search, or to check one against the other).",
+     NULL, 0, 0, SIM_ANALYTIC_IPOPT},
     NUM("analytic.u_max_kmh", analytic.u_max, 1 / 3.6, 0, 500, F_MIN_EXCL, "km/h",
         "Top speed U_max at the end of the acceleration event; fixes the last ratio by eq. (30) "
         "(§5.2: 100)."),

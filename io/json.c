@@ -97,6 +97,7 @@ json_t *io_json_analytic(const design_analytic_result *s) {
     json_object_set_new(o, "u_max_kmh", json_real(s->params.u_max * 3.6));
     json_object_set_new(o, "launch_first_gear_ratio", json_real(s->launch_first_gear_ratio));
     json_object_set_new(o, "steps_at_ratio_crit", json_integer(s->result[m].steps_at_ratio_crit));
+    json_object_set_new(o, "solver", json_string(s->result[m].simplex ? "simplex" : "ipopt"));
     json_object_set_new(o, "note", json_string(s->result[m].note)); /* "" unless there is one */
     json_array_append_new(arr, o);
   }

@@ -641,7 +641,14 @@ static int simplex_polish(nlp_ctx *c, const double *x0, double lo, double hi, do
     if (m) gsl_multimin_fminimizer_free(m);
     return -1;
   }
-  for (int k = 0; k < n; ++k) gsl_vector_set(xv, (size_t)k, log(x0[k])), gsl_vector_set(step, (size_t)k, 0.03);
+  /* nmsimplex2 puts vertex k at x0 + step_k e_k: a start on the upper
+   * bound of its band (the first gear's i1_hi start) takes its step inward,
+   * so that no initial vertex is a penalty point */
+  for (int k = 0; k < n; ++k) {
+    double h = k == 0 ? i1_hi : hi;
+    gsl_vector_set(xv, (size_t)k, log(x0[k]));
+    gsl_vector_set(step, (size_t)k, log(x0[k]) + 0.03 > log(h) ? -0.03 : 0.03);
+  }
   int rc = -1;
   if (gsl_multimin_fminimizer_set(m, &F, xv, step) == GSL_SUCCESS) {
     for (int it = 0; it < 2000; ++it) {
@@ -673,8 +680,11 @@ dogbox_status sim_analytic_optimum(const sim_engine *e, const sim_vehicle_params
   double im = sim_analytic_last_ratio(e, v, p);
   if (gears == 1) return sim_analytic_evaluate(e, v, p, 1, &im, &out->best, NULL, err);
 
-  dogbox_status lst = dogbox_lazylib_get(&ipopt_lib, "the analytic optimum (Ipopt)", err);
-  if (lst) return lst;
+  const int use_ipopt = p->solver != SIM_ANALYTIC_SIMPLEX;
+  if (use_ipopt) {
+    dogbox_status lst = dogbox_lazylib_get(&ipopt_lib, "the analytic optimum (Ipopt)", err);
+    if (lst) return lst;
+  }
   nlp_ctx c = {0};
   c.ws = gsl_integration_workspace_alloc(QUAD_LIMIT);
   if (!c.ws) {
@@ -702,8 +712,8 @@ dogbox_status sim_analytic_optimum(const sim_engine *e, const sim_vehicle_params
   double i1_starts[3] = {i1_lo, i1_hi, 0.5 * (i1_lo + i1_hi)};
   int found = 0, last_status = 0, any_start = 0;
   double best = HUGE_VAL, best_start[SIM_MAX_GEARS], best_start_obj = HUGE_VAL;
-  IpoptProblem nlp = make_problem(&c, lo, hi, i1_lo, i1_hi);
-  if (!nlp) {
+  IpoptProblem nlp = use_ipopt ? make_problem(&c, lo, hi, i1_lo, i1_hi) : NULL;
+  if (use_ipopt && !nlp) {
     gsl_integration_workspace_free(c.ws);
     return dogbox_fail(err, DOGBOX_NUMERICAL, "cannot create the Ipopt problem");
   }
@@ -719,6 +729,19 @@ dogbox_status sim_analytic_optimum(const sim_engine *e, const sim_vehicle_params
       any_start = 1;
       double o0 = p->objective == SIM_OBJECTIVE_DELTA_T ? ev0.delta_t : ev0.accel_t;
       if (o0 < best_start_obj) best_start_obj = o0, memcpy(best_start, x0, (size_t)n * sizeof *x0);
+    }
+    if (!use_ipopt) {
+      /* the simplex alone, from each start */
+      c.have = 0;
+      if (simplex_polish(&c, x0, lo, hi, i1_lo, i1_hi, x) != 0) continue;
+      double r[SIM_MAX_GEARS];
+      memcpy(r, x, (size_t)n * sizeof *x);
+      r[n] = im;
+      sim_analytic_eval ev;
+      if (evaluate_ws(c.ws, e, v, p, gears, r, &ev, NULL, NULL) != 0) continue;
+      double obj = p->objective == SIM_OBJECTIVE_DELTA_T ? ev.delta_t : ev.accel_t;
+      if (obj < best) best = obj, out->best = ev, out->simplex = 1, found = 1;
+      continue;
     }
     int st, it;
     solve_from(nlp, &c, x0, x, &st, &it);
@@ -742,7 +765,7 @@ dogbox_status sim_analytic_optimum(const sim_engine *e, const sim_vehicle_params
       found = 1;
     }
   }
-  if (!found && any_start) {
+  if (!found && any_start && use_ipopt) {
     double x[SIM_MAX_GEARS], r[SIM_MAX_GEARS];
     sim_analytic_eval ev;
     c.have = 0;
@@ -759,7 +782,7 @@ dogbox_status sim_analytic_optimum(const sim_engine *e, const sim_vehicle_params
     }
   }
   out->evaluations = c.evaluations;
-  IP->free_problem(nlp);
+  if (nlp) IP->free_problem(nlp);
   gsl_integration_workspace_free(c.ws);
   if (!found) {
     if (!any_start)
@@ -767,6 +790,9 @@ dogbox_status sim_analytic_optimum(const sim_engine *e, const sim_vehicle_params
                          "no feasible %d-gear set: from no start point can the car reach U_max; "
                          "check u_max_kmh, n_max_rpm and the drag area",
                          gears);
+    if (!use_ipopt)
+      return dogbox_fail(err, DOGBOX_NUMERICAL,
+                         "the simplex found no drivable %d-gear set from any start", gears);
     return dogbox_fail(err, DOGBOX_NUMERICAL,
                        "Ipopt did not converge for %d gears from any start (last status %d)",
                        gears, last_status);
@@ -819,6 +845,11 @@ dogbox_status sim_launch_first_gear_ratio(const sim_engine *e, const sim_vehicle
 const char *sim_analytic_objective_name(sim_analytic_objective o) {
   static const char *const NAME[2] = {"accel_time", "delta_t"};
   return (int)o >= 0 && (int)o < 2 ? NAME[o] : NULL;
+}
+
+const char *sim_analytic_solver_name(sim_analytic_solver v) {
+  static const char *const NAME[2] = {"ipopt", "simplex"};
+  return (int)v >= 0 && (int)v < 2 ? NAME[v] : NULL;
 }
 
 const char *sim_start_case_name(sim_start_case c) {

@@ -24,11 +24,24 @@ typedef enum {
 /* "accel_time", "delta_t" (the car file's names); NULL outside */
 const char *sim_analytic_objective_name(sim_analytic_objective o);
 
+/* How the optimum is searched. Ipopt (default) uses eq. (24)'s exact
+ * gradient from three starts, with GSL's Nelder-Mead simplex as the fallback
+ * when it converges from none; `simplex` uses the derivative-free simplex
+ * alone, from the same starts (for an engine table whose kinks stop Ipopt's
+ * line search, and to check one solver against the other). */
+typedef enum {
+  SIM_ANALYTIC_IPOPT = 0,  /* Ipopt, simplex fallback (default) */
+  SIM_ANALYTIC_SIMPLEX = 1 /* GSL nmsimplex2 only */
+} sim_analytic_solver;
+/* "ipopt", "simplex" (the car file's names); NULL outside */
+const char *sim_analytic_solver_name(sim_analytic_solver s);
+
 typedef struct {
   sim_analytic_objective objective;
   double wheel_torque_max; /* T_r,max at the rear wheels, N·m (eq. 207 or given) */
   double u_max;            /* U_max: speed at n_max in the last gear, m/s */
   double ratio_crit;       /* eq. (197): i_k / i_k+1 >= ratio_crit, > 1 */
+  sim_analytic_solver solver; /* last, so that {objective, T, U, crit} still reads */
 } sim_analytic_params;
 
 typedef enum {
@@ -102,8 +115,9 @@ typedef struct {
   int ipopt_status;   /* Ipopt's ApplicationReturnStatus of the best start */
   int iterations;     /* Ipopt iterations summed over the starts */
   int evaluations;    /* evaluations of eq. (21) */
-  int simplex;        /* 1: Ipopt converged from no start; the best point is GSL's
-                       * Nelder-Mead simplex on the same objective and bounds */
+  int simplex;        /* 1: the best point is GSL's Nelder-Mead simplex on the same
+                       * objective and bounds (asked for, or Ipopt converged from
+                       * no start) */
   int steps_at_ratio_crit; /* steps i_k / i_k+1 within 1e-4 of ratio_crit */
   char note[320];     /* why, and the key to change, when steps sit on ratio_crit
                        * (or the simplex was used); empty otherwise */

@@ -20,7 +20,7 @@
 #define RPM SIM_RPM_TO_RAD_S
 
 static sim_analytic_params default_params(double Tr) {
-  sim_analytic_params p = {SIM_OBJECTIVE_DELTA_T, Tr, 100 / 3.6, 1.01};
+  sim_analytic_params p = {SIM_OBJECTIVE_DELTA_T, Tr, 100 / 3.6, 1.01, SIM_ANALYTIC_IPOPT};
   return p;
 }
 
@@ -409,6 +409,46 @@ static void tabulated_engine_has_an_optimum(void **state) {
   sim_engine_free(&e);
 }
 
+/* The simplex, asked for alone (analytic.solver: simplex), is the fallback
+ * Ipopt falls back to: on the thesis car's smooth eq. (21) at 3-5 gears it
+ * must find Ipopt's optimum (objective within 1e-6, ratios within 1e-3), and
+ * on the kinked YFZ450 table no worse than Ipopt's own result. Its starts
+ * include the first gear on the upper end of its band; there the initial
+ * simplex steps inward. */
+static void simplex_solver_finds_ipopts_optimum(void **state) {
+  (void)state;
+  sim_vehicle_params v[2];
+  sim_engine_params ep;
+  sim_engine *e[2];
+  sim_analytic_params p[2];
+  e[0] = thesis_case(&v[0], &ep, &p[0]);
+  p[1] = yfz450(&v[1], &e[1]);
+  for (int c = 0; c < 2; ++c)
+    for (int m = 3; m <= 5; ++m) {
+      dogbox_error err;
+      sim_analytic_result ri, rs;
+      sim_analytic_params q = p[c];
+      q.solver = SIM_ANALYTIC_IPOPT;
+      if (sim_analytic_optimum(e[c], &v[c], &q, m, &ri, &err)) fail_msg("%d gears: %s", m, err.msg);
+      q.solver = SIM_ANALYTIC_SIMPLEX;
+      if (sim_analytic_optimum(e[c], &v[c], &q, m, &rs, &err)) fail_msg("%d gears: %s", m, err.msg);
+      assert_int_equal(rs.simplex, 1);
+      assert_int_equal(rs.iterations, 0); /* Ipopt never ran */
+      for (int k = 1; k < m; ++k)
+        assert_true(rs.best.ratio[k - 1] / rs.best.ratio[k] >= q.ratio_crit * (1 - 1e-9));
+      double oi = ri.best.delta_t, os = rs.best.delta_t;
+      fprintf(stderr, "  %s, %d gears: Ipopt%s %.7f s, simplex %.7f s\n", c ? "YFZ450" : "thesis car",
+              m, ri.simplex ? " (fell back to the simplex)" : "", oi, os);
+      if (c == 0 && !ri.simplex) {
+        assert_true(rel(os, oi) < 1e-6);
+        for (int k = 0; k < m; ++k) assert_true(rel(rs.best.ratio[k], ri.best.ratio[k]) < 1e-3);
+      } else {
+        assert_true(os <= oi * (1 + 1e-6));
+      }
+    }
+  for (int c = 0; c < 2; ++c) sim_engine_free(&e[c]);
+}
+
 /* The RGP007 YFZ450 table rises again before n_max (32.27 N·m at 8500 rpm,
  * 32.40 at 9500). eq. (27)'s n_start is the first speed above the peak where
  * i_1 T falls to T_r,max, so it is continuous in i_1 across T_r,max/T(n_max)
@@ -579,6 +619,7 @@ int main(void) {
       cmocka_unit_test(optimum_properties),
       cmocka_unit_test(steps_on_ratio_crit_say_why),
       cmocka_unit_test(tabulated_engine_has_an_optimum),
+      cmocka_unit_test(simplex_solver_finds_ipopts_optimum),
       cmocka_unit_test(rising_torque_tail_start_is_continuous),
       cmocka_unit_test(wheel_torque_max_eq207),
       cmocka_unit_test(launch_first_gear_eq208),

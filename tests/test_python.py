@@ -35,7 +35,7 @@ class Binding(unittest.TestCase):
                                                 "delta_t_s", "accel_time_s",
                                                 "wheel_torque_max_Nm", "u_max_kmh",
                                                 "launch_first_gear_ratio",
-                                                "steps_at_ratio_crit", "note"]))
+                                                "steps_at_ratio_crit", "solver", "note"]))
         self.assertEqual([s["gears"] for s in py], [3, 4, 5])
 
     def test_lap_equals_the_command(self):
