@@ -359,6 +359,14 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
     c->launch_share = F_full > 0 ? F_drive / F_full : 1.0;
   }
   if (F_drive > Frear_max) F_drive = Frear_max; /* §3.1: force limited by the tyres */
+  /* a shift's torque gap (lapsim_shifting), located inside the steps where
+   * it begins and ends: the wheels get the drive for the share of the step
+   * outside it, so the impulse, and the lap, are continuous in the shift's
+   * start instead of stepping with dt */
+  if (c->gap_to > c->t && c->gap_from < c->t + dt) {
+    double off = lap_fmin(c->gap_to, c->t + dt) - lap_fmax(c->gap_from, c->t);
+    F_drive *= lap_fmax(1.0 - off / dt, 0.0);
+  }
   double F_brake = c->brake * Fbr_max;
   io->F_drive = F_drive, io->F_brake = F_brake;
 

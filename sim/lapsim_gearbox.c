@@ -142,10 +142,95 @@ void sim_lap_shift_speeds(const sim_lap *w, double *w_up, double *w_down, double
 
 /* ----------------------------------------------------------- shifting */
 
+/* The time inside the coming step [t, t + dt] at which the engine speed,
+ * extrapolated with the last step's du_x/dt (eq. 104), reaches `target`
+ * rising (rising = 1) or falling; NAN when it does not within the step.
+ * A shift threshold crossed inside the step is an event there (issue 14:
+ * "events located inside the step"); the error of the extrapolation is of
+ * second order in dt. */
+static double crossing_in_step(const sim_lap *w, const car_state *c, double we, double target,
+                               int rising) {
+  double rate = w->ratio[c->gear] * c->ax_prev / w->R; /* dω_engine/dt */
+  double gap = rising ? target - we : we - target, r = rising ? rate : -rate;
+  if (!(gap > 0) || !(r > 0)) return NAN;
+  double phi = gap / (r * w->st.dt);
+  return phi < 1.0 ? c->t + phi * w->st.dt : NAN;
+}
+
+/* eq. (119): ignition cut, engine decoupled for Δt_shift from t0 */
+static void begin_upshift(sim_lap *w, car_state *c, double t0) {
+  double E0 = kinetic(w, c);
+  c->mode = MODE_UPSHIFT, c->shift_end = t0 + w->v.shift_time;
+  c->last_shift_before = c->last_shift, c->last_shift = t0;
+  c->gap_from = t0, c->gap_to = c->shift_end;
+  c->up_at = NAN;
+#ifdef SIM_LAP_TRACE
+  fprintf(stderr, "UP t=%.4f lap=%d s=%.3f gear=%d we=%.3f\n", t0, c->lap, c->s, c->gear + 1, w_engine(w, c));
+#endif
+  c->E_shift += E0 - kinetic(w, c);
+  c->shifts++;
+}
+
+/* eq. (120): a downshift at t0 keeps the momentum of car, wheels and
+ * engine; the clutch that makes it (§3.3) passes no engine torque for
+ * Δt_shift from t0 (see lapsim_shifting) */
+static void do_downshift(sim_lap *w, car_state *c, double t0) {
+  const sim_engine_params *ep = sim_engine_params_of(w->e);
+  double R2 = w->R * w->R, ik = w->ratio[c->gear], ip = w->ratio[c->gear - 1];
+  double E0 = kinetic(w, c);
+#ifdef SIM_LAP_TRACE
+  double we = w_engine(w, c);
+#endif
+  double num = w->m + (ik * ik * ep->inertia + w->v.wheel_inertia) / R2;
+  double dnm = w->m + (ip * ip * ep->inertia + w->v.wheel_inertia) / R2;
+  c->ux *= num / dnm;
+  c->gear -= 1, c->last_shift = t0;
+  c->gap_from = t0, c->gap_to = t0 + w->v.shift_time;
+  c->down_at = NAN;
+#ifdef SIM_LAP_TRACE
+  fprintf(stderr, "DOWN t=%.4f lap=%d s=%.3f gear=%d we=%.3f thr=%.4f\n", t0, c->lap, c->s, c->gear + 1, we, c->throttle);
+#endif
+  c->down_into[c->gear]++;
+  c->E_shift += E0 - kinetic(w, c);
+  c->shifts++;
+}
+
 void lapsim_shifting(sim_lap *w, car_state *c) {
-  double dt_shift = w->v.shift_time;
+  const double dt = w->st.dt, dt_shift = w->v.shift_time;
+  /* a shift located inside the last step: its torque gap began there, the
+   * gear changes now */
+  if (isfinite(c->up_at) && c->up_at <= c->t + 1e-12) begin_upshift(w, c, c->up_at);
+  if (isfinite(c->down_at) && c->down_at <= c->t + 1e-12) {
+    do_downshift(w, c, c->down_at);
+    return;
+  }
   if (c->mode == MODE_UPSHIFT) {
-    if (c->t >= c->shift_end) {
+    if (c->drv == DRV_BRAKE) {
+      /* Braking begins during the upshift: it is abandoned, the gear stays
+       * and the engine is coupled again, with the drive back from the
+       * braking point on (the pedal then closes as in any braking). Not in
+       * the thesis, whose shifting system completes every shift; a driver
+       * does not shift up into a braking zone, and the cost of the shift
+       * then goes to zero with the time between its start and the braking
+       * point. Completed as before, an upshift that fell 50 ms before a
+       * braking point, or not, decided the gear and the engine's inertia
+       * through the braking (gen_endurance_3, 467 m: 36 ms in a lap, a step
+       * of 5.7e-4 in the scan of r4). The Δt_shift between shifts counts
+       * from the shift before, as if it had not begun. */
+      double E0 = kinetic(w, c);
+      c->mode = MODE_ENGAGED;
+      c->E_shift += E0 - kinetic(w, c);
+      c->last_shift = c->last_shift_before;
+      c->gap_to = lap_fmax(c->gap_from, lap_fmin(c->gap_to, c->bs_t));
+      c->shifts--;
+#ifdef SIM_LAP_TRACE
+      fprintf(stderr, "UPABANDON t=%.4f lap=%d s=%.3f gear=%d gap=%.4f\n", c->t, c->lap, c->s, c->gear + 1, c->gap_to - c->gap_from);
+#endif
+      return;
+    }
+    /* the next gear engages at shift_end, inside its step: the torque gap
+     * gives that step's drive for the share after it */
+    if (c->shift_end < c->t + dt - 1e-12) {
       double E0 = kinetic(w, c);
       c->gear += 1, c->mode = MODE_ENGAGED; /* eq. (119): the speed is kept */
       c->E_shift += E0 - kinetic(w, c);     /* the engine is re-coupled */
@@ -168,46 +253,61 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
     return;
   }
   double we = w_engine(w, c);
-  int can = c->t - c->last_shift >= dt_shift;
-  if (c->gear + 1 < w->gears && we >= w->w_up[c->gear] * (1 - 1e-9) && c->drv == DRV_ACCEL &&
-      c->throttle > 0 && can) {
-    /* eq. (119): ignition cut, engine decoupled for Δt_shift */
-    double E0 = kinetic(w, c);
-    c->mode = MODE_UPSHIFT, c->shift_end = c->t + dt_shift, c->last_shift = c->t;
-#ifdef SIM_LAP_TRACE
-    fprintf(stderr, "UP t=%.4f lap=%d s=%.3f gear=%d we=%.3f\n", c->t, c->lap, c->s, c->gear + 1, we);
-#endif
-    c->E_shift += E0 - kinetic(w, c);
-    c->shifts++;
-    return;
+  /* at most one shift per Δt_shift: the earliest time the next may begin */
+  double t_can = c->last_shift + dt_shift;
+  /* Upshift at n_2,k of eq. (14), located inside the step: from the
+   * crossing on the step's drive is cut (the torque gap), and the gear
+   * changes at the next step. */
+  if (c->gear + 1 < w->gears && c->drv == DRV_ACCEL && c->throttle > 0) {
+    double wu = w->w_up[c->gear];
+    double tc = we >= wu * (1 - 1e-9) ? c->t : crossing_in_step(w, c, we, wu, 1);
+    if (isfinite(tc)) {
+      tc = lap_fmax(tc, t_can);
+      if (tc <= c->t + 1e-12) {
+        begin_upshift(w, c, c->t);
+        return;
+      }
+      if (tc < c->t + dt) {
+        c->up_at = tc, c->gap_from = tc, c->gap_to = tc + dt_shift;
+        return;
+      }
+    }
   }
   /* §3.3: "the shifting system performs a gear change when the engine speed
    * reaches a lower or upper limit", whatever the pedal does. A rule of no
-   * downshift at part throttle (here until now, not the thesis') made the
-   * gear hang on the order of two crossings after braking: the rising pedal
-   * passing 5 % and the engine falling through the downshift speed. Where
-   * the two fell within a few ms, a 1e-4 change of a ratio decided whether
-   * the car downshifted then or stayed in the higher gear until the pedal
-   * reached 100 % (gen_endurance_2, 723 m: 5th gear kept, 55 ms in each lap,
-   * a step of 8.5e-4 in the scan of r5 at +0.5 %). Eq. (123)'s downshift
+   * downshift at part throttle (here until round 6, not the thesis') made
+   * the gear hang on the order of two crossings after braking: the rising
+   * pedal passing 5 % and the engine falling through the downshift speed
+   * (gen_endurance_2, 723 m: 55 ms in each lap). Eq. (123)'s downshift
    * speed already keeps a downshift from being undone at once (eq. 124), and
-   * `can` keeps Δt_shift between shifts. */
-  if (c->gear > 0 && we <= w->w_down[c->gear] && can) {
-    /* eq. (120): momentum of car, wheels and engine kept */
-    const sim_engine_params *ep = sim_engine_params_of(w->e);
-    double R2 = w->R * w->R, ik = w->ratio[c->gear], ip = w->ratio[c->gear - 1];
-    double E0 = kinetic(w, c);
-    double num = w->m + (ik * ik * ep->inertia + w->v.wheel_inertia) / R2;
-    double dnm = w->m + (ip * ip * ep->inertia + w->v.wheel_inertia) / R2;
-    c->ux *= num / dnm;
-    c->gear -= 1, c->last_shift = c->t;
-#ifdef SIM_LAP_TRACE
-    fprintf(stderr, "DOWN t=%.4f lap=%d s=%.3f gear=%d we=%.3f thr=%.4f\n", c->t, c->lap, c->s, c->gear + 1, we, c->throttle);
-#endif
-    c->down_into[c->gear]++;
-    c->E_shift += E0 - kinetic(w, c);
-    c->shifts++;
-    return;
+   * t_can keeps Δt_shift between shifts.
+   *
+   * The downshift takes Δt_shift: §3.3 has the clutch "disengage the engine
+   * torque" for it, and eq. (122), (123) count its time (once when it falls
+   * in braking, twice when the car accelerates through it, §3.3 and §5.5),
+   * but the thesis' own simulation takes it as instantaneous (eq. 120, the
+   * time "negligible"). Here the momentum is exchanged at its start as in
+   * eq. (120), and no engine torque reaches the wheels for Δt_shift after
+   * (the torque gap, as in an upshift): in braking that costs nothing, and
+   * the cost grows continuously as the downshift falls later, into the
+   * acceleration that follows. Free, a downshift at the engine's minimum
+   * was worth up to 2 Δt_shift of the time eq. (123) balances, and whether
+   * the minimum just reached the downshift speed or not changed the lap by
+   * that. Located inside the step like the upshift. */
+  if (c->gear > 0) {
+    double wd = w->w_down[c->gear];
+    double tc = we <= wd ? c->t : crossing_in_step(w, c, we, wd, 0);
+    if (isfinite(tc)) {
+      tc = lap_fmax(tc, t_can);
+      if (tc <= c->t + 1e-12) {
+        do_downshift(w, c, c->t);
+        return;
+      }
+      if (tc < c->t + dt) {
+        c->down_at = tc, c->gap_from = tc, c->gap_to = tc + dt_shift;
+        return;
+      }
+    }
   }
   /* re-launch in first gear (§3.3): the clutch holds n_start */
   if (c->gear == 0 && we < lap_fmin(ws, sim_engine_w_torque_peak(w->e)) && c->drv == DRV_ACCEL) {

@@ -45,6 +45,10 @@ typedef struct {
   int launch_ctl;       /* the standing start's launch control (§2.2, §3.3) until the clutch locks */
   double launch_share;  /* its clutch torque as a share of T(n_start), for the pedal at lock-up */
   double shift_end, last_shift;
+  double last_shift_before; /* last_shift before the upshift in progress (an abandoned one restores it) */
+  double gap_from, gap_to; /* no engine torque at the wheels over [gap_from, gap_to): a shift's
+                            * torque gap, located inside the steps it begins and ends in */
+  double up_at, down_at;   /* a shift located inside the coming step begins here (NaN: none) */
   double K[4], ta[4], Fx[4], Fy[4], Fz[4]; /* ta: tan of the slip angle */
   double w_rear;        /* common rear wheel speed of the locked diff, rad/s */
   double dF_dw;         /* its last slope d(Fx3 + Fx4)/dω, N·s/rad (0: unknown) */
