@@ -357,7 +357,12 @@ static void laps_agree_on_every_fs_track(void **state) {
  * r5 = 7.127 (1.005 ± 0.05 %), where the box downshifted 5 -> 4 at 723 m or
  * not depending on whether the rising pedal had passed 5 % when the engine
  * fell through the downshift speed (a step of 55 ms, 8.5e-4, between
- * r5 (1 + 0.0049) and (1 + 0.0050) in bench_ratio_scan's full scan). */
+ * r5 (1 + 0.0049) and (1 + 0.0050) in bench_ratio_scan's full scan). And
+ * r4 = 9.3531 (1.0012 ± 0.05 %) on gen_endurance_3, where a 4 -> 5 upshift
+ * began 50 ms before the braking point at 467 m, or not, and, completed, put
+ * the braking in 5th (36 ms a lap: a step of 5.7e-4 between r4 (1 + 0.0011)
+ * and (1 + 0.0012) on main c16b260; an upshift that braking interrupts is
+ * now abandoned, sim/lapsim_gearbox.c). */
 static double parabola_residual(const double *x, const double *y, int n) {
   gsl_matrix *X = gsl_matrix_alloc((size_t)n, 3), *cov = gsl_matrix_alloc(3, 3);
   gsl_vector *Y = gsl_vector_alloc((size_t)n), *c = gsl_vector_alloc(3);
@@ -380,8 +385,8 @@ static double parabola_residual(const double *x, const double *y, int n) {
 /* one window of 11 points, steps of 1e-4 of ratio g about `centre`; the
  * largest neighbour jump and parabola residual / objective, the largest
  * deviation of laps 2-4 from their mean */
-static void scan_window(fixture *f, const sim_track *t, int g, double centre, double *jump,
-                        double *resid, double *spread) {
+static void scan_window(fixture *f, const sim_track *t, const char *name, int g, double centre,
+                        double *jump, double *resid, double *spread) {
   double r[5] = {20.357, 11.899, 10.519, 9.3531, 7.127}, x[11], y[11];
   const int n = 11;
   dogbox_error e;
@@ -399,24 +404,28 @@ static void scan_window(fixture *f, const sim_track *t, int g, double centre, do
     if (k) *jump = fmax(*jump, fabs(y[k] - y[k - 1]) / y[k]);
   }
   *resid = parabola_residual(x, y, n) / y[n / 2];
-  fprintf(stderr, "  gen_endurance_2, r%d %.4f ±0.05 %%: objective %.4f s, largest jump %.2e, "
+  fprintf(stderr, "  %s, r%d %.4f ±0.05 %%: objective %.4f s, largest jump %.2e, "
                   "parabola residual %.2e, laps 2-4 within %.2e\n",
-          g + 1, centre, y[n / 2], *jump, *resid, *spread);
+          name, g + 1, centre, y[n / 2], *jump, *resid, *spread);
 }
 
 static void lap_time_continuous_in_the_ratios(void **state) {
   fixture *f = *state;
   sim_track *t = read_track(DOGBOX_SOURCE_DIR "/data/tracks/generated/gen_endurance_2.csv");
   assert_non_null(t);
-  double jump4, resid4, spread4, jump5, resid5, spread5;
-  scan_window(f, t, 3, 9.3531, &jump4, &resid4, &spread4);
-  scan_window(f, t, 4, 7.127 * 1.005, &jump5, &resid5, &spread5);
+  sim_track *t3 = read_track(DOGBOX_SOURCE_DIR "/data/tracks/generated/gen_endurance_3.csv");
+  assert_non_null(t3);
+  double jump4, resid4, spread4, jump5, resid5, spread5, jump3, resid3, spread3;
+  scan_window(f, t, "gen_endurance_2", 3, 9.3531, &jump4, &resid4, &spread4);
+  scan_window(f, t, "gen_endurance_2", 4, 7.127 * 1.005, &jump5, &resid5, &spread5);
+  scan_window(f, t3, "gen_endurance_3", 3, 9.3531 * 1.0012, &jump3, &resid3, &spread3);
   dogbox_error e;
   assert_int_equal(sim_lap_set_gears(f->w, 4, RATIOS4, &e), 0);
   sim_track_free(&t);
-  assert_true(jump4 < 1e-4 && jump5 < 1e-4);
-  assert_true(resid4 < 1e-4 && resid5 < 1e-4);
-  assert_true(spread4 < 1e-3 && spread5 < 1e-3);
+  sim_track_free(&t3);
+  assert_true(jump4 < 1e-4 && jump5 < 1e-4 && jump3 < 1e-4);
+  assert_true(resid4 < 1e-4 && resid5 < 1e-4 && resid3 < 1e-4);
+  assert_true(spread4 < 1e-3 && spread5 < 1e-3 && spread3 < 1e-3);
 }
 
 /* Issue 14: eq. (123) with 2 Δt_shift (§5.5) puts the default design's
