@@ -195,6 +195,25 @@ static void do_downshift(sim_lap *w, car_state *c, double t0) {
   c->shifts++;
 }
 
+/* A shift (down = 1: a downshift) whose threshold the engine crosses at tc
+ * (NAN: not by the end of the coming step), no earlier than t_can: made now,
+ * or located inside the coming step (its torque gap begins there, the gear
+ * changes at the next step). Returns 1 when it is made or located. */
+static int shift_when(sim_lap *w, car_state *c, double tc, double t_can, int down) {
+  if (!isfinite(tc)) return 0;
+  tc = lap_fmax(tc, t_can);
+  if (tc <= c->t + 1e-12) {
+    if (down) do_downshift(w, c, c->t);
+    else begin_upshift(w, c, c->t);
+    return 1;
+  }
+  if (!(tc < c->t + w->st.dt)) return 0;
+  if (down) c->down_at = tc;
+  else c->up_at = tc;
+  c->gap_from = tc, c->gap_to = tc + w->v.shift_time;
+  return 1;
+}
+
 void lapsim_shifting(sim_lap *w, car_state *c) {
   const double dt = w->st.dt, dt_shift = w->v.shift_time;
   /* a shift located inside the last step: its torque gap began there, the
@@ -261,17 +280,7 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
   if (c->gear + 1 < w->gears && c->drv == DRV_ACCEL && c->throttle > 0) {
     double wu = w->w_up[c->gear];
     double tc = we >= wu * (1 - 1e-9) ? c->t : crossing_in_step(w, c, we, wu, 1);
-    if (isfinite(tc)) {
-      tc = lap_fmax(tc, t_can);
-      if (tc <= c->t + 1e-12) {
-        begin_upshift(w, c, c->t);
-        return;
-      }
-      if (tc < c->t + dt) {
-        c->up_at = tc, c->gap_from = tc, c->gap_to = tc + dt_shift;
-        return;
-      }
-    }
+    if (shift_when(w, c, tc, t_can, 0)) return;
   }
   /* §3.3: "the shifting system performs a gear change when the engine speed
    * reaches a lower or upper limit", whatever the pedal does. A rule of no
@@ -297,17 +306,7 @@ void lapsim_shifting(sim_lap *w, car_state *c) {
   if (c->gear > 0) {
     double wd = w->w_down[c->gear];
     double tc = we <= wd ? c->t : crossing_in_step(w, c, we, wd, 0);
-    if (isfinite(tc)) {
-      tc = lap_fmax(tc, t_can);
-      if (tc <= c->t + 1e-12) {
-        do_downshift(w, c, c->t);
-        return;
-      }
-      if (tc < c->t + dt) {
-        c->down_at = tc, c->gap_from = tc, c->gap_to = tc + dt_shift;
-        return;
-      }
-    }
+    if (shift_when(w, c, tc, t_can, 1)) return;
   }
   /* re-launch in first gear (§3.3): the clutch holds n_start */
   if (c->gear == 0 && we < lap_fmin(ws, sim_engine_w_torque_peak(w->e)) && c->drv == DRV_ACCEL) {
