@@ -49,6 +49,7 @@
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdio.h>
 
 #include "internal.h"
 #include "parallel.h"
@@ -56,7 +57,8 @@
 
 #define MAXG SIM_MAX_GEARS
 #define SENS_BOX 1.5        /* ratios searched within start/1.5 .. 1.5·start */
-#define SENS_TOL 1e-3       /* an end is located to 0.1 % of its ratio (ln r) */
+#define SENS_TOL 1e-3       /* an end is located to 0.1 % of its ratio (ln r), or */
+#define SENS_TOL_REL 0.02   /* to this share of its distance from the optimum (ln r) */
 #define SENS_STEP0 0.0025   /* the walk's first step, ln r; doubled while inside */
 #define SENS_MAX_EVALS 32   /* real evaluations per end and round at most */
 #define SENS_ROUNDS 3       /* rounds of walks at most (see sim_opt_sensitivity) */
@@ -65,6 +67,10 @@
  * beside a valley's walls (~1e4 on the default car), there to keep a
  * direction the fit finds flat (or concave) where the walk has been */
 #define SENS_RIDGE 20.0
+#define SENS_POLISH 2        /* probe rounds per walk (see probe_around) */
+#define SENS_PROBE_RISE 0.5  /* a probe's predicted rise, loss units */
+#define SENS_PROBE_MIN 1e-3  /* a probe's step, ln r, at least */
+#define SENS_PROBE_MAX 0.03  /* and at most */
 
 typedef struct {
   double y[MAXG]; /* ln r of every gear */
@@ -101,6 +107,7 @@ static int pool_add(pool *P, const point *q) {
 }
 
 static void ratios_of(const setup *s, const double *y, double *r);
+static int eval_at_real(const setup *s, int thread, const double *y, double *f);
 
 /* eq. (197) with the optimiser's rounding allowance, and the box */
 static int admissible(const setup *s, const double *y) {
@@ -404,6 +411,11 @@ static void ratios_of(const setup *s, const double *y, double *r) {
 }
 
 static int eval_at(const setup *s, int thread, const double *y, double *f) {
+  int dbg_rc = eval_at_real(s, thread, y, f);
+  if (getenv("SENS_DEBUG2")) fprintf(stderr, "E %d %.5f %.5f %.5f  %+.3f\n", thread, y[0], y[1], y[2], (*f - s->fstar) / (s->loss * s->fstar));
+  return dbg_rc;
+}
+static int eval_at_real(const setup *s, int thread, const double *y, double *f) {
   double r[MAXG];
   ratios_of(s, y, r);
   double o = INFINITY;
@@ -412,6 +424,13 @@ static int eval_at(const setup *s, int thread, const double *y, double *f) {
   int ok = s->f(s->ctx, thread, s->m, r, &o, &e) == 0 && isfinite(o);
   *f = ok ? o : INFINITY;
   return ok;
+}
+
+/* how closely an end at y_k = t is located: SENS_TOL, or SENS_TOL_REL of
+ * its distance from the optimum if that is wider (the seeds' agreement
+ * sought is 10 % of the width) */
+static double end_tol(const setup *s, int k, double t) {
+  return fmax(SENS_TOL, SENS_TOL_REL * fabs(t - s->yfix[k]));
 }
 
 /* One end: gear k in direction dir (+1 up, −1 down). Returns -1 out of memory. */
@@ -427,6 +446,104 @@ static int extreme(const setup *s, const pool *P, int k, int dir) {
       e = i;
   }
   return e;
+}
+
+/* A Newton step on the real objective across the walk, at y's own y_k: the
+ * other free gears are probed either way along the eigen-directions of the
+ * surrogate's Hessian (fitted around y), each step sized for a predicted rise
+ * of SENS_PROBE_RISE loss units (clamped), a parabola through each direction's
+ * three values gives its minimum (at most 2 steps out), and the sum of those
+ * moves is evaluated too. *y, *fy become the best of them all.
+ *
+ * Why: near an end the set is a thin tube (the floor's own value is close
+ * to the limit), so the other ratios must sit on the floor to a fraction of
+ * the valley's width; a walk's own points lie along its path and say nothing
+ * across it, and on a curved valley the surrogate, fitted to points along the
+ * bend, places the floor off by more than the tube is wide. With the probes
+ * a point outside the limit is called outside only when the floor across
+ * the walk is too. Every probe is a real evaluation and joins the pool.
+ * Costs 2 (nf − 1) + 1 evaluations. */
+static int newton_across(const setup *s, pool *P, int thread, int k, double *y, double *fy,
+                         int *evals, int budget) {
+  const int nf = s->nf;
+  if (nf < 2) return 0;
+  double g[MAXG], H[MAXG * MAXG];
+  int o[MAXG], n = 0;
+  for (int j = 0; j < nf; ++j)
+    if (j != k) o[n++] = j;
+  double V[MAXG * MAXG], lam[MAXG];
+  int have = !fit(s, P, y, g, H);
+  if (have) {
+    gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n), *E = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_vector *ev = gsl_vector_alloc((size_t)n);
+    gsl_eigen_symmv_workspace *ew = gsl_eigen_symmv_alloc((size_t)n);
+    have = M && E && ev && ew;
+    if (have) {
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) gsl_matrix_set(M, (size_t)a, (size_t)b, H[o[a] * nf + o[b]]);
+      gsl_eigen_symmv(M, ev, E, ew);
+      gsl_eigen_symmv_sort(ev, E, GSL_EIGEN_SORT_VAL_DESC); /* a fixed order */
+      for (int a = 0; a < n; ++a) {
+        lam[a] = gsl_vector_get(ev, (size_t)a);
+        for (int b = 0; b < n; ++b) V[a * n + b] = gsl_matrix_get(E, (size_t)b, (size_t)a);
+      }
+    }
+    if (M) gsl_matrix_free(M);
+    if (E) gsl_matrix_free(E);
+    if (ev) gsl_vector_free(ev);
+    if (ew) gsl_eigen_symmv_free(ew);
+  }
+  const double y0[MAXG] = {0}, f0 = *fy;
+  double move[MAXG] = {0}, ybest[MAXG], fbest = *fy;
+  memcpy((double *)y0, y, sizeof y0);
+  memcpy(ybest, y, sizeof ybest);
+  int moved = 0;
+  for (int a = 0; a < n && *evals < budget; ++a) {
+    double v[MAXG] = {0}, h = SENS_PROBE_MAX;
+    if (have) {
+      for (int b = 0; b < n; ++b) v[o[b]] = V[a * n + b];
+      if (lam[a] > 0) h = sqrt(2 * SENS_PROBE_RISE / lam[a]); /* ½ λ h² = rise, loss units */
+    } else {
+      v[o[a]] = 1;
+    }
+    h = fmin(fmax(h, SENS_PROBE_MIN), SENS_PROBE_MAX);
+    double fs[2] = {INFINITY, INFINITY};
+    for (int sg = 0; sg < 2 && *evals < budget; ++sg) {
+      point q;
+      memcpy(q.y, y0, sizeof q.y);
+      for (int j = 0; j < nf; ++j) q.y[j] += (sg ? h : -h) * v[j];
+      if (!admissible(s, q.y)) continue;
+      eval_at(s, thread, q.y, &q.f), ++*evals;
+      if (pool_add(P, &q)) return -1;
+      fs[sg] = q.f;
+      if (q.f < fbest) fbest = q.f, memcpy(ybest, q.y, sizeof ybest);
+    }
+    /* the parabola through (−h, f−), (0, f0), (h, f+), in units of h */
+    double x = 0;
+    if (isfinite(fs[0]) && isfinite(fs[1]) && isfinite(f0)) {
+      double c2 = fs[0] - 2 * f0 + fs[1];
+      x = c2 > 0 ? 0.5 * (fs[0] - fs[1]) / c2 : (fs[1] < fs[0] ? 2 : -2);
+    } else if (isfinite(fs[0]) || isfinite(fs[1])) {
+      x = isfinite(fs[1]) && (!isfinite(fs[0]) || fs[1] < fs[0]) ? 1 : -1;
+    }
+    x = fmin(fmax(x, -2), 2);
+    for (int j = 0; j < nf; ++j) move[j] += x * h * v[j];
+    moved |= x != 0;
+  }
+  if (moved && *evals < budget) {
+    point q;
+    for (int j = 0; j < MAXG; ++j) q.y[j] = y0[j] + move[j];
+    /* eq. (197) or the box in the way: back towards y0 until admissible */
+    for (int h = 0; h < 6 && !admissible(s, q.y); ++h)
+      for (int j = 0; j < nf; ++j) q.y[j] = y0[j] + 0.5 * (q.y[j] - y0[j]);
+    if (admissible(s, q.y)) {
+      eval_at(s, thread, q.y, &q.f), ++*evals;
+      if (pool_add(P, &q)) return -1;
+      if (q.f < fbest) fbest = q.f, memcpy(ybest, q.y, sizeof ybest);
+    }
+  }
+  memcpy(y, ybest, sizeof ybest), *fy = fbest;
+  return 0;
 }
 
 /* One end: gear k in direction dir (+1 up, −1 down), from the pool hist;
@@ -445,8 +562,12 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
   double tlo, thi;
   int own_lo, own_hi;
   reach_of(s, k, &tlo, &thi, &own_lo, &own_hi);
-  double tlim = dir > 0 ? thi : tlo, tgood = good[k], tbad = NAN, step = SENS_STEP0;
-  int own = dir > 0 ? own_hi : own_lo, evals = 0;
+  double tlim = dir > 0 ? thi : tlo, tgood = good[k], tbad = NAN, fbad = NAN;
+  /* the first step: a quarter of the way the start already is from the
+   * optimum (the history's members say the set reaches that far), at least
+   * SENS_STEP0; doubled while inside */
+  double step = fmax(SENS_STEP0, 0.25 * fabs(tgood - s->yfix[k]));
+  int own = dir > 0 ? own_hi : own_lo, evals = 0, polishes = 0;
   out->limit = SIM_SENS_OBJECTIVE;
   while (evals < SENS_MAX_EVALS) {
     double t;
@@ -458,8 +579,13 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
       t = tgood + dir * step;
       if (dir * (t - tlim) >= 0) t = tlim;
     } else {
-      if (fabs(tbad - tgood) < SENS_TOL) break;
-      t = 0.5 * (tgood + tbad);
+      if (fabs(tbad - tgood) < end_tol(s, k, tgood)) break;
+      /* regula falsi on the objective between the last member and the
+       * point outside, kept to the bracket's middle 60 % (a noisy or
+       * undrivable outside point: its middle) */
+      double a = 0.5;
+      if (isfinite(fbad) && fbad > fgood) a = fmin(fmax((s->limit - fgood) / (fbad - fgood), 0.2), 0.8);
+      t = tgood + a * (tbad - tgood);
     }
     double y[MAXG], f;
     floor_at(s, &P, good, k, t, y);
@@ -467,7 +593,7 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
     point q;
     memcpy(q.y, y, sizeof q.y), q.f = f;
     if (pool_add(&P, &q)) return free(P.v), -1;
-    if (!(f <= s->limit) && evals < SENS_MAX_EVALS) {
+    if (!(f <= s->limit) && polishes >= SENS_POLISH && evals < SENS_MAX_EVALS) {
       /* the fit now knows this wall: one more try at the same t */
       double y2[MAXG], dmax = 0, f2;
       floor_at(s, &P, good, k, t, y2);
@@ -479,12 +605,17 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
         if (f2 <= s->limit) memcpy(y, y2, sizeof y), f = f2;
       }
     }
+    if (!(f <= s->limit) && polishes < SENS_POLISH && evals < SENS_MAX_EVALS) {
+      /* before this t counts as outside: a Newton step across the walk */
+      ++polishes;
+      if (newton_across(s, &P, thread, k, y, &f, &evals, SENS_MAX_EVALS)) return free(P.v), -1;
+    }
     if (f <= s->limit) {
       tgood = t, fgood = f;
       memcpy(good, y, sizeof good);
       step *= 2;
     } else {
-      tbad = t;
+      tbad = t, fbad = f;
     }
   }
   /* out of evaluations before the end was bracketed: the interval reaches at
@@ -512,6 +643,7 @@ static int walks(const setup *s, const pool *from, const int *run, walk_result *
     walk_result w;
     rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, &w, &mine[t]);
     int evals = wr[t].evals; /* a second round adds to the first's */
+    if (getenv("SENS_DEBUG")) fprintf(stderr, "DBG task %d: rc %d evals %d end %.5f limit %d\n", t, rc_of[t], w.evals, w.end, w.limit);
     if (!rc_of[t]) wr[t] = w, wr[t].evals += evals;
   }
   for (int t = 0; t < tasks; ++t)
@@ -605,7 +737,7 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
     int again = 0;
     for (int t = 0; t < tasks; ++t) {
       int k = t / 2, dir = t % 2 ? 1 : -1, e = extreme(&s, &all, k, dir);
-      run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > SENS_TOL;
+      run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > end_tol(&s, k, wr[t].end);
       again += run[t];
     }
     if (!again) break;

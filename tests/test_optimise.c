@@ -304,6 +304,97 @@ static void sensitivity_walks_the_valley(void **st) {
   }
 }
 
+/* A curved (banana) valley in log ratios, u = ln(r/r*), as the lap
+ * objective's near-optimal set is on the default car (issue 14: a low third
+ * gear needs a high first):
+ *   f = 1 + B u1² + A (u2 − φ(u1))² + C (u3 − ψ(u1))² (+ lap-like noise),
+ *   φ(x) = 0.3 x − 0.6 x², ψ(x) = −0.2 x − 0.6 x².
+ * Along u1 the floor bends: the ends of u2 and u3 sit where u1 is far from
+ * the optimum, so a walk along u2 or u3 must move u1 far for a small step of
+ * its own. The set f ≤ 1 + L: |u1| ≤ √(L/B); at u1 = x the rest of the
+ * budget R = L − B x² leaves u2 − φ(x) = a, u3 − ψ(x) = b with
+ * A a² + C b² ≤ R, so the profile ends are the extremes over x of
+ * φ(x) ± √(R/A) and ψ(x) ± √(R/C), found below on a dense grid. */
+static const double BANANA_R[4] = {14.0, 10.5, 8.1, 6.8};
+#define BB 0.0111
+#define BA 10.0
+#define BC 10.0
+static double banana_phi(double x) { return 0.3 * x - 0.6 * x * x; }
+static double banana_psi(double x) { return -0.2 * x - 0.6 * x * x; }
+
+static int banana_eval(void *ctx, int thread, int gears, const double *r, double *obj,
+                       dogbox_error *err) {
+  (void)thread, (void)gears, (void)err;
+  const double noise = *(const double *)ctx;
+  double u[3];
+  for (int k = 0; k < 3; ++k) u[k] = log(r[k] / BANANA_R[k]);
+  double a = u[1] - banana_phi(u[0]), b = u[2] - banana_psi(u[0]);
+  *obj = 1 + BB * u[0] * u[0] + BA * a * a + BC * b * b +
+         noise * sin(1e5 * (r[0] + 2.1 * r[1] + 3.3 * r[2]));
+  return 0;
+}
+
+/* the exact profile of the set f − 1 ≤ Lk, as ratios (see above) */
+static void banana_profile(double Lk, double *lo, double *hi) {
+  const double X = sqrt(Lk / BB);
+  double ulo[3] = {-X, INFINITY, INFINITY}, uhi[3] = {X, -INFINITY, -INFINITY};
+  for (int i = 0; i <= 200000; ++i) {
+    double x = -X + 2 * X * i / 200000.0, R = fmax(Lk - BB * x * x, 0);
+    ulo[1] = fmin(ulo[1], banana_phi(x) - sqrt(R / BA));
+    uhi[1] = fmax(uhi[1], banana_phi(x) + sqrt(R / BA));
+    ulo[2] = fmin(ulo[2], banana_psi(x) - sqrt(R / BC));
+    uhi[2] = fmax(uhi[2], banana_psi(x) + sqrt(R / BC));
+  }
+  for (int k = 0; k < 3; ++k) lo[k] = BANANA_R[k] * exp(ulo[k]), hi[k] = BANANA_R[k] * exp(uhi[k]);
+}
+
+/* Two seeds on the banana: each end within 5 % of the exact profile's width,
+ * so the seeds agree within 10 % (issue 14). Walks that only follow their
+ * own surrogate's floor stop short on the bent ends (the third gear's high
+ * end, the second's low one) by different amounts for different seeds. */
+static void sensitivity_follows_a_curved_valley(void **st) {
+  (void)st;
+  double noise = 1e-4 / 2;
+  double lo[2][3], hi[2][3];
+  int off = 0;
+  for (int s = 0; s < 2; ++s) {
+    sim_opt_params p;
+    sim_opt_result r;
+    sim_opt_sensitivity_result sr;
+    dogbox_error e;
+    setup(&p);
+    p.seed = (unsigned long)(11 + s);
+    for (int k = 0; k < 4; ++k) p.start[k] = BANANA_R[k] * (k < 3 ? 1.06 : 1);
+    assert_int_equal(sim_opt_run(&p, banana_eval, &noise, NULL, NULL, &r, &e), 0);
+    assert_int_equal(sim_opt_sensitivity(&p, banana_eval, &noise, &r, VL, &sr, &e), 0);
+    double elo[3], ehi[3];
+    banana_profile(sr.limit - 1, elo, ehi);
+    printf("# banana seed %d: optimum %.4f %.4f %.4f (f - 1 = %.2e), %d more evaluations\n",
+           s + 1, r.ratios[0], r.ratios[1], r.ratios[2], r.objective - 1, sr.evaluations);
+    for (int k = 0; k < 3; ++k) {
+      double w = ehi[k] - elo[k];
+      printf("#   gear %d: %.4f (%s) .. %.4f (%s), exact %.4f .. %.4f: %+.1f %% / %+.1f %%\n", k + 1,
+             sr.lo[k], sim_sens_limit_name(sr.lo_limit[k]), sr.hi[k],
+             sim_sens_limit_name(sr.hi_limit[k]), elo[k], ehi[k], 100 * (sr.lo[k] - elo[k]) / w,
+             100 * (sr.hi[k] - ehi[k]) / w);
+      lo[s][k] = sr.lo[k], hi[s][k] = sr.hi[k];
+    }
+    for (int k = 0; k < 3; ++k) {
+      double w = ehi[k] - elo[k];
+      if (fabs(sr.lo[k] - elo[k]) > 0.05 * w || fabs(sr.hi[k] - ehi[k]) > 0.05 * w)
+        ++off; /* reported after both seeds have printed */
+    }
+    sim_opt_result_free(&r);
+  }
+  if (off) fail_msg("%d banana ends are more than 5 %% of the width off the exact profile", off);
+  for (int k = 0; k < 3; ++k) {
+    double w = fmax(hi[0][k] - lo[0][k], hi[1][k] - lo[1][k]);
+    if (fabs(lo[0][k] - lo[1][k]) > 0.1 * w || fabs(hi[0][k] - hi[1][k]) > 0.1 * w)
+      fail_msg("banana gear %d: seeds %.4f..%.4f and %.4f..%.4f differ by more than 10 %% of %.4f",
+               k + 1, lo[0][k], hi[0][k], lo[1][k], hi[1][k], w);
+  }
+}
+
 /* A ratio the objective ignores stops at the search box, the same for every
  * seed (start/1.5 .. 1.5·start); its lower end is eq. (197) against the second
  * gear's own lowest value in the set: r1 ≥ ratio_crit · r2* e^(−√(L/C)). */
@@ -366,6 +457,7 @@ int main(void) {
       cmocka_unit_test(start_on_ratio_crit_accepted),
       cmocka_unit_test(sensitivity_matches_bowl),
       cmocka_unit_test(sensitivity_walks_the_valley),
+      cmocka_unit_test(sensitivity_follows_a_curved_valley),
       cmocka_unit_test(sensitivity_flat_ratio_and_coupled_end),
       cmocka_unit_test(sensitivity_same_on_any_threads),
       cmocka_unit_test(event_points),
