@@ -61,6 +61,7 @@
 #define SENS_TOL_REL 0.02   /* to this share of its distance from the optimum (ln r) */
 #define SENS_STEP0 0.0025   /* the walk's first step, ln r; doubled while inside */
 #define SENS_MAX_EVALS 32   /* real evaluations per end and round at most */
+#define SENS_AGAIN 3.0      /* an end walks again when a member lies this many tolerances beyond */
 #define SENS_ROUNDS 3       /* rounds of walks at most (see sim_opt_sensitivity) */
 #define SENS_TRUST 0.15     /* the surrogate is trusted this far (ln r) per step */
 /* the QP's pull to the last good point, loss units per (ln r)²: weak
@@ -462,9 +463,10 @@ static int extreme(const setup *s, const pool *P, int k, int dir) {
  * bend, places the floor off by more than the tube is wide. With the probes
  * a point outside the limit is called outside only when the floor across
  * the walk is too. Every probe is a real evaluation and joins the pool.
- * Costs 2 (nf − 1) + 1 evaluations. */
+ * Costs 2 (nf − 1) + 1 evaluations, the last one left out (and *placed set)
+ * when no direction moves by more than a quarter of its probe step. */
 static int newton_across(const setup *s, pool *P, int thread, int k, double *y, double *fy,
-                         int *evals, int budget) {
+                         int *evals, int budget, int *placed) {
   const int nf = s->nf;
   if (nf < 2) return 0;
   double g[MAXG], H[MAXG * MAXG];
@@ -528,8 +530,10 @@ static int newton_across(const setup *s, pool *P, int thread, int k, double *y, 
     }
     x = fmin(fmax(x, -2), 2);
     for (int j = 0; j < nf; ++j) move[j] += x * h * v[j];
-    moved |= x != 0;
+    /* a move of a quarter probe step or less: the floor was there already */
+    moved |= fabs(x) > 0.25;
   }
+  *placed = !moved;
   if (moved && *evals < budget) {
     point q;
     for (int j = 0; j < MAXG; ++j) q.y[j] = y0[j] + move[j];
@@ -549,8 +553,8 @@ static int newton_across(const setup *s, pool *P, int thread, int k, double *y, 
 /* One end: gear k in direction dir (+1 up, −1 down), from the pool hist;
  * the walk's own evaluations are added to *mine. Returns 0, -1 out of
  * memory, -2 when hist has no member of the set. */
-static int walk(const setup *s, const pool *hist, int thread, int k, int dir, walk_result *out,
-                pool *mine) {
+static int walk(const setup *s, const pool *hist, int thread, int k, int dir, int again,
+                walk_result *out, pool *mine) {
   pool P = {0};
   for (int i = 0; i < hist->n; ++i)
     if (pool_add(&P, &hist->v[i])) return free(P.v), -1;
@@ -565,8 +569,9 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
   double tlim = dir > 0 ? thi : tlo, tgood = good[k], tbad = NAN, fbad = NAN;
   /* the first step: a quarter of the way the start already is from the
    * optimum (the history's members say the set reaches that far), at least
-   * SENS_STEP0; doubled while inside */
-  double step = fmax(SENS_STEP0, 0.25 * fabs(tgood - s->yfix[k]));
+   * SENS_STEP0; on a walk again, from another walk's member near its end,
+   * 4 tolerances; doubled while inside */
+  double step = fmax(SENS_STEP0, (again ? 4 * end_tol(s, k, tgood) : 0.25 * fabs(tgood - s->yfix[k])));
   int own = dir > 0 ? own_hi : own_lo, evals = 0, polishes = 0;
   out->limit = SIM_SENS_OBJECTIVE;
   while (evals < SENS_MAX_EVALS) {
@@ -608,7 +613,11 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
     if (!(f <= s->limit) && polishes < SENS_POLISH && evals < SENS_MAX_EVALS) {
       /* before this t counts as outside: a Newton step across the walk */
       ++polishes;
-      if (newton_across(s, &P, thread, k, y, &f, &evals, SENS_MAX_EVALS)) return free(P.v), -1;
+      int placed = 0;
+      if (newton_across(s, &P, thread, k, y, &f, &evals, SENS_MAX_EVALS, &placed))
+        return free(P.v), -1;
+      /* the surrogate put the floor right: it will again on this walk */
+      if (placed) polishes = SENS_POLISH;
     }
     if (f <= s->limit) {
       tgood = t, fgood = f;
@@ -632,7 +641,8 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
 
 /* Round r of the walks over the tasks flagged in run[]: each from `from`,
  * its evaluations into mine[t] (emptied first). */
-static int walks(const setup *s, const pool *from, const int *run, walk_result *wr, pool *mine) {
+static int walks(const setup *s, const pool *from, const int *run, int again, walk_result *wr,
+                 pool *mine) {
   const int tasks = 2 * s->nf;
   int rc_of[2 * MAXG] = {0};
   int nt = par_threads(s->p->threads, tasks);
@@ -641,7 +651,7 @@ static int walks(const setup *s, const pool *from, const int *run, walk_result *
     if (!run[t]) continue;
     mine[t].n = 0;
     walk_result w;
-    rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, &w, &mine[t]);
+    rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, again, &w, &mine[t]);
     int evals = wr[t].evals; /* a second round adds to the first's */
     if (getenv("SENS_DEBUG")) fprintf(stderr, "DBG task %d: rc %d evals %d end %.5f limit %d\n", t, rc_of[t], w.evals, w.end, w.limit);
     if (!rc_of[t]) wr[t] = w, wr[t].evals += evals;
@@ -731,19 +741,19 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
   memset(mine, 0, sizeof mine);
   int run[2 * MAXG], rc = 0;
   for (int t = 0; t < tasks; ++t) run[t] = 1;
-  rc = walks(&s, &hist, run, wr, mine);
+  rc = walks(&s, &hist, run, 0, wr, mine);
   if (!rc) rc = union_of(&hist, mine, tasks, &all);
   for (int round = 2; round <= SENS_ROUNDS && !rc; ++round) {
     int again = 0;
     for (int t = 0; t < tasks; ++t) {
       int k = t / 2, dir = t % 2 ? 1 : -1, e = extreme(&s, &all, k, dir);
-      run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > end_tol(&s, k, wr[t].end);
+      run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > SENS_AGAIN * end_tol(&s, k, wr[t].end);
       again += run[t];
     }
     if (!again) break;
     pool before = {0};
     rc = union_of(&all, NULL, 0, &before);
-    if (!rc) rc = walks(&s, &before, run, wr, mine);
+    if (!rc) rc = walks(&s, &before, run, 1, wr, mine);
     /* the union again: the earlier rounds' points and this round's walks
      * (mine[t] of a task not run holds points already in before) */
     for (int t = 0; t < tasks && !rc; ++t)
