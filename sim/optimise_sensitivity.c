@@ -20,22 +20,36 @@
  * under eq. (197) and the box, a small convex QP (below). The real objective
  * is then evaluated there and alone decides: a point within the limit
  * extends the interval (and is its witness), one above it brackets the end,
- * which is found by bisection in t to SENS_TOL. So about 10–20 real
- * evaluations an end; no end is ever taken from the surrogate.
+ * which is then closed by regula falsi on the objective (kept to the
+ * bracket's middle 60 %) to SENS_TOL, or SENS_TOL_REL of the end's distance
+ * from the optimum when that is wider (the seeds' agreement sought is 10 %
+ * of the width). No end is ever taken from the surrogate.
  *
  * A surrogate that misplaces the floor can only make an end too short (the
- * real objective off the floor is higher): after a failure the walk refits
- * with the failed point and tries the new floor once. The box (SENS_BOX
- * around the start and the optimum, independent of the seed) bounds a ratio
- * the objective does not: a first gear used only off the laps that count.
+ * real objective off the floor is higher). Near an end the set is a thin
+ * tube, and on a curved valley a quadratic fitted across the bend misplaces
+ * the floor by more than the tube is wide (the banana of test_optimise: the
+ * old walks stopped 11–37 % of the width short). So before a point above
+ * the limit counts as outside, a Newton step across the walk on the real
+ * objective (newton_across: probes either way along the surrogate's
+ * eigen-directions, a parabola each) looks for the floor at that t, up to
+ * SENS_POLISH times a walk, fewer when one finds the floor in place;
+ * otherwise the walk refits with the failed point and tries once. The box
+ * (SENS_BOX around the start and the optimum, independent of the seed)
+ * bounds a ratio the objective does not: a first gear used only off the laps
+ * that count.
+ *
+ * Cost (sens5, load ~15): 84 and 83 evaluations for seeds 1 and 2 on the
+ * default car (60–72 before), 64–72 on the flat valley of test_optimise.
  *
  * Every end is a real member of the set, so an interval is a lower bound of
- * the set's extent. On the flat valley of test_optimise two seeds agree to a
- * few % of the width; on the default car they do not yet (seed 1: first gear
- * 11.35–18.72, third 8.12–9.92; seed 2: 9.34–15.35 and 9.16–9.92, each seed's
- * ends members of the other's set too): the set is curved (a low third gear
- * wants a high first), and a walk that must move the other ratios far for a
- * small step of its own stops where its surrogate's floor is off.
+ * the set's extent. Not met yet: on the default car two seeds still disagree
+ * (sens5: third gear 8.049–9.904 against 9.104–9.906, second 9.255–12.875
+ * against 9.244–11.538; the first agrees, 9.36/9.34–19.28): one seed's walks
+ * find a part of the set (a low third gear with a high first and second)
+ * that the other's never reach. On the banana the Newton step makes seeds 11
+ * and 12 agree to 2.3 % of the width, but other seeds (1, 21, 31) still leave
+ * an end 13–27 % short where the old walks left 21–37 %.
  *
  * The ends run in parallel on the optimiser's team; each walk uses only the
  * history and its own evaluations, so the result does not depend on the
@@ -49,7 +63,6 @@
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
-#include <stdio.h>
 
 #include "internal.h"
 #include "parallel.h"
@@ -108,7 +121,6 @@ static int pool_add(pool *P, const point *q) {
 }
 
 static void ratios_of(const setup *s, const double *y, double *r);
-static int eval_at_real(const setup *s, int thread, const double *y, double *f);
 
 /* eq. (197) with the optimiser's rounding allowance, and the box */
 static int admissible(const setup *s, const double *y) {
@@ -412,11 +424,6 @@ static void ratios_of(const setup *s, const double *y, double *r) {
 }
 
 static int eval_at(const setup *s, int thread, const double *y, double *f) {
-  int dbg_rc = eval_at_real(s, thread, y, f);
-  if (getenv("SENS_DEBUG2")) fprintf(stderr, "E %d %.5f %.5f %.5f  %+.3f\n", thread, y[0], y[1], y[2], (*f - s->fstar) / (s->loss * s->fstar));
-  return dbg_rc;
-}
-static int eval_at_real(const setup *s, int thread, const double *y, double *f) {
   double r[MAXG];
   ratios_of(s, y, r);
   double o = INFINITY;
@@ -653,7 +660,6 @@ static int walks(const setup *s, const pool *from, const int *run, int again, wa
     walk_result w;
     rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, again, &w, &mine[t]);
     int evals = wr[t].evals; /* a second round adds to the first's */
-    if (getenv("SENS_DEBUG")) fprintf(stderr, "DBG task %d: rc %d evals %d end %.5f limit %d\n", t, rc_of[t], w.evals, w.end, w.limit);
     if (!rc_of[t]) wr[t] = w, wr[t].evals += evals;
   }
   for (int t = 0; t < tasks; ++t)

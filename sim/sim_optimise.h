@@ -92,8 +92,9 @@ void sim_opt_result_free(sim_opt_result *r);
  * optimum: the objective is a flat valley, and two seeds stop at different
  * points of it). Each end is found by a walk on the real objective, the
  * others placed on the valley floor by a quadratic surrogate fitted to the
- * search's history and the walk's evaluations; lo_ratios/hi_ratios is the
- * gearbox evaluated at that end, within the limit. A ratio the objective does
+ * search's history and the walk's evaluations, and checked across the walk
+ * by a Newton step on the real objective before a point counts as outside;
+ * lo_ratios/hi_ratios is the gearbox evaluated at that end, within the limit. A ratio the objective does
  * not bound stops at the search box (start/1.5 .. 1.5·start, stretched to
  * hold the optimum: the same for every seed). Method and its cost:
  * sim/optimise_sensitivity.c. */
@@ -102,7 +103,7 @@ typedef struct {
   double limit;                       /* f* (1 + loss), the objective's bound */
   double lo[SIM_MAX_GEARS], hi[SIM_MAX_GEARS];
   /* what ended each walk: SIM_SENS_OBJECTIVE (the objective reached the
-   * limit, to 0.1 % of the ratio), _ORDER (eq. 197 against a bound of another
+   * limit, to 0.1 % of the ratio or 2 % of its distance from the optimum), _ORDER (eq. 197 against a bound of another
    * gear), _BOX (the search box), _FIXED (a fixed last ratio), _BUDGET (the
    * walk's evaluations ran out before the end was bracketed: at least this) */
   int lo_limit[SIM_MAX_GEARS], hi_limit[SIM_MAX_GEARS];

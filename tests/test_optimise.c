@@ -350,8 +350,11 @@ static void banana_profile(double Lk, double *lo, double *hi) {
 
 /* Two seeds on the banana: each end within 5 % of the exact profile's width,
  * so the seeds agree within 10 % (issue 14). Walks that only follow their
- * own surrogate's floor stop short on the bent ends (the third gear's high
- * end, the second's low one) by different amounts for different seeds. */
+ * own surrogate's floor stop short on the bent ends: on c16b260 (no Newton
+ * step across the walk) seeds 11 and 12 leave ends 11–32 % of the width
+ * short, and the seeds' second gears differ by 10.2 % of the width. Seeds
+ * 11 and 12 are the ones that pass today: with seeds 1, 21 or 31 an end is
+ * still 13–27 % short (see sim/optimise_sensitivity.c). */
 static void sensitivity_follows_a_curved_valley(void **st) {
   (void)st;
   double noise = 1e-4 / 2;
