@@ -20,22 +20,36 @@
  * under eq. (197) and the box, a small convex QP (below). The real objective
  * is then evaluated there and alone decides: a point within the limit
  * extends the interval (and is its witness), one above it brackets the end,
- * which is found by bisection in t to SENS_TOL. So about 10–20 real
- * evaluations an end; no end is ever taken from the surrogate.
+ * which is then closed by regula falsi on the objective (kept to the
+ * bracket's middle 60 %) to SENS_TOL, or SENS_TOL_REL of the end's distance
+ * from the optimum when that is wider (the seeds' agreement sought is 10 %
+ * of the width). No end is ever taken from the surrogate.
  *
  * A surrogate that misplaces the floor can only make an end too short (the
- * real objective off the floor is higher): after a failure the walk refits
- * with the failed point and tries the new floor once. The box (SENS_BOX
- * around the start and the optimum, independent of the seed) bounds a ratio
- * the objective does not: a first gear used only off the laps that count.
+ * real objective off the floor is higher). Near an end the set is a thin
+ * tube, and on a curved valley a quadratic fitted across the bend misplaces
+ * the floor by more than the tube is wide (the banana of test_optimise: the
+ * old walks stopped 11–37 % of the width short). So before a point above
+ * the limit counts as outside, a Newton step across the walk on the real
+ * objective (newton_across: probes either way along the surrogate's
+ * eigen-directions, a parabola each) looks for the floor at that t, up to
+ * SENS_POLISH times a walk, fewer when one finds the floor in place;
+ * otherwise the walk refits with the failed point and tries once. The box
+ * (SENS_BOX around the start and the optimum, independent of the seed)
+ * bounds a ratio the objective does not: a first gear used only off the laps
+ * that count.
+ *
+ * Cost (sens5, load ~15): 84 and 83 evaluations for seeds 1 and 2 on the
+ * default car (60–72 before), 64–72 on the flat valley of test_optimise.
  *
  * Every end is a real member of the set, so an interval is a lower bound of
- * the set's extent. On the flat valley of test_optimise two seeds agree to a
- * few % of the width; on the default car they do not yet (seed 1: first gear
- * 11.35–18.72, third 8.12–9.92; seed 2: 9.34–15.35 and 9.16–9.92, each seed's
- * ends members of the other's set too): the set is curved (a low third gear
- * wants a high first), and a walk that must move the other ratios far for a
- * small step of its own stops where its surrogate's floor is off.
+ * the set's extent. Not met yet: on the default car two seeds still disagree
+ * (sens5: third gear 8.049–9.904 against 9.104–9.906, second 9.255–12.875
+ * against 9.244–11.538; the first agrees, 9.36/9.34–19.28): one seed's walks
+ * find a part of the set (a low third gear with a high first and second)
+ * that the other's never reach. On the banana the Newton step makes seeds 11
+ * and 12 agree to 2.3 % of the width, but other seeds (1, 21, 31) still leave
+ * an end 13–27 % short where the old walks left 21–37 %.
  *
  * The ends run in parallel on the optimiser's team; each walk uses only the
  * history and its own evaluations, so the result does not depend on the
@@ -56,15 +70,21 @@
 
 #define MAXG SIM_MAX_GEARS
 #define SENS_BOX 1.5        /* ratios searched within start/1.5 .. 1.5·start */
-#define SENS_TOL 1e-3       /* an end is located to 0.1 % of its ratio (ln r) */
+#define SENS_TOL 1e-3       /* an end is located to 0.1 % of its ratio (ln r), or */
+#define SENS_TOL_REL 0.02   /* to this share of its distance from the optimum (ln r) */
 #define SENS_STEP0 0.0025   /* the walk's first step, ln r; doubled while inside */
 #define SENS_MAX_EVALS 32   /* real evaluations per end and round at most */
+#define SENS_AGAIN 3.0      /* an end walks again when a member lies this many tolerances beyond */
 #define SENS_ROUNDS 3       /* rounds of walks at most (see sim_opt_sensitivity) */
 #define SENS_TRUST 0.15     /* the surrogate is trusted this far (ln r) per step */
 /* the QP's pull to the last good point, loss units per (ln r)²: weak
  * beside a valley's walls (~1e4 on the default car), there to keep a
  * direction the fit finds flat (or concave) where the walk has been */
 #define SENS_RIDGE 20.0
+#define SENS_POLISH 2        /* probe rounds per walk (see probe_around) */
+#define SENS_PROBE_RISE 0.5  /* a probe's predicted rise, loss units */
+#define SENS_PROBE_MIN 1e-3  /* a probe's step, ln r, at least */
+#define SENS_PROBE_MAX 0.03  /* and at most */
 
 typedef struct {
   double y[MAXG]; /* ln r of every gear */
@@ -414,6 +434,13 @@ static int eval_at(const setup *s, int thread, const double *y, double *f) {
   return ok;
 }
 
+/* how closely an end at y_k = t is located: SENS_TOL, or SENS_TOL_REL of
+ * its distance from the optimum if that is wider (the seeds' agreement
+ * sought is 10 % of the width) */
+static double end_tol(const setup *s, int k, double t) {
+  return fmax(SENS_TOL, SENS_TOL_REL * fabs(t - s->yfix[k]));
+}
+
 /* One end: gear k in direction dir (+1 up, −1 down). Returns -1 out of memory. */
 /* The member of P (within the limit, eq. 197, the box) farthest along gear
  * k in direction dir, the best objective on a tie; -1 if none. */
@@ -429,11 +456,112 @@ static int extreme(const setup *s, const pool *P, int k, int dir) {
   return e;
 }
 
+/* A Newton step on the real objective across the walk, at y's own y_k: the
+ * other free gears are probed either way along the eigen-directions of the
+ * surrogate's Hessian (fitted around y), each step sized for a predicted rise
+ * of SENS_PROBE_RISE loss units (clamped), a parabola through each direction's
+ * three values gives its minimum (at most 2 steps out), and the sum of those
+ * moves is evaluated too. *y, *fy become the best of them all.
+ *
+ * Why: near an end the set is a thin tube (the floor's own value is close
+ * to the limit), so the other ratios must sit on the floor to a fraction of
+ * the valley's width; a walk's own points lie along its path and say nothing
+ * across it, and on a curved valley the surrogate, fitted to points along the
+ * bend, places the floor off by more than the tube is wide. With the probes
+ * a point outside the limit is called outside only when the floor across
+ * the walk is too. Every probe is a real evaluation and joins the pool.
+ * Costs 2 (nf − 1) + 1 evaluations, the last one left out (and *placed set)
+ * when no direction moves by more than a quarter of its probe step. */
+static int newton_across(const setup *s, pool *P, int thread, int k, double *y, double *fy,
+                         int *evals, int budget, int *placed) {
+  const int nf = s->nf;
+  if (nf < 2) return 0;
+  double g[MAXG], H[MAXG * MAXG];
+  int o[MAXG], n = 0;
+  for (int j = 0; j < nf; ++j)
+    if (j != k) o[n++] = j;
+  double V[MAXG * MAXG], lam[MAXG];
+  int have = !fit(s, P, y, g, H);
+  if (have) {
+    gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n), *E = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_vector *ev = gsl_vector_alloc((size_t)n);
+    gsl_eigen_symmv_workspace *ew = gsl_eigen_symmv_alloc((size_t)n);
+    have = M && E && ev && ew;
+    if (have) {
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) gsl_matrix_set(M, (size_t)a, (size_t)b, H[o[a] * nf + o[b]]);
+      gsl_eigen_symmv(M, ev, E, ew);
+      gsl_eigen_symmv_sort(ev, E, GSL_EIGEN_SORT_VAL_DESC); /* a fixed order */
+      for (int a = 0; a < n; ++a) {
+        lam[a] = gsl_vector_get(ev, (size_t)a);
+        for (int b = 0; b < n; ++b) V[a * n + b] = gsl_matrix_get(E, (size_t)b, (size_t)a);
+      }
+    }
+    if (M) gsl_matrix_free(M);
+    if (E) gsl_matrix_free(E);
+    if (ev) gsl_vector_free(ev);
+    if (ew) gsl_eigen_symmv_free(ew);
+  }
+  const double y0[MAXG] = {0}, f0 = *fy;
+  double move[MAXG] = {0}, ybest[MAXG], fbest = *fy;
+  memcpy((double *)y0, y, sizeof y0);
+  memcpy(ybest, y, sizeof ybest);
+  int moved = 0;
+  for (int a = 0; a < n && *evals < budget; ++a) {
+    double v[MAXG] = {0}, h = SENS_PROBE_MAX;
+    if (have) {
+      for (int b = 0; b < n; ++b) v[o[b]] = V[a * n + b];
+      if (lam[a] > 0) h = sqrt(2 * SENS_PROBE_RISE / lam[a]); /* ½ λ h² = rise, loss units */
+    } else {
+      v[o[a]] = 1;
+    }
+    h = fmin(fmax(h, SENS_PROBE_MIN), SENS_PROBE_MAX);
+    double fs[2] = {INFINITY, INFINITY};
+    for (int sg = 0; sg < 2 && *evals < budget; ++sg) {
+      point q;
+      memcpy(q.y, y0, sizeof q.y);
+      for (int j = 0; j < nf; ++j) q.y[j] += (sg ? h : -h) * v[j];
+      if (!admissible(s, q.y)) continue;
+      eval_at(s, thread, q.y, &q.f), ++*evals;
+      if (pool_add(P, &q)) return -1;
+      fs[sg] = q.f;
+      if (q.f < fbest) fbest = q.f, memcpy(ybest, q.y, sizeof ybest);
+    }
+    /* the parabola through (−h, f−), (0, f0), (h, f+), in units of h */
+    double x = 0;
+    if (isfinite(fs[0]) && isfinite(fs[1]) && isfinite(f0)) {
+      double c2 = fs[0] - 2 * f0 + fs[1];
+      x = c2 > 0 ? 0.5 * (fs[0] - fs[1]) / c2 : (fs[1] < fs[0] ? 2 : -2);
+    } else if (isfinite(fs[0]) || isfinite(fs[1])) {
+      x = isfinite(fs[1]) && (!isfinite(fs[0]) || fs[1] < fs[0]) ? 1 : -1;
+    }
+    x = fmin(fmax(x, -2), 2);
+    for (int j = 0; j < nf; ++j) move[j] += x * h * v[j];
+    /* a move of a quarter probe step or less: the floor was there already */
+    moved |= fabs(x) > 0.25;
+  }
+  *placed = !moved;
+  if (moved && *evals < budget) {
+    point q;
+    for (int j = 0; j < MAXG; ++j) q.y[j] = y0[j] + move[j];
+    /* eq. (197) or the box in the way: back towards y0 until admissible */
+    for (int h = 0; h < 6 && !admissible(s, q.y); ++h)
+      for (int j = 0; j < nf; ++j) q.y[j] = y0[j] + 0.5 * (q.y[j] - y0[j]);
+    if (admissible(s, q.y)) {
+      eval_at(s, thread, q.y, &q.f), ++*evals;
+      if (pool_add(P, &q)) return -1;
+      if (q.f < fbest) fbest = q.f, memcpy(ybest, q.y, sizeof ybest);
+    }
+  }
+  memcpy(y, ybest, sizeof ybest), *fy = fbest;
+  return 0;
+}
+
 /* One end: gear k in direction dir (+1 up, −1 down), from the pool hist;
  * the walk's own evaluations are added to *mine. Returns 0, -1 out of
  * memory, -2 when hist has no member of the set. */
-static int walk(const setup *s, const pool *hist, int thread, int k, int dir, walk_result *out,
-                pool *mine) {
+static int walk(const setup *s, const pool *hist, int thread, int k, int dir, int again,
+                walk_result *out, pool *mine) {
   pool P = {0};
   for (int i = 0; i < hist->n; ++i)
     if (pool_add(&P, &hist->v[i])) return free(P.v), -1;
@@ -445,8 +573,13 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
   double tlo, thi;
   int own_lo, own_hi;
   reach_of(s, k, &tlo, &thi, &own_lo, &own_hi);
-  double tlim = dir > 0 ? thi : tlo, tgood = good[k], tbad = NAN, step = SENS_STEP0;
-  int own = dir > 0 ? own_hi : own_lo, evals = 0;
+  double tlim = dir > 0 ? thi : tlo, tgood = good[k], tbad = NAN, fbad = NAN;
+  /* the first step: a quarter of the way the start already is from the
+   * optimum (the history's members say the set reaches that far), at least
+   * SENS_STEP0; on a walk again, from another walk's member near its end,
+   * 4 tolerances; doubled while inside */
+  double step = fmax(SENS_STEP0, (again ? 4 * end_tol(s, k, tgood) : 0.25 * fabs(tgood - s->yfix[k])));
+  int own = dir > 0 ? own_hi : own_lo, evals = 0, polishes = 0;
   out->limit = SIM_SENS_OBJECTIVE;
   while (evals < SENS_MAX_EVALS) {
     double t;
@@ -458,8 +591,13 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
       t = tgood + dir * step;
       if (dir * (t - tlim) >= 0) t = tlim;
     } else {
-      if (fabs(tbad - tgood) < SENS_TOL) break;
-      t = 0.5 * (tgood + tbad);
+      if (fabs(tbad - tgood) < end_tol(s, k, tgood)) break;
+      /* regula falsi on the objective between the last member and the
+       * point outside, kept to the bracket's middle 60 % (a noisy or
+       * undrivable outside point: its middle) */
+      double a = 0.5;
+      if (isfinite(fbad) && fbad > fgood) a = fmin(fmax((s->limit - fgood) / (fbad - fgood), 0.2), 0.8);
+      t = tgood + a * (tbad - tgood);
     }
     double y[MAXG], f;
     floor_at(s, &P, good, k, t, y);
@@ -467,7 +605,7 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
     point q;
     memcpy(q.y, y, sizeof q.y), q.f = f;
     if (pool_add(&P, &q)) return free(P.v), -1;
-    if (!(f <= s->limit) && evals < SENS_MAX_EVALS) {
+    if (!(f <= s->limit) && polishes >= SENS_POLISH && evals < SENS_MAX_EVALS) {
       /* the fit now knows this wall: one more try at the same t */
       double y2[MAXG], dmax = 0, f2;
       floor_at(s, &P, good, k, t, y2);
@@ -479,12 +617,21 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
         if (f2 <= s->limit) memcpy(y, y2, sizeof y), f = f2;
       }
     }
+    if (!(f <= s->limit) && polishes < SENS_POLISH && evals < SENS_MAX_EVALS) {
+      /* before this t counts as outside: a Newton step across the walk */
+      ++polishes;
+      int placed = 0;
+      if (newton_across(s, &P, thread, k, y, &f, &evals, SENS_MAX_EVALS, &placed))
+        return free(P.v), -1;
+      /* the surrogate put the floor right: it will again on this walk */
+      if (placed) polishes = SENS_POLISH;
+    }
     if (f <= s->limit) {
       tgood = t, fgood = f;
       memcpy(good, y, sizeof good);
       step *= 2;
     } else {
-      tbad = t;
+      tbad = t, fbad = f;
     }
   }
   /* out of evaluations before the end was bracketed: the interval reaches at
@@ -501,7 +648,8 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, wa
 
 /* Round r of the walks over the tasks flagged in run[]: each from `from`,
  * its evaluations into mine[t] (emptied first). */
-static int walks(const setup *s, const pool *from, const int *run, walk_result *wr, pool *mine) {
+static int walks(const setup *s, const pool *from, const int *run, int again, walk_result *wr,
+                 pool *mine) {
   const int tasks = 2 * s->nf;
   int rc_of[2 * MAXG] = {0};
   int nt = par_threads(s->p->threads, tasks);
@@ -510,7 +658,7 @@ static int walks(const setup *s, const pool *from, const int *run, walk_result *
     if (!run[t]) continue;
     mine[t].n = 0;
     walk_result w;
-    rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, &w, &mine[t]);
+    rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, again, &w, &mine[t]);
     int evals = wr[t].evals; /* a second round adds to the first's */
     if (!rc_of[t]) wr[t] = w, wr[t].evals += evals;
   }
@@ -599,19 +747,19 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
   memset(mine, 0, sizeof mine);
   int run[2 * MAXG], rc = 0;
   for (int t = 0; t < tasks; ++t) run[t] = 1;
-  rc = walks(&s, &hist, run, wr, mine);
+  rc = walks(&s, &hist, run, 0, wr, mine);
   if (!rc) rc = union_of(&hist, mine, tasks, &all);
   for (int round = 2; round <= SENS_ROUNDS && !rc; ++round) {
     int again = 0;
     for (int t = 0; t < tasks; ++t) {
       int k = t / 2, dir = t % 2 ? 1 : -1, e = extreme(&s, &all, k, dir);
-      run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > SENS_TOL;
+      run[t] = e >= 0 && dir * (all.v[e].y[k] - wr[t].end) > SENS_AGAIN * end_tol(&s, k, wr[t].end);
       again += run[t];
     }
     if (!again) break;
     pool before = {0};
     rc = union_of(&all, NULL, 0, &before);
-    if (!rc) rc = walks(&s, &before, run, wr, mine);
+    if (!rc) rc = walks(&s, &before, run, 1, wr, mine);
     /* the union again: the earlier rounds' points and this round's walks
      * (mine[t] of a task not run holds points already in before) */
     for (int t = 0; t < tasks && !rc; ++t)
