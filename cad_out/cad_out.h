@@ -85,13 +85,14 @@ dogbox_status cad_mesh_write(const char *path, const char *format, const geartoo
 dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const geartooth_outline *o,
                                   double width, double dog_height, double backcut, double tol,
                                   cad_mesh_stats *st, dogbox_error *err);
-/* A dog ring (geartooth_ring_outline_make): its body 0..width and the dogs
- * standing dog_height proud of the faces in faces (bit 1: z = width, bit 2:
- * z = 0; a ring carries dogs towards each gear it engages), back-cut as
- * above from each face. */
-dogbox_status cad_mesh_write_ring(const char *path, const char *format, const geartooth_outline *o,
-                                  double width, double dog_height, int faces, double backcut,
-                                  double tol, cad_mesh_stats *st, dogbox_error *err);
+/* A body with dogs on the faces in faces (bit 1: z = width, bit 2: z = 0):
+ * a dog ring (geartooth_ring_outline_make), which carries dogs towards each
+ * gear it engages, or a sliding gear that engages gears on both sides
+ * (geartooth_outline.dog_faces 3). Its body 0..width and the dogs standing
+ * dog_height proud of those faces, back-cut as above from each face. */
+dogbox_status cad_mesh_write_dog_faces(const char *path, const char *format, const geartooth_outline *o,
+                                       double width, double dog_height, int faces, double backcut,
+                                       double tol, cad_mesh_stats *st, dogbox_error *err);
 
 /* VTK XML unstructured grid (.vtu, ASCII) of a tetrahedral mesh with the
  * displacement, the stress tensor and von Mises and largest principal
@@ -160,7 +161,8 @@ dogbox_status cad_step_read_info(const char *path, cad_step_info *info, dogbox_e
  * STEP AP214, mm: the outline's exact lines and arcs, and each tooth curve
  * (flank, fillet) as one B-spline within tol / 2 of it, extruded
  * to width, the dogs (layer DOGS) dog_height proud of the face z = width
- * (bit 1 of dog_faces; a gear: 1) and of z = 0 (bit 2: a ring's other face), fused;
+ * (bit 1 of dog_faces; a gear: 1) and of z = 0 (bit 2: a ring's other face, or a
+ * sliding gear's that engages gears on both sides: geartooth_outline.dog_faces), fused;
  * the drive flanks back-cut by backcut as cad_mesh_write_dogs has them (the
  * ruled faces between the two sections). Fails unless the
  * result is one solid that BRepCheck_Analyzer accepts; made: its solids,

@@ -305,9 +305,9 @@ dogbox_status cad_mesh_write_dogs(const char *path, const char *format, const ge
   return mesh_dogs(path, format, o, width, dog_height, 1, backcut, tol, st, err);
 }
 
-dogbox_status cad_mesh_write_ring(const char *path, const char *format, const geartooth_outline *o,
-                                  double width, double dog_height, int faces, double backcut,
-                                  double tol, cad_mesh_stats *st, dogbox_error *err) {
+dogbox_status cad_mesh_write_dog_faces(const char *path, const char *format, const geartooth_outline *o,
+                                       double width, double dog_height, int faces, double backcut,
+                                       double tol, cad_mesh_stats *st, dogbox_error *err) {
   return mesh_dogs(path, format, o, width, dog_height, faces, backcut, tol, st, err);
 }
 

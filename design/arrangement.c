@@ -475,7 +475,15 @@ dogbox_status design_ring_outline(const design_car *car, const design_arrangemen
   /* a ring's loaded flanks face +φ on both faces (design_drive_side's model:
    * the ring's own frame is the shafts', its z = width face to the right) */
   bp.drive_side = 1;
+  bp.dog_faces = design_ring_faces(&a->sliders[s]);
   return geartooth_ring_outline_make(a->ring_outer, &bp, out, err);
+}
+
+int design_ring_faces(const design_drum_slider *sl) {
+  int f = 0;
+  for (size_t k = 0; k < sl->engages_len; ++k)
+    f |= sl->engages[k] == sl->between[0] ? 2 : sl->engages[k] == sl->between[1] ? 1 : 0;
+  return f;
 }
 
 void design_ring_name(const design_drum_slider *sl, char *name, size_t len) {

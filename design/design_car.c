@@ -52,6 +52,17 @@ static int position_of(const design_car *car, int g) {
   return -1;
 }
 
+/* the sides of a sliding gear at position pos that it engages gears on */
+enum { SIDE_LEFT = 1, SIDE_RIGHT = 2 };
+static int slider_sides(const design_car *car, const design_drum_slider *sl, int pos) {
+  int sides = 0;
+  for (size_t e = 0; e < sl->engages_len; ++e) {
+    int q = position_of(car, sl->engages[e]);
+    if (q >= 0 && q != pos) sides |= q > pos ? SIDE_RIGHT : SIDE_LEFT;
+  }
+  return sides;
+}
+
 /* Which flank of gear g's dogs or pockets drives (geartooth_body_params.
  * drive_side), in the gear's own frame: its dogs or the face it is engaged
  * from are at z = width.
@@ -65,7 +76,11 @@ static int position_of(const design_car *car, int g) {
  * Seen from its engaging face a part facing left (−x) is mirrored: a free
  * gear with its slider on its right faces +x and keeps −φ (−1), one with the
  * slider on its left +1; a sliding gear engaging to its right +1, to its
- * left −1. 0 when gear g is engaged by no slider of the car's drum. */
+ * left −1; one that engages gears on both sides carries dogs on both faces
+ * and is drawn unmirrored, its z = width face to the right: +1 on both
+ * faces, for the same part turns the same way whichever gear it engages
+ * (the free gears on its shaft drive it, or it drives them, either side).
+ * 0 when gear g is engaged by no slider of the car's drum. */
 int design_drive_side(const design_car *car, int k, int gear) {
   int g = k + 1, shaft = gear; /* gear 0 (pinion) on the input shaft, 1 on the output */
   int pos = position_of(car, g);
@@ -73,8 +88,10 @@ int design_drive_side(const design_car *car, int k, int gear) {
     const design_drum_slider *sl = &car->shiftdrum.sliders[s];
     if (sl->shaft != shaft) continue;
     if (!sl->ring && sl->gear == g && sl->engages_len > 0) { /* the sliding gear itself */
-      int e = position_of(car, sl->engages[0]);
-      return e < 0 ? 0 : e > pos ? 1 : -1;
+      /* one that engages gears on both sides is drawn in the shafts' frame
+       * (its z = width face to the right, design_dog_faces): +φ on both faces */
+      int sides = slider_sides(car, sl, pos);
+      return sides == 0 ? 0 : sides == SIDE_LEFT ? -1 : 1;
     }
     for (size_t i = 0; i < sl->engages_len; ++i) {
       if (sl->engages[i] != g) continue;
@@ -88,10 +105,40 @@ int design_drive_side(const design_car *car, int k, int gear) {
   return 0;
 }
 
+int design_dog_faces(const design_car *car, int k, int gear) {
+  int g = k + 1, pos = position_of(car, g);
+  for (size_t s = 0; pos >= 0 && s < car->shiftdrum.n_sliders; ++s) {
+    const design_drum_slider *sl = &car->shiftdrum.sliders[s];
+    if (!sl->ring && sl->gear == g && sl->shaft == gear)
+      return slider_sides(car, sl, pos) == (SIDE_LEFT | SIDE_RIGHT) ? 3 : 1;
+  }
+  return 1;
+}
+
+int design_dog_face_gear(const design_car *car, int k, int gear, int face, int *right) {
+  int g = k + 1, pos = position_of(car, g);
+  *right = 0;
+  for (size_t s = 0; pos >= 0 && s < car->shiftdrum.n_sliders; ++s) {
+    const design_drum_slider *sl = &car->shiftdrum.sliders[s];
+    if (sl->ring || sl->gear != g || sl->shaft != gear) continue;
+    int two = slider_sides(car, sl, pos) == (SIDE_LEFT | SIDE_RIGHT);
+    if (!two && face != 1) return 0;
+    for (size_t e = 0; e < sl->engages_len; ++e) {
+      int q = position_of(car, sl->engages[e]);
+      if (q < 0 || q == pos) continue;
+      /* two faces: z = width looks right, z = 0 left; one: z = width looks
+       * at its gear, whichever side */
+      if (!two || (face == 1) == (q > pos)) return *right = q > pos, sl->engages[e];
+    }
+  }
+  return 0;
+}
+
 geartooth_body_params design_car_gear_body(const design_car *car, int k, int gear) {
   const design_gear_pair *gp = &car->gears.pairs[k];
   geartooth_body_params b = design_car_body(car, gp->body[gear]);
   b.drive_side = design_drive_side(car, k, gear);
+  if (gp->body[gear] == GEARTOOTH_BODY_DOGS) b.dog_faces = design_dog_faces(car, k, gear);
   b.feature_r_in = gp->band[gear][0], b.feature_r_out = gp->band[gear][1];
   /* pockets are wider than the dogs by the engagement window (§7.2) */
   if (gp->body[gear] == GEARTOOTH_BODY_POCKETS) b.feature_angle += car->gear_body.engagement_window;

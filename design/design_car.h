@@ -194,6 +194,15 @@ geartooth_body_params design_car_gear_body(const design_car *car, int k, int gea
  * geartooth_body_params.drive_side: from the drum's sliders and order (the
  * model and its assumption in design_car.c); 0 if no slider engages it. */
 int design_drive_side(const design_car *car, int k, int gear);
+/* The faces pair k's gear `gear` carries dogs on, as geartooth_body_params.
+ * dog_faces: 3 (z = 0 and z = width) for a sliding gear that engages gears
+ * on both sides (the car files' slider 3 of order 2 5 3 4 1 engages 5 and
+ * 4), drawn with its z = width face to the right; else 1. */
+int design_dog_faces(const design_car *car, int k, int gear);
+/* The gear (1-based) that pair k's sliding gear `gear` engages through its
+ * dogs on face `face` (1: z = width, 2: z = 0), and *right = 1 if that gear
+ * lies to its right (towards the order's end); 0 if none does. */
+int design_dog_face_gear(const design_car *car, int k, int gear, int face, int *right);
 
 /* The gear materials a car file may name (strength.material), in the order
  * of the enumeration: "calmax", "42crmo4_qt", "18crnimo7_6"; NULL outside.

@@ -65,6 +65,10 @@ void design_arrangement_describe(const design_arrangement_result *a, char *text,
 dogbox_status design_ring_outline(const design_car *car, const design_arrangement_result *a,
                                   size_t s, geartooth_outline *out, dogbox_error *err);
 void design_ring_name(const design_drum_slider *sl, char *name, size_t len);
+/* The faces of ring slider sl that carry dogs (the outline's dog_faces):
+ * bit 2 the face z = 0 towards between[0], bit 1 the face z = width towards
+ * between[1], each when the ring engages that gear. */
+int design_ring_faces(const design_drum_slider *sl);
 
 /* ------------------------------------------------------------ the drum */
 

@@ -311,6 +311,12 @@ typedef struct {
    * and the pockets are engaged; −1 the one facing −φ; 0 none marked. A
    * dog's flank faces out of the dog, a pocket's wall out of the material. */
   int drive_side;
+  /* the faces a body with dogs carries them on: bit 1 z = width, bit 2 z = 0
+   * (a sliding gear that engages gears on both sides, thesis §7.2: 3); 0:
+   * the face z = width alone. The same dogs, drive flank and drive_side on
+   * both faces: one part turns one way under power, whichever gear it
+   * engages. Ignored for pockets. */
+  int dog_faces;
 } geartooth_body_params;
 
 typedef struct {
@@ -321,6 +327,9 @@ typedef struct {
   double dogs_area; /* exact area of all its dogs (layer DOGS), m² */
   double feature_r_in, feature_r_out; /* radial extent of pockets or dogs, m */
   double rim, hub;                    /* as built, m */
+  /* the faces its dogs stand on, as geartooth_body_params.dog_faces (1 or 3;
+   * 0 without dogs): what the STL, the STEP, the volume and the FE take */
+  int dog_faces;
 } geartooth_outline;
 
 /* The band between hub and rim that pockets or dogs of gear `gear` may use

@@ -646,6 +646,7 @@ dogbox_status geartooth_outline_make(const geartooth_pair *pair, int gear,
     }
     o->rim = pr->rf - R2;
     o->hub = R1 - Rhub;
+    if (!pocket) o->dog_faces = bp->dog_faces & 3 ? bp->dog_faces & 3 : 1;
   }
   o->area = 0;
   for (size_t k = 0; k < o->n; ++k)
@@ -694,6 +695,7 @@ dogbox_status geartooth_ring_outline_make(double r_outer, const geartooth_body_p
   }
   o->feature_r_in = R1, o->feature_r_out = R2;
   o->hub = R1 - Rhub, o->rim = r_outer - R2;
+  o->dog_faces = bp->dog_faces & 3 ? bp->dog_faces & 3 : 3;
   for (size_t k = 0; k < o->n; ++k)
     if (strcmp(o->contour[k].layer, "DOGS") != 0) o->area += geartooth_contour_area(&o->contour[k]);
     else o->dogs_area += geartooth_contour_area(&o->contour[k]);

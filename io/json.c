@@ -437,6 +437,26 @@ json_t *io_json_pair_design(const design_car *car, const design_pairs_result *pa
   json_object_set_new(o, "drive_flank_faces",
                       json_pack("[ii]", geartooth_outline_drive_facing(&gp->outline[0]),
                                 geartooth_outline_drive_facing(&gp->outline[1])));
+  /* per gear the faces its dogs stand on ([] without dogs): a sliding gear
+   * that engages gears on both sides has two, z = width towards the right
+   * one; each face's dogs engage the gear named there, and their drive
+   * flanks face as drive_flank_faces says (seen from z = width; the same
+   * plan on both faces) */
+  json_t *df = json_array();
+  for (int i = 0; i < 2; ++i) {
+    json_t *faces = json_array();
+    for (int f = 1; f <= 2 && gp->outline[i].dogs_area > 0; ++f) {
+      if (!((gp->outline[i].dog_faces ? gp->outline[i].dog_faces : 1) & f)) continue;
+      int right = 0, g = design_dog_face_gear(car, (int)k, i, f, &right);
+      json_array_append_new(faces, json_pack("{s:s,s:o,s:s,s:i}", "face", f == 1 ? "z=width" : "z=0",
+                                             "engages", g ? json_integer(g) : json_null(),
+                                             "towards", g ? (right ? "right" : "left") : "",
+                                             "drive_flank_faces",
+                                             geartooth_outline_drive_facing(&gp->outline[i])));
+    }
+    json_array_append_new(df, faces);
+  }
+  json_object_set_new(o, "dog_faces", df);
   /* the stock pair (§7.1) is rated and checked, not redrawn: no files */
   json_object_set_new(o, "stock", json_boolean(gp->stock));
   json_object_set_new(o, "tolerances", io_json_sheet(car, gp));

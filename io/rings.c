@@ -9,12 +9,7 @@
 
 #define MM 1e3
 
-int io_ring_faces(const design_drum_slider *sl) {
-  int f = 0;
-  for (size_t k = 0; k < sl->engages_len; ++k)
-    f |= sl->engages[k] == sl->between[0] ? 2 : sl->engages[k] == sl->between[1] ? 1 : 0;
-  return f;
-}
+int io_ring_faces(const design_drum_slider *sl) { return design_ring_faces(sl); }
 
 double io_ring_volume(const design_car *car, const design_drum_slider *sl,
                       const geartooth_outline *o) {
@@ -72,7 +67,7 @@ dogbox_status io_rings_write(const design_result *d, io_outdir *od, dogbox_error
     cad_mesh_stats ms;
     st = cad_dxf_write_sheet(pd, &o, car->gears.dxf_tolerance, lp, nl, &fs, err);
     if (!st)
-      st = cad_mesh_write_ring(ps, "stlb", &o, car->shiftdrum.ring_width, car->gear_body.dog_height,
+      st = cad_mesh_write_dog_faces(ps, "stlb", &o, car->shiftdrum.ring_width, car->gear_body.dog_height,
                                io_ring_faces(&a->sliders[s]), car->gear_body.dog_backcut,
                                car->gears.dxf_tolerance, &ms, err);
     if (!st) { /* and the same ring as one STEP solid */

@@ -117,6 +117,13 @@ size_t io_sheet_lines(const design_car *car, const design_pair *p, int i,
          car->gear_body.dog_backcut * 180 / M_PI, facing > 0 ? "ccw" : "cw",
          dogs ? "dog tip" : "pocket back face", h * tan(car->gear_body.dog_backcut) * MM);
   }
+  /* which faces the dogs stand on (the DXF is their plan: both faces' dogs
+   * are the DOGS outlines and their drive flanks the DRIVE lines, back-cut
+   * each from its own face) */
+  if (p->outline[i].dogs_area > 0)
+    LINE("dogs %.2f proud of %s", car->gear_body.dog_height * MM,
+         p->outline[i].dog_faces == 3 ? "both faces (z = 0 and z = width), same plan"
+                                      : "the face z = width");
 #undef LINE
   return n;
 }

@@ -49,10 +49,16 @@ static dogbox_status unwrite(written_files *w, dogbox_status st) {
   return st;
 }
 
+/* the faces gear `gear`'s dogs stand on: z = width, and z = 0 too for a
+ * sliding gear that engages gears on both sides (design_dog_faces) */
+static int dog_faces(const design_pair *p, int gear) {
+  return p->outline[gear].dog_faces ? p->outline[gear].dog_faces : 1;
+}
+
 double io_gear_volume(const design_car *car, const design_pair *p, int gear) {
-  /* the dogs on the face z = width, the drive flanks back-cut (cad_out.h) */
-  return geartooth_outline_volume(&p->outline[gear], p->face_width, car->gear_body.dog_height, 1,
-                                  tan(car->gear_body.dog_backcut));
+  /* the dogs on their faces, the drive flanks back-cut (cad_out.h) */
+  return geartooth_outline_volume(&p->outline[gear], p->face_width, car->gear_body.dog_height,
+                                  dog_faces(p, gear), tan(car->gear_body.dog_backcut));
 }
 
 /* gear i of pair k (1-based) as one STEP solid */
@@ -61,8 +67,9 @@ static dogbox_status gear_step(const design_car *car, const design_pair *s, size
   char product[64];
   snprintf(product, sizeof product, "dogbox gear %zu-%d", k, i + 1);
   cad_step_info made;
-  return cad_body_step(path, product, &s->outline[i], s->face_width, car->gear_body.dog_height, 1,
-                       car->gear_body.dog_backcut, car->gears.dxf_tolerance, &made, err);
+  return cad_body_step(path, product, &s->outline[i], s->face_width, car->gear_body.dog_height,
+                       dog_faces(s, i), car->gear_body.dog_backcut, car->gears.dxf_tolerance, &made,
+                       err);
 }
 
 dogbox_status io_pair_step(const design_car *car, const design_pair *s, size_t k,
@@ -124,9 +131,10 @@ dogbox_status io_pair_files(const design_car *car, const design_pair *s, const c
     }
     cad_mesh_stats ms;
     if (stl && stl[i]) {
-      if ((st = cad_mesh_write_dogs(stl[i], "stlb", &s->outline[i], s->face_width,
-                                    car->gear_body.dog_height, car->gear_body.dog_backcut,
-                                    car->gears.dxf_tolerance, &ms, err)))
+      if ((st = cad_mesh_write_dog_faces(stl[i], "stlb", &s->outline[i], s->face_width,
+                                         car->gear_body.dog_height, dog_faces(s, i),
+                                         car->gear_body.dog_backcut, car->gears.dxf_tolerance, &ms,
+                                         err)))
         return unwrite(&w, st);
       wrote(&w, stl[i]);
     }

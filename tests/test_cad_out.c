@@ -36,14 +36,14 @@ typedef struct {
 
 static const gear_case CASES[] = {
     {"stock first pair, pockets in the wheel", 62.5e-3, 0.2011, 20, 1.0, 1.25, 0.38, 14, 36,
-     {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0},
-      {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0, -1}}},
+     {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0, 0},
+      {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0, -1, 0}}},
     {"25 degrees, short rack, spline bore, dogs", 62.5e-3, 0.35, 25, 0.9, 1.2, 0.25, 17, 32,
-     {{16e-3, 6, 20e-3, 4e-3, 3e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0},
-      {22e-3, 8, 26e-3, 4e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 4, 30 * DEG, 4e-3, 0, 0, 1}}},
+     {{16e-3, 6, 20e-3, 4e-3, 3e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0, 0},
+      {22e-3, 8, 26e-3, 4e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 4, 30 * DEG, 4e-3, 0, 0, 1, 0}}},
     {"negative pinion shift, fillets meeting in the space", 60e-3, -0.1, 20, 1.0, 1.4, 0.39, 30,
-     31, {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0},
-          {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 6, 30 * DEG, 4e-3, 0, 0, -1}}},
+     31, {{20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0, 0},
+          {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 6, 30 * DEG, 4e-3, 0, 0, -1, 0}}},
 };
 
 /* this program's scratch folder (test_util.h), for the files it writes */
@@ -322,6 +322,33 @@ static void step_solids_with_the_outline_volume(void **state) {
         if (!(fabs(ms.volume - ex) < 2e-4 * ex))
           fail_msg("%s gear %d back-cut: STL %.9g m³, exact %.9g m³", CASES[k].name, i + 1, ms.volume, ex);
         unlink(sp);
+        /* a sliding gear that engages gears on both sides: the same dogs on
+         * z = 0 too, back-cut from that face (one solid; the second face
+         * adds exactly the first face's dogs) */
+        if (CASES[k].body[i].feature == GEARTOOTH_BODY_DOGS) {
+          double ex3 = geartooth_outline_volume(&o[i], w, h, 3, tan(hook));
+          assert_true(fabs((ex3 - ex) - (ex - o[i].area * w)) < 1e-12 * ex3);
+          if (cad_body_step(path, "test gear", &o[i], w, h, 3, hook, tol, &made, &ce) != 0)
+            fail_msg("%s gear %d, dogs on both faces: %s", CASES[k].name, i + 1, ce.msg);
+          if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
+          assert_int_equal(back.solids, 1);
+          assert_true(back.valid);
+          if (!(fabs(back.volume - ex3) < 1e-4 * ex3))
+            fail_msg("%s gear %d, dogs on both faces: STEP %.9g m³, exact %.9g m³", CASES[k].name,
+                     i + 1, back.volume, ex3);
+          if (cad_mesh_write_dog_faces(sp, "stlb", &o[i], w, h, 3, hook, tol, &ms, &ce) != 0)
+            fail_msg("%s", ce.msg);
+          const struct aiScene *sc = aiImportFile(sp, 0);
+          if (!sc) fail_msg("assimp cannot read %s", sp);
+          if (!closed_and_oriented(sc->mMeshes[0]))
+            fail_msg("%s gear %d, dogs on both faces: the STL is not closed and oriented",
+                     CASES[k].name, i + 1);
+          aiReleaseImport(sc);
+          if (!(fabs(ms.volume - ex3) < 2e-4 * ex3))
+            fail_msg("%s gear %d, dogs on both faces: STL %.9g m³, exact %.9g m³", CASES[k].name,
+                     i + 1, ms.volume, ex3);
+          unlink(sp);
+        }
       }
       assert_true((o[i].dogs_area > 0) == (CASES[k].body[i].feature == GEARTOOTH_BODY_DOGS));
       unlink(path);
@@ -331,7 +358,7 @@ static void step_solids_with_the_outline_volume(void **state) {
   }
   /* a ring of 35 mm radius on a 6-spline shaft, 5 dogs of 36° in r 22..31 mm */
   geartooth_body_params rb = {20e-3, 6, 24e-3, 5e-3, 4e-3, 4e-3, GEARTOOTH_BODY_DOGS, 5, 36 * DEG,
-                              3e-3, 22e-3, 31e-3, 1};
+                              3e-3, 22e-3, 31e-3, 1, 0};
   geartooth_outline ring;
   if (geartooth_ring_outline_make(35e-3, &rb, &ring, &ce) != 0) fail_msg("%s", ce.msg);
   /* the dogs' area: 5 rounded sectors, less than the plain sectors */
@@ -357,7 +384,7 @@ static void step_solids_with_the_outline_volume(void **state) {
     unlink(path);
     snprintf(path, sizeof path, "/tmp/dogbox-cad-ring-%d-%d.stl", (int)getpid(), faces);
     cad_mesh_stats ms;
-    if (cad_mesh_write_ring(path, "stlb", &ring, w, h, faces, hook, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
+    if (cad_mesh_write_dog_faces(path, "stlb", &ring, w, h, faces, hook, tol, &ms, &ce) != 0) fail_msg("%s", ce.msg);
     const struct aiScene *sc = aiImportFile(path, 0);
     if (!sc) fail_msg("assimp cannot read %s", path);
     const struct aiMesh *me = sc->mMeshes[0];

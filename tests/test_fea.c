@@ -345,7 +345,7 @@ static void dog_gear(int dogs, fea_element type, double mesh, double root, int l
   dogbox_error ge;
   assert_int_equal(geartooth_free_module(62.5e-3, 14, 36, 0.2011, &rk, &lim, p, &ge), 0);
   geartooth_body_params b = {20e-3, 0, 0, 0, 4e-3, 4e-3, dogs ? GEARTOOTH_BODY_DOGS : GEARTOOTH_BODY_POCKETS,
-                             5, 36 * M_PI / 180, 4e-3, 0, 0, 0};
+                             5, 36 * M_PI / 180, 4e-3, 0, 0, 0, 0};
   assert_int_equal(geartooth_outline_make(p, 1, &b, o, &ge), 0);
   fea_gear_params g = {12e-3, mesh, root, layers, type, 250.0, dogs ? FEA_DRIVE_DOGS : FEA_DRIVE_POCKETS,
                        STEEL, 5e-3};

@@ -134,7 +134,7 @@ static void fillet_joins_root_and_flank(void **state) {
     assert_true(fabs(psi - geartooth_flank_psi(&pr, r)) < 1e-12);
     /* tangents through segments: compare directions numerically */
     geartooth_outline o;
-    geartooth_body_params b = {10e-3, 0, 0, 0, 2e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0};
+    geartooth_body_params b = {10e-3, 0, 0, 0, 2e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0, 0};
     if (geartooth_outline_make(&p, 0, &b, &o, &err) != 0) fail_msg("%s", err.msg);
     const geartooth_contour *c = &o.contour[0];
     int corners = 0;
@@ -168,7 +168,7 @@ static double shoelace(const double *pts, long n) {
 static void outline_area(void **state) {
   (void)state;
   geartooth_pair p = make(2.5e-3, 36, 14, -0.2, 0.2, 0, &ISO53A);
-  geartooth_body_params b = {20e-3, 6, 26e-3, 5e-3, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0, -1};
+  geartooth_body_params b = {20e-3, 6, 26e-3, 5e-3, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0, -1, 0};
   geartooth_outline o;
   dogbox_error err;
   if (geartooth_outline_make(&p, 0, &b, &o, &err) != 0) fail_msg("%s", err.msg);
@@ -226,7 +226,7 @@ static void bad_inputs(void **state) {
   /* an undercut pinion has no outline */
   geartooth_pair q = make(2.5e-3, 10, 36, 0.0, 0, 0, &ISO53A);
   geartooth_outline o;
-  geartooth_body_params b = {8e-3, 0, 0, 0, 2e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0};
+  geartooth_body_params b = {8e-3, 0, 0, 0, 2e-3, 4e-3, GEARTOOTH_BODY_NONE, 0, 0, 4e-3, 0, 0, 0, 0};
   assert_int_equal(geartooth_outline_make(&q, 0, &b, &o, &err), DOGBOX_BAD_INPUT);
   assert_non_null(strstr(err.msg, "undercut"));
   /* a pointed tip */
@@ -234,7 +234,7 @@ static void bad_inputs(void **state) {
   assert_false(q.checks[GEARTOOTH_CHECK_TIP_THICKNESS].pass);
   /* pockets that do not fit under a small gear */
   q = make(2.5e-3, 14, 36, 0.2, -0.2, 0, &ISO53A);
-  geartooth_body_params bp = {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0, -1};
+  geartooth_body_params bp = {20e-3, 0, 0, 0, 4e-3, 4e-3, GEARTOOTH_BODY_POCKETS, 5, 36 * DEG, 4e-3, 0, 0, -1, 0};
   assert_int_equal(geartooth_outline_make(&q, 0, &bp, &o, &err), DOGBOX_BAD_INPUT);
   assert_non_null(strstr(err.msg, "do not fit"));
   /* a bore larger than the root circle */
@@ -260,7 +260,7 @@ static void backcut_section(void **state) {
               {GEARTOOTH_BODY_POCKETS, 1}};
   for (size_t r = 0; r < sizeof rows / sizeof *rows; ++r) {
     geartooth_body_params b = {20e-3, 0, 0, 0, 4e-3, 4e-3, rows[r].f, 5, 36 * DEG, 4e-3, 0, 0,
-                               rows[r].side};
+                               rows[r].side, 0};
     geartooth_outline o;
     if (geartooth_outline_make(&q, 0, &b, &o, &err)) fail_msg("%s", err.msg);
     assert_int_equal(geartooth_outline_drive_facing(&o), rows[r].side);
