@@ -37,16 +37,29 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
                                                : FEA_DRIVE_BORE;
   /* A sliding gear's dogs carry the torque of the gear they engage, not its
    * own pair's (in first gear the slider next to gear 1 on the output shaft
-   * carries gear 1's wheel torque): the largest over its engagements. */
+   * carries gear 1's wheel torque). Each engagement is a load case: its
+   * torque on the dogs of the face towards that gear. The model holds the
+   * dogs of one face, loaded (fea.h); the engagement through the other face
+   * of a gear with dogs on both (design_dog_faces) is its mirror image
+   * z → width − z, which maps the mesh force across the width, the bore's
+   * reaction and the dogs' tangential pressure onto themselves. So one solve
+   * at the largest torque gives every case, the model being linear: σ_e =
+   * σ · T_e / T (design_body_cases_of). */
   g->engaged = 0;
   for (size_t s = 0; g->drive == FEA_DRIVE_DOGS && s < car->shiftdrum.n_sliders; ++s) {
     const design_drum_slider *sl = &car->shiftdrum.sliders[s];
     if (sl->ring || sl->gear != pair + 1 || sl->shaft != gear) continue;
-    for (size_t e = 0; e < sl->engages_len; ++e) {
+    for (size_t e = 0; e < sl->engages_len && g->n_cases < 2; ++e) {
       int t = sl->engages[e] - 1;
       if (t < 0 || (size_t)t >= car->gears.n_pairs) continue;
       const int *zt = car->gears.pairs[t].teeth;
       double Tt = gear == 0 ? Tp : Tp * zt[1] / zt[0];
+      design_engagement_case *c = &g->cases[g->n_cases++];
+      c->gear = t + 1, c->torque = Tt, c->face = 0;
+      for (int f = 1; f <= 2 && !c->face; ++f) {
+        int right;
+        if (design_dog_face_gear(car, pair, gear, f, &right) == t + 1) c->face = f;
+      }
       if (!g->engaged || Tt > g->torque) g->torque = Tt, g->engaged = t + 1;
     }
   }
@@ -77,6 +90,8 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
   }
   g->body_max = fea_gear_body_max(&g->model, &g->result, NULL);
   g->safety_factor = g->yield / g->result.max_von_mises;
+  for (int c = 0; c < g->n_cases; ++c) /* linear: each case scales the solved one */
+    g->cases[c].max_von_mises = g->result.max_von_mises * g->cases[c].torque / g->torque;
   g->have = 1;
   dogbox_progress(ctx, "body", 2, 2, "%zu dofs, %.0f MPa, %.2f s", g->result.dofs,
                   g->result.max_von_mises / 1e6, design_now() - t0);
@@ -98,6 +113,8 @@ dogbox_status design_body_summary_of(const design_body_model *g, int z, design_b
   const fea_result *r = &g->result;
   s->pair = g->pair, s->gear = g->gear, s->z = z, s->torque = g->torque, s->drive = g->drive;
   s->engaged = g->engaged;
+  s->n_cases = g->n_cases;
+  memcpy(s->cases, g->cases, sizeof s->cases);
   s->yield = g->yield, s->safety_factor = g->safety_factor;
   s->nodes = g->model.mesh.n_nodes, s->elements = g->model.mesh.n_elements, s->dofs = r->dofs;
   s->max_von_mises = r->max_von_mises, s->body_max = g->body_max;

@@ -90,12 +90,27 @@ dogbox_status design_drum(dogbox_ctx *ctx, const design_car *car, const design_d
 
 /* --------------------------------------------------------- the gear bodies */
 
+/* One engagement of a sliding gear: the gear it engages (1-based), the
+ * torque its dogs carry then (N·m), the face they stand on (1: z = width, 2:
+ * z = 0) and the largest von Mises stress in that load case (Pa). */
+typedef struct {
+  int gear;
+  double torque;
+  int face;
+  double max_von_mises;
+} design_engagement_case;
+
 /* One gear body, meshed, loaded and solved: the model of fea.h kept whole
  * (for VTU and CalculiX decks). */
 typedef struct {
   int pair, gear;       /* 0-based pair, 0 pinion / 1 wheel */
   double torque;        /* N·m; a sliding gear's: that of the gear its dogs engage (the largest) */
   int engaged;          /* a sliding gear: the 1-based gear whose torque it carries; else 0 */
+  /* a sliding gear's load cases, one per gear it engages (two for one that
+   * engages gears on both sides): the gear, its torque and the face
+   * (1 z = width, 2 z = 0) whose dogs carry it; see design_body */
+  design_engagement_case cases[2];
+  int n_cases;
   fea_drive drive;      /* pockets or dogs: engaged through them; else fixed, at the bore */
   double yield;         /* Pa */
   fea_material elastic; /* E, ν as the solve used them */
@@ -124,6 +139,8 @@ typedef struct {
   int z;
   double torque;
   int engaged; /* see design_body_model */
+  design_engagement_case cases[2];
+  int n_cases;
   fea_drive drive;
   double yield, safety_factor;
   size_t nodes, elements, dofs;

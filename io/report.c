@@ -434,7 +434,9 @@ static void bodies(FILE *f, const design_car *car, const design_bodies_result *b
              "width), loaded at the engine's largest torque: the mesh force as pressure on one "
              "flank around the pitch circle, the drive torque on the loaded walls of the dog "
              "pockets (gears with pockets), on the dogs (sliding gears: the torque of the gear "
-             "they engage, the largest of their engagements) or on the bore (gears fixed to the "
+             "they engage, the largest of their engagements; one that engages gears on both sides "
+             "lists each engagement as a load case with its safety, the dogs of the face towards "
+             "that gear loaded) or on the bore (gears fixed to the "
              "shaft), the "
              "bearing reaction on the bore; self-equilibrated loads on a 3-2-1 support. The "
              "largest von Mises stress is compared with the yield strength of the material; "
@@ -445,8 +447,16 @@ static void bodies(FILE *f, const design_car *car, const design_bodies_result *b
           car->fea.quadratic ? "TET10" : "TET4");
   for (size_t k = 0; k < b->n; ++k) {
     const design_body_summary *s = &b->body[k];
-    char drive[64];
-    if (s->engaged)
+    char drive[160];
+    if (s->n_cases > 1) { /* every engagement is a load case */
+      size_t q = (size_t)snprintf(drive, sizeof drive, "%s", fea_drive_name(s->drive));
+      for (int c = 0; c < s->n_cases && q < sizeof drive; ++c)
+        q += (size_t)snprintf(drive + q, sizeof drive - q, "%s gear %d %.1f N·m (%s) S %.2f",
+                              c ? ";" : " (engaging", s->cases[c].gear, s->cases[c].torque,
+                              s->cases[c].face == 2 ? "z = 0" : "z = width",
+                              s->yield / s->cases[c].max_von_mises);
+      if (q < sizeof drive) snprintf(drive + q, sizeof drive - q, ")");
+    } else if (s->engaged)
       snprintf(drive, sizeof drive, "%s (engaging gear %d)", fea_drive_name(s->drive), s->engaged);
     else
       snprintf(drive, sizeof drive, "%s", fea_drive_name(s->drive));

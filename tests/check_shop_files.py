@@ -13,6 +13,11 @@ report_design fixtures of tests/CMakeLists.txt):
   vertices merged to 0.1 µm, is used by exactly two triangles in opposite
   directions (closed and oriented: watertight), and its volume is
   results.json's exact one (outline area × width + dogs) within 0.1 %;
+- a sliding gear's dogs: on the faces results.json names (both, for one
+  that engages gears on both sides), each face towards the gear it engages,
+  whose body has pockets; the slider's and its gears' drive flanks face the
+  ways design_drive_side gives; its DXF holds the dogs and DRIVE lines once
+  (the plan of both faces) and its data sheet names the faces;
 - STEP (STEP_READ, tests/step_read.cpp: OpenCASCADE's STEPControl_Reader in
   a program that does not link libdogbox, one run for all files): one solid that BRepCheck_Analyzer
   accepts, its volume within 0.1 % of the exact one and of the STL's, its
@@ -164,6 +169,54 @@ def flank_checks(name, path, hook, faces, regions):
                    max(abs(a) for a, _, _ in fl), hook, faces))
 
 
+def slider_checks(d, r, k, i, name, dfaces, faces, hook, nfeat):
+    """A sliding gear (gear i of pair k+1, its dogs on the faces dfaces of
+    results.json): each face engages a gear of its shaft on the side it
+    looks to (two faces: z = 0 the left one, z = width the right one), whose
+    body has pockets. In the shafts' frame the slider's loaded flanks face
+    +phi and the free gear's -phi (design_drive_side), so seen from its own
+    z = width face the slider's face +1 if that face looks right, else -1,
+    and a free gear right of it +1, left of it -1 (it faces the slider with
+    its z = width face turned round). Its DXF holds the dogs once, their
+    drive flanks on DRIVE, and the data sheet names the faces."""
+    sides = sorted(f['towards'] for f in dfaces)
+    if len(dfaces) == 2:
+        check(sides == ['left', 'right'] and dfaces[0]['engages'] != dfaces[1]['engages'],
+              '%s: its two dog faces engage a gear on each side (got %s)' % (name, dfaces))
+    for f in dfaces:
+        g = f['engages']
+        check(isinstance(g, int) and 1 <= g <= len(r['gears']), '%s: face %s engages a gear (%s)' % (name, f['face'], g))
+        if not isinstance(g, int):
+            continue
+        gj = r['gears'][g - 1]
+        check(gj['body'][i] == 'pockets', 'gear%d-%d, engaged by %s, has pockets (got %s)' % (g, i + 1, name, gj['body'][i]))
+        if f['face'] == 'z=width' and hook > 0:
+            want = 1 if f['towards'] == 'right' else -1
+            check(faces == want, '%s: its z = width face looks %s, drive flanks face %+d (got %+d)' %
+                  (name, f['towards'], want, faces))
+        if hook > 0 and not gj.get('stock'):
+            want = 1 if f['towards'] == 'right' else -1
+            got = gj['drive_flank_faces'][i]
+            check(got == want, 'gear%d-%d, engaged by %s from its %s: drive flanks face %+d (got %+d)' %
+                  (g, i + 1, name, 'left' if want > 0 else 'right', want, got))
+        print('%-10s dogs on %-7s engage gear %d on the %s (its drive flanks %+d, the gear\'s %+d)' %
+              (name, f['face'], g, f['towards'], faces, gj['drive_flank_faces'][i]))
+    path = os.path.join(d, name + '.dxf')
+    if not os.path.isfile(path):
+        return
+    doc, aud = recover.readfile(path)
+    dogs = polylines(doc, 'DOGS')
+    drive = [e for e in doc.modelspace() if e.dxftype() == 'LINE' and e.dxf.layer == 'DRIVE']
+    check(len(dogs) == nfeat and all(p.is_closed for p in dogs),
+          '%s.dxf: %d closed DOGS (got %d)' % (name, nfeat, len(dogs)))
+    if hook > 0:
+        check(len(drive) == nfeat, '%s.dxf: %d DRIVE lines (got %d)' % (name, nfeat, len(drive)))
+    texts = [e.dxf.text for e in doc.modelspace() if e.dxftype() == 'TEXT' and e.dxf.layer == 'DATA']
+    want = 'both faces' if len(dfaces) == 2 else 'the face z = width'
+    check(any(t.startswith('dogs ') and want in t for t in texts),
+          '%s.dxf: the data sheet says the dogs stand on %s' % (name, want))
+
+
 def polylines(doc, layer):
     return [e for e in doc.modelspace() if e.dxftype() == 'POLYLINE' and e.dxf.layer == layer]
 
@@ -185,15 +238,24 @@ def main():
             name = 'gear%d-%d' % (k + 1, i + 1)
             check(name + '.step' in g['files'], 'results.json lists %s.step' % name)
             dogs = g['body'][i] == 'dogs'
-            solid_checks(d, reader, name, g['volume_mm3'][i], g['face_width_mm'] + (dog_h if dogs else 0))
-            # the back-cut: the dogs' drive flanks above the face z = width,
-            # or the pockets' walls through the width
+            # the faces its dogs stand on: z = width, and z = 0 too for a
+            # sliding gear that engages gears on both sides
+            dfaces = g['dog_faces'][i]
+            check(len(dfaces) in ((1, 2) if dogs else (0,)),
+                  '%s: dog faces %s for a body of %s' % (name, dfaces, g['body'][i]))
+            solid_checks(d, reader, name, g['volume_mm3'][i], g['face_width_mm'] + len(dfaces) * dog_h)
+            # the back-cut: the dogs' drive flanks above the face z = width
+            # (and below z = 0), or the pockets' walls through the width
             w, nfeat = g['face_width_mm'], car['gear_body']['feature_count']
             faces = g['drive_flank_faces'][i]
             if g['body'][i] in ('dogs', 'pockets') and hook > 0:
                 check(faces in (1, -1), '%s: its drive flanks are marked (got %s)' % (name, faces))
-                z = (w + 1e-3, w + dog_h) if dogs else (1e-3, w - 1e-3)
-                flank_checks(name, os.path.join(d, name + '.stl'), hook, faces, [z + (nfeat, True)])
+                regions = [(w + 1e-3, w + dog_h, nfeat, True) if f['face'] == 'z=width' else
+                           (-dog_h, -1e-3, nfeat, False) for f in dfaces] if dogs else \
+                          [(1e-3, w - 1e-3, nfeat, True)]
+                flank_checks(name, os.path.join(d, name + '.stl'), hook, faces, regions)
+            if dogs:
+                slider_checks(d, r, k, i, name, dfaces, faces, hook, nfeat)
     hook = car['gear_body']['dog_backcut_deg']
     rings = r['drum']['dog_rings']
     for ring in rings:

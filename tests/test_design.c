@@ -512,6 +512,23 @@ static void bodies(int c, design_car *car, dogbox_ctx *ctx) {
       }
       assert_true(torque > 0 && b.engaged > 0);
       if (c == 0) assert_true(fabs(b.torque - T0 * 36 / 14) < 1e-9);
+      /* the car files' slider 4 (output shaft, order 2 5 3 4 1) engages
+       * gear 3 on its left and gear 1 on its right: dogs on both faces, and
+       * each engagement a load case on the face towards its gear (z = 0
+       * towards 3, z = width towards 1), its stress the solved one's at its
+       * torque (linear); the largest case is the solved one */
+      assert_int_equal(p->pair[T[k].pair].outline[T[k].gear].dog_faces, 3);
+      assert_int_equal(b.n_cases, 2);
+      double worst = 0;
+      for (int q = 0; q < b.n_cases; ++q) {
+        const design_engagement_case *ec = &b.cases[q];
+        assert_int_equal(ec->face, ec->gear == 3 ? 2 : ec->gear == 1 ? 1 : -1);
+        const int *zt = car->gears.pairs[ec->gear - 1].teeth;
+        assert_true(rel_diff(ec->torque, T0 * zt[1] / zt[0]) < 1e-12);
+        assert_true(rel_diff(ec->max_von_mises, b.result.max_von_mises * ec->torque / b.torque) < 1e-12);
+        worst = fmax(worst, ec->max_von_mises);
+      }
+      assert_true(rel_diff(worst, b.result.max_von_mises) < 1e-12);
     }
     assert_true(rel_diff(b.torque, torque) < 1e-12);
     assert_true(rel_diff(b.safety_factor, mat.mat.yield / b.result.max_von_mises) < 1e-12);
