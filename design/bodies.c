@@ -69,7 +69,7 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
   g->elastic.E = mat->E, g->elastic.nu = mat->nu;
   fea_gear_params fp = {sp->face_width, car->fea.mesh_size, car->fea.root_size, car->fea.layers,
                         car->fea.quadratic ? FEA_TET10 : FEA_TET4, g->torque, g->drive,
-                        {mat->E, mat->nu}, car->gear_body.dog_height};
+                        {mat->E, mat->nu}, car->gear_body.dog_height, car->gear_body.dog_backcut};
   /* the context's threads (0: OpenMP's default, OMP_NUM_THREADS or one per
    * core); the answer is the same for any count (fea.h) */
   fea_solve_options so = {car->fea.solver_pcg ? FEA_SOLVER_PCG : FEA_SOLVER_DIRECT, 1e-10, 500,

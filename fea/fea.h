@@ -205,6 +205,14 @@ typedef struct {
   fea_drive drive;
   fea_material material;
   double dog_height;  /* FEA_DRIVE_DOGS: how far the dogs stand proud of the face, m */
+  /* FEA_DRIVE_DOGS: the back-cut (hook) angle of the dogs' drive flanks,
+   * rad (0: straight). The mating pocket's pressure is normal to the leaning
+   * flank, so for the same torque each dog is also pulled away from its face
+   * by tan(hook) × its tangential load (the pull that keeps it engaged);
+   * the fork holds the slider, so the pull is reacted as uniform axial
+   * shear on the bore. The dogs themselves are meshed straight: the
+   * back-cut widens them above the root only. */
+  double dog_backcut;
 } fea_gear_params;
 
 /* One gear body, meshed, loaded and solved (thesis §7.4). The loads are

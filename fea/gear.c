@@ -67,6 +67,12 @@ static void tangential(const double a[2], const double b[2], void *ctx, double t
   t[0] = -my / r, t[1] = mx / r, t[2] = 0;
 }
 
+/* unit axial shear (+z) */
+static void axial(const double a[2], const double b[2], void *ctx, double t[3]) {
+  (void)a, (void)b, (void)ctx;
+  t[0] = t[1] = 0, t[2] = 1;
+}
+
 /* cosine pressure of the shaft on the half bore facing direction R */
 static void bearing(const double a[2], const double b[2], void *ctx, double t[3]) {
   const double *R = ctx;
@@ -85,8 +91,8 @@ static double moment_z(const fea_mesh3d *m, const double *F) {
  * outline edges of the dog triangles that are radial and run outwards
  * (region on their left: the flank at the dog's clockwise end, facing
  * −e_θ), on the side walls of the levels above the face. */
-static int dog_flanks(const fea_gear_model *g, const fea_mesh2d *m2, int L, double *F,
-                      dogbox_error *err) {
+static int dog_flanks(const fea_gear_model *g, const fea_mesh2d *m2, int L, double tan_hook,
+                      double *F, dogbox_error *err) {
   size_t nt = 0, *tri = malloc(3 * (m2->n_triangles ? m2->n_triangles : 1) * sizeof *tri);
   if (!tri) return dogbox_fail(err, DOGBOX_NO_MEMORY, "fea: out of memory");
   for (size_t t = 0; t < m2->n_triangles; ++t)
@@ -130,6 +136,7 @@ static int dog_flanks(const fea_gear_model *g, const fea_mesh2d *m2, int L, doub
     double a[2], b[2];
     wall_edge(&g->mesh, faces + 3 * f, a, b);
     tangential(a, b, NULL, t + 3 * f);
+    t[3 * f + 2] = tan_hook; /* the back-cut's pull off the face z = width (fea.h) */
   }
   rc = fea_face_traction(&g->mesh, faces, nf, t, 1, F, err);
   free(t), free(faces);
@@ -304,13 +311,22 @@ dogbox_status fea_gear_model_build(const geartooth_pair *pair, int gear, const g
     goto fail_bp;
   }
   if (p->drive == FEA_DRIVE_DOGS) {
-    if (dog_flanks(out, &m2, L, unit, err) != 0) goto fail_bp;
+    if (dog_flanks(out, &m2, L, tan(p->dog_backcut), unit, err) != 0) goto fail_bp;
   } else if (load_walls(m, n2, L, p->drive == FEA_DRIVE_POCKETS ? pock : bore,
                         p->drive == FEA_DRIVE_POCKETS ? npo : nbo, tangential, NULL, unit, err) != 0) {
     goto fail_bp;
   }
   double Md = moment_z(m, unit);
   for (size_t k = 0; k < 3 * m->n_nodes; ++k) out->force[k] += p->torque / Md * unit[k];
+  if (p->drive == FEA_DRIVE_DOGS && p->dog_backcut > 0) {
+    /* the dogs' axial pull, reacted as uniform axial shear on the bore */
+    double Fz = 0, Bz = 0;
+    for (size_t k = 0; k < m->n_nodes; ++k) Fz += p->torque / Md * unit[3 * k + 2];
+    memset(unit, 0, 3 * m->n_nodes * sizeof *unit);
+    if (load_walls(m, n2, L, bore, nbo, axial, NULL, unit, err) != 0) goto fail_bp;
+    for (size_t k = 0; k < m->n_nodes; ++k) Bz += unit[3 * k + 2];
+    for (size_t k = 0; k < m->n_nodes; ++k) out->force[3 * k + 2] -= Fz / Bz * unit[3 * k + 2];
+  }
 
   /* ---- the bearing reaction: cosine pressure on the half bore facing −F_tooth */
   memset(unit, 0, 3 * m->n_nodes * sizeof *unit);

@@ -176,6 +176,21 @@ add_test(NAME test_shop_files_rgp007
                  ${DOGBOX_REPORT_DIR}/rgp007 $<TARGET_FILE:step_read>)
 set_tests_properties(test_report test_report_browser test_shop_files test_shop_files_rgp007
                      PROPERTIES FIXTURES_REQUIRED report)
+# Sliding gears that engage gears on both sides (issue 15): with a 14 mm
+# bore the default car keeps its car file's own arrangement (slider 3-1
+# engages 5 and 4, slider 4-2 engages 3 and 1), each with dogs on both
+# faces; its shop files and FE load cases read back the same way (the
+# check insists on the two two-faced sliders, so it cannot pass vacuously).
+add_test(NAME report_design_sliders
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_logged.sh ${DOGBOX_REPORT_DIR}/sliders.stderr
+                 $<TARGET_FILE:dogbox> design -o ${DOGBOX_REPORT_DIR}/sliders
+                 --set gear_body.bore_diameter_mm=14 --set optimiser.in_design=no
+                 --set fea.mesh_size_mm=10 --set fea.root_size_mm=4 --set fea.layers=2)
+set_tests_properties(report_design_sliders PROPERTIES FIXTURES_SETUP report_sliders)
+add_test(NAME test_shop_files_sliders
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_shop_files.py
+                 ${DOGBOX_REPORT_DIR}/sliders $<TARGET_FILE:step_read> --two-faced 2)
+set_tests_properties(test_shop_files_sliders PROPERTIES FIXTURES_REQUIRED report_sliders)
 
 # Every code block of the README and docs/ runs as written (tests/test_docs.py)
 add_test(NAME test_docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py

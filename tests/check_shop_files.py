@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""check_shop_files.py DIR STEP_READ — the parts a shop cuts, read back by
+"""check_shop_files.py DIR STEP_READ [--two-faced N] — the parts a shop cuts, read back by
 readers that are not dogbox's own (DIR: a `dogbox design` folder, made by the
 report_design fixtures of tests/CMakeLists.txt):
 
@@ -17,7 +17,9 @@ report_design fixtures of tests/CMakeLists.txt):
   that engages gears on both sides), each face towards the gear it engages,
   whose body has pockets; the slider's and its gears' drive flanks face the
   ways design_drive_side gives; its DXF holds the dogs and DRIVE lines once
-  (the plan of both faces) and its data sheet names the faces;
+  (the plan of both faces) and its data sheet names the faces; one with
+  dogs on both faces has an FE load case per engagement, on the face
+  towards that gear (--two-faced N: the design holds N of them);
 - STEP (STEP_READ, tests/step_read.cpp: OpenCASCADE's STEPControl_Reader in
   a program that does not link libdogbox, one run for all files): one solid that BRepCheck_Analyzer
   accepts, its volume within 0.1 % of the exact one and of the STL's, its
@@ -221,8 +223,30 @@ def polylines(doc, layer):
     return [e for e in doc.modelspace() if e.dxftype() == 'POLYLINE' and e.dxf.layer == layer]
 
 
+def fe_cases(r, k, i, name, dfaces):
+    """results.json's FE of a sliding gear with dogs on both faces: one
+    load case per engagement, on the face the shop files put towards that
+    gear, the largest the solved one."""
+    fe = [b for b in r['fea'] if b['pair'] == k + 1 and b['gear'] == i + 1]
+    if not fe:
+        return  # the FE did not run in this design
+    cases = fe[0].get('engagements', [])
+    want = sorted((f['engages'], f['face']) for f in dfaces)
+    got = sorted((c['gear'], c['face']) for c in cases)
+    check(got == want, '%s: FE load cases %s, one per face engagement %s' % (name, got, want))
+    if cases:
+        worst = max(c['max_von_mises_MPa'] for c in cases)
+        check(abs(worst - fe[0]['max_von_mises_MPa']) <= 1e-9 * worst,
+              '%s: the FE\'s worst case %.1f MPa is the solved one %.1f MPa' % (name, worst, fe[0]['max_von_mises_MPa']))
+        print('%-10s FE load cases: %s' % (name, '; '.join('gear %d %.1f N.m on %s: %.0f MPa, S %.2f' % (
+            c['gear'], c['torque_Nm'], c['face'], c['max_von_mises_MPa'], c['safety_factor']) for c in cases)))
+
+
 def main():
     d, reader = sys.argv[1], sys.argv[2]
+    # --two-faced N: the design must hold N sliding gears with dogs on both faces
+    two_faced = int(sys.argv[sys.argv.index('--two-faced') + 1]) if '--two-faced' in sys.argv else None
+    n_two = 0
     r = json.load(open(os.path.join(d, 'results.json')))
     steps = sorted(os.path.join(d, f) for f in os.listdir(d)
                    if f.endswith('.step') and f != 'drum.step')
@@ -256,6 +280,9 @@ def main():
                 flank_checks(name, os.path.join(d, name + '.stl'), hook, faces, regions)
             if dogs:
                 slider_checks(d, r, k, i, name, dfaces, faces, hook, nfeat)
+            if len(dfaces) == 2:
+                n_two += 1
+                fe_cases(r, k, i, name, dfaces)
     hook = car['gear_body']['dog_backcut_deg']
     rings = r['drum']['dog_rings']
     for ring in rings:
@@ -307,7 +334,10 @@ def main():
             regions.append((w + 1e-3, w + h, ring['dogs'], True))
         if hook > 0:
             flank_checks(name, os.path.join(d, name + '.stl'), hook, ring['drive_flank_faces'], regions)
-    print('%s: %d gears, %d dog rings checked' % (d, 2 * sum(1 for g in r['gears'] if not g.get('stock')), len(rings)))
+    if two_faced is not None:
+        check(n_two == two_faced, '%d sliding gears with dogs on both faces (got %d)' % (two_faced, n_two))
+    print('%s: %d gears (%d with dogs on both faces), %d dog rings checked' %
+          (d, 2 * sum(1 for g in r['gears'] if not g.get('stock')), n_two, len(rings)))
     if failures:
         print('%d failures' % len(failures))
         sys.exit(1)

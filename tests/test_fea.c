@@ -348,10 +348,70 @@ static void dog_gear(int dogs, fea_element type, double mesh, double root, int l
                              5, 36 * M_PI / 180, 4e-3, 0, 0, 0, 0};
   assert_int_equal(geartooth_outline_make(p, 1, &b, o, &ge), 0);
   fea_gear_params g = {12e-3, mesh, root, layers, type, 250.0, dogs ? FEA_DRIVE_DOGS : FEA_DRIVE_POCKETS,
-                       STEEL, 5e-3};
+                       STEEL, 5e-3, 0};
   *gp = g;
   dogbox_error err;
   if (fea_gear_model_build(p, 1, o, gp, gm, &err) != 0) fail_msg("%s", err.msg);
+}
+
+/* The dogs' back-cut (issue 15): at a 6° hook the mating pocket's pressure
+ * leans by 6°, so with the same tangential loads (the same torque) every dog
+ * node of the band is pulled off the face by tan 6° of its tangential load
+ * (1e-12), the bore takes the opposite axial force, the whole set stays in
+ * equilibrium (1e-9 N), and the largest stress does not fall (it prints
+ * both: on this body the largest is not at the dogs). */
+static void dog_backcut_pull(void **state) {
+  (void)state;
+  double sigma[2] = {0, 0}, hook = 6 * M_PI / 180;
+  double *fxy0 = NULL;
+  for (int cut = 0; cut < 2; ++cut) {
+    geartooth_pair p;
+    geartooth_outline o;
+    fea_gear_params gp;
+    fea_gear_model gm;
+    dogbox_error err;
+    dog_gear(1, FEA_TET4, 6e-3, 2e-3, 3, &p, &o, &gp, &gm);
+    if (cut) { /* the same model with the back-cut */
+      fea_gear_model_free(&gm);
+      gp.dog_backcut = hook;
+      if (fea_gear_model_build(&p, 1, &o, &gp, &gm, &err) != 0) fail_msg("%s", err.msg);
+    }
+    const fea_mesh3d *m = &gm.mesh;
+    double band_z = 0, band_t = 0, bore_z = 0, all_z = 0;
+    for (size_t k = 0; k < m->n_nodes; ++k) {
+      const double *x = m->xyz + 3 * k, *F = gm.force + 3 * k;
+      double r = hypot(x[0], x[1]);
+      all_z += F[2];
+      if (r >= o.feature_r_in * (1 - 1e-9) && r <= o.feature_r_out * (1 + 1e-9) && x[2] >= 12e-3 * (1 - 1e-9))
+        band_z += F[2], band_t += fabs((-x[1] * F[0] + x[0] * F[1]) / r);
+      else if (r < o.feature_r_in - o.hub * 0.5)
+        bore_z += F[2];
+    }
+    if (!cut) {
+      assert_true(fabs(band_z) < 1e-12 && fabs(bore_z) < 1e-12);
+      fxy0 = malloc(3 * m->n_nodes * sizeof *fxy0);
+      assert_non_null(fxy0);
+      memcpy(fxy0, gm.force, 3 * m->n_nodes * sizeof *fxy0);
+    } else {
+      assert_true(band_t > 0);
+      if (!(fabs(band_z - tan(hook) * band_t) < 1e-12 * band_t))
+        fail_msg("the dogs' pull %.9g N against tan(6 deg) x %.9g N", band_z, band_t);
+      assert_true(fabs(bore_z + band_z) < 1e-9 && fabs(all_z) < 1e-9);
+      for (size_t k = 0; k < m->n_nodes; ++k) /* the in-plane loads are unchanged */
+        assert_true(fabs(gm.force[3 * k] - fxy0[3 * k]) < 1e-9 &&
+                    fabs(gm.force[3 * k + 1] - fxy0[3 * k + 1]) < 1e-9);
+      free(fxy0);
+    }
+    fea_result r;
+    if (fea_solve(m, &gp.material, &gm.loads, &r, &err) != 0) fail_msg("%s", err.msg);
+    sigma[cut] = r.max_von_mises;
+    fea_result_free(&r);
+    fea_gear_model_free(&gm);
+    geartooth_outline_free(&o);
+  }
+  printf("  dogs 5 mm proud, 250 N·m: von Mises max %.1f MPa straight, %.1f MPa with the 6 deg "
+         "back-cut's pull (x %.5f)\n", sigma[0] / 1e6, sigma[1] / 1e6, sigma[1] / sigma[0]);
+  assert_true(sigma[1] >= sigma[0]);
 }
 
 static void gear_body_against_calculix(void **state) {
@@ -692,6 +752,7 @@ int main(void) {
       cmocka_unit_test(thick_cylinder_against_lame),
       cmocka_unit_test(bad_inputs),
       cmocka_unit_test(gear_body_against_calculix),
+      cmocka_unit_test(dog_backcut_pull),
       cmocka_unit_test(meshing_is_reproducible),
       cmocka_unit_test(dog_gear_mesh),
       cmocka_unit_test(pcg_against_direct),
