@@ -27,6 +27,7 @@ import csv
 import glob
 import html.parser
 import json
+import math
 import os
 import re
 import subprocess
@@ -250,6 +251,56 @@ def main():
             row = re.search(r'^\| %d→%d \|.*\| ([^|]*) \|$' % (e['gear'] - 1, e['gear']), md, re.M)
             check(row is not None and (('FAIL' in row.group(1)) != e['pass']),
                   'report row %d→%d says %s' % (e['gear'] - 1, e['gear'], row and row.group(1)))
+
+    # the dogs' contact pressure and root bending (issue 15), recounted from
+    # the verdicts' own figures and results.json: the torque is the largest
+    # of the engaged gears' at the engine's largest torque on the slider's
+    # shaft (input T, output T z2/z1), F = T / (n r_m), F_n = F / cos(hook),
+    # p = F_n / (h b), sigma = 6 F h / (b t^2) with t = beta r_m; PASS iff
+    # within yield; a ring's band b is drum.dog_rings' dog_band_mm
+    gb = r['car']['gear_body']
+    hook, beta = math.radians(gb['dog_backcut_deg']), math.radians(gb['feature_angle_deg'])
+    T_in = r['strength'][0]['torque_Nm'] if r['strength'] else None
+    rings = {'%d|%d' % tuple(x['between']): x for x in r['drum'].get('dog_rings', [])}
+    n_dog = 0
+    for what, v in ver.items():
+        m = re.match(r'dogs: (ring (\d+\|\d+)|slider (\d+)) \((input|output) shaft\) pressure$', what)
+        if not m or T_in is None:
+            continue
+        n_dog += 1
+        f = re.match(r'([\d.]+) N·m \(gear (\d+)\) on (\d+) dogs at r ([\d.]+) mm: (\d+) N each, '
+                     r'p = (\d+) MPa over ([\d.]+) × ([\d.]+) mm against yield (\d+) MPa', v['detail'])
+        check(f is not None, '%s: its figures (%r)' % (what, v['detail'][:90]))
+        if not f:
+            continue
+        T, g, n, rm, Fn, p, h, b, Y = (float(x) for x in f.groups())
+        gear = r['gears'][int(g) - 1]
+        Tg = T_in if m.group(4) == 'input' else T_in * gear['teeth'][1] / gear['teeth'][0]
+        check(abs(T - Tg) <= 0.05 + 1e-9 * Tg, '%s: %.1f N·m is gear %d\'s %.2f N·m' % (what, T, int(g), Tg))
+        if m.group(2):  # a ring: its band from drum.dog_rings
+            lo, hi = rings[m.group(2)]['dog_band_mm']
+            check(abs(b - (hi - lo)) <= 0.05 + 1e-9 and abs(rm - (lo + hi) / 2) <= 0.05 + 1e-9,
+                  '%s: band %.1f mm at r %.1f mm against the ring\'s %.2f..%.2f mm' % (what, b, rm, lo, hi))
+        # the printed r_m, h, b carry one decimal: each moves the recount by
+        # up to 0.05 mm over its size
+        e_r, e_h, e_b = 0.05 / rm, 0.05 / h, 0.05 / b
+        Fn_w = Tg / (n * rm * 1e-3) / math.cos(hook)
+        check(abs(Fn - Fn_w) <= 0.5 + (e_r + 1e-3) * Fn_w, '%s: F_n %.0f N against %.1f N' % (what, Fn, Fn_w))
+        p_w = Fn_w / (h * b)  # N / mm^2 = MPa
+        check(abs(p - p_w) <= 0.5 + (e_r + e_h + e_b + 1e-3) * p_w, '%s: p %.0f MPa against %.2f MPa' % (what, p, p_w))
+        check((v['result'] == 'PASS') == (p_w <= Y), '%s: %s at p %.1f MPa, yield %.0f' % (what, v['result'], p_w, Y))
+        vb = ver.get(what[:-len('pressure')] + 'bending')
+        fb = vb and re.search(r'= (\d+) MPa \(t ([\d.]+) mm\)', vb['detail'])
+        check(bool(fb), '%s: its bending line' % what)
+        if fb:
+            t_w = beta * rm
+            s_w = 6 * (Fn_w * math.cos(hook)) * h / (b * t_w * t_w)
+            check(abs(float(fb.group(2)) - t_w) <= 0.05 + beta * 0.05 + 1e-9 and
+                  abs(float(fb.group(1)) - s_w) <= 0.5 + (3 * e_r + e_h + e_b + 1e-3) * s_w,
+                  '%s: sigma %s MPa (t %s mm) against %.2f MPa (t %.2f mm)' % (what, fb.group(1), fb.group(2), s_w, t_w))
+            check((vb['result'] == 'PASS') == (s_w <= Y), '%s bending: %s at %.1f MPa' % (what, vb['result'], s_w))
+    check(n_dog == len(r['drum'].get('forks', [])) or not r['drum'].get('forks'),
+          'a pressure and a bending check per slider (%d for %d forks)' % (n_dog, len(r['drum'].get('forks', []))))
 
     # the design's stderr when it was kept (the fixtures: not a terminal): one
     # line per stage, numbered [k/N] over the stages run, no bar; the files
