@@ -438,6 +438,26 @@ json_t *io_json_pair_design(const design_car *car, const design_pairs_result *pa
   json_object_set_new(o, "drive_flank_faces",
                       json_pack("[ii]", geartooth_outline_drive_facing(&gp->outline[0]),
                                 geartooth_outline_drive_facing(&gp->outline[1])));
+  /* per gear the faces its dogs stand on ([] without dogs): a sliding gear
+   * that engages gears on both sides has two, z = width towards the right
+   * one; each face's dogs engage the gear named there, and their drive
+   * flanks face as drive_flank_faces says (seen from z = width; the same
+   * plan on both faces) */
+  json_t *df = json_array();
+  for (int i = 0; i < 2; ++i) {
+    json_t *faces = json_array();
+    for (int f = 1; f <= 2 && gp->outline[i].dogs_area > 0; ++f) {
+      if (!((gp->outline[i].dog_faces ? gp->outline[i].dog_faces : 1) & f)) continue;
+      int right = 0, g = design_dog_face_gear(car, (int)k, i, f, &right);
+      json_array_append_new(faces, json_pack("{s:s,s:o,s:s,s:i}", "face", f == 1 ? "z=width" : "z=0",
+                                             "engages", g ? json_integer(g) : json_null(),
+                                             "towards", g ? (right ? "right" : "left") : "",
+                                             "drive_flank_faces",
+                                             geartooth_outline_drive_facing(&gp->outline[i])));
+    }
+    json_array_append_new(df, faces);
+  }
+  json_object_set_new(o, "dog_faces", df);
   /* the stock pair (§7.1) is rated and checked, not redrawn: no files */
   json_object_set_new(o, "stock", json_boolean(gp->stock));
   json_object_set_new(o, "tolerances", io_json_sheet(car, gp));
@@ -689,6 +709,17 @@ json_t *io_json_body_design(const design_body_summary *g) {
   json_object_set_new(o, "torque_Nm", json_real(g->torque));
   json_object_set_new(o, "drive", json_string(fea_drive_name(g->drive)));
   if (g->engaged) json_object_set_new(o, "torque_of_engaged_gear", json_integer(g->engaged));
+  if (g->n_cases) { /* a sliding gear: one load case per gear it engages */
+    json_t *cases = json_array();
+    for (int c = 0; c < g->n_cases; ++c)
+      json_array_append_new(
+          cases, json_pack("{s:i,s:f,s:s,s:f,s:f}", "gear", g->cases[c].gear, "torque_Nm",
+                           g->cases[c].torque, "face",
+                           g->cases[c].face == 2 ? "z=0" : g->cases[c].face == 1 ? "z=width" : "",
+                           "max_von_mises_MPa", g->cases[c].max_von_mises / 1e6, "safety_factor",
+                           g->yield / g->cases[c].max_von_mises));
+    json_object_set_new(o, "engagements", cases);
+  }
   json_object_set_new(o, "body_max_von_mises_MPa", json_real(g->body_max / 1e6));
   json_object_set_new(o, "worst_dihedral_deg", json_real(g->worst_dihedral_deg));
   json_object_set_new(o, "worst_radius_edge", json_real(g->worst_radius_edge));
