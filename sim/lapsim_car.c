@@ -124,6 +124,24 @@ static void rear_axle(sim_lap *w, car_state *c, double T_in, double Fb, const do
       if (sec > 0) slope = sec;
     }
     if (fabs(g) < 1e-3 * fabs(Ftot) + 1.0) {
+      /* accepted: one more Newton step with the analytic slope, applied to
+       * ω and, to first order, to the two forces (no further evaluation).
+       * Returning the accepted iterate as it was made the state sticky: the
+       * warm start was kept while the residual stayed inside the tolerance,
+       * then jumped, so the slip ratios and lateral forces, and the
+       * locked/slipping decision read from them, moved in steps of up to
+       * the tolerance (issue 14: runs 1e-4 of a ratio apart took the
+       * switch at the bias torque on different steps and parted by ms).
+       * With the step the result is a smooth function of the state, its
+       * error of second order in the residual. */
+      double d3 = sim_mf_fx_dk(&mf[2], &p3) * R / vl[2], d4 = sim_mf_fx_dk(&mf[3], &p4) * R / vl[3];
+      double dg = d3 + d4;
+      if (dg > 0 && isfinite(dg)) {
+        double step = -g / dg, lim = 0.05 * lap_fmax(om, 1.0);
+        step = lap_fmin(lap_fmax(step, -lim), lim);
+        om += step, F3 += d3 * step, F4 += d4 * step;
+        K3 = R * om / vl[2] - 1, K4 = R * om / vl[3] - 1;
+      }
       ok = 1;
       break;
     }
@@ -383,6 +401,10 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
     for (int k = 2; k < 4; ++k) c->Fx[k] = 0.0, c->Fy[k] = sim_mf_fy(&mf[k], 0.0, c->ta[k]);
   } else
     rear_axle(w, c, T_in, Fbr, vl, mf);
+#ifdef SIM_LAP_TRACE
+  if (getenv("DOGBOX_TRACE_D"))
+    fprintf(stderr, "D %.4f %d sg=%g Tin=%.3f Fdrv=%.3f Frmax=%.3f Facc=%.3f thr=%.4f F3=%.3f F4=%.3f K3=%.5f K4=%.5f Fy3=%.2f Fy4=%.2f fxm3=%.2f fxm4=%.2f bias=%.3f\n", c->t, c->lap, c->diff_sg, T_in, F_drive, Frear_max, Facc_max, c->throttle, c->Fx[2], c->Fx[3], c->K[2], c->K[3], c->Fy[2], c->Fy[3], fxm[2], fxm[3], w->v.diff_preload + fabs(T_in) * (T_in >= 0 ? w->v.diff_lut_drive : w->v.diff_lut_overrun));
+#endif
   for (int k = 0; k < 2; ++k)
     if (c->Fz[k] > 0 && (k ? sat1 : sat0)) /* a saturated tyre gives what it can */
       c->Fx[k] = sim_mf_fx(&mf[k], c->K[k], c->ta[k]);

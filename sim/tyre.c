@@ -91,11 +91,13 @@ double sim_mf_slip_for_force(const sim_mf *t, double ta, double Fx, double K_gue
     for (int it = 0; it < 4; ++it) {
       sim_mf_fx_point p;
       double g = g_at(t, ta, sgn, target, k, &p);
-      if (fabs(g) <= tol) {
-        *Fy = sim_mf_fy(t, sgn * k, ta);
-        return sgn * k;
-      }
       double dg = sim_mf_fx_dk(t, &p);
+      if (fabs(g) <= tol) {
+        double kp = dg > 0.0 ? k - g / dg : k;
+        if (!(kp > 0.0)) kp = k;
+        *Fy = sim_mf_fy(t, sgn * kp, ta);
+        return sgn * kp;
+      }
       if (!(dg > 0.0)) break;
       double kn = k - g / dg;
       if (!(kn > 0.0)) break;
@@ -137,7 +139,12 @@ double sim_mf_slip_for_force(const sim_mf *t, double ta, double Fx, double K_gue
   for (int it = 0; it < 50; ++it) {
     sim_mf_fx_point p;
     double g = g_at(t, ta, sgn, target, k, &p);
-    if (fabs(g) <= tol) break;
+    if (fabs(g) <= tol) {
+      double dg = sim_mf_fx_dk(t, &p);
+      double kp = dg > 0 ? k - g / dg : k;
+      if (kp > lo && kp < hi) k = kp;
+      break;
+    }
     if (g < 0) lo = k;
     else hi = k;
     double dg = sim_mf_fx_dk(t, &p);
