@@ -370,13 +370,13 @@ static int run(sim_lap *w, const run_spec *rs, sim_lap_result *res, sim_lap_tele
           zb->done_t = c.t;
           double sb = c.bs_s - (c.s_total - c.s);
           if (w->closed) sb = fmod(sb + 2 * w->lL, w->lL);
-          if (judged == 0 && zb->tries == 0 && !isnan(w->learned[c.bs_zone]) && zb->next_ds != 0) {
-            /* a kept point moves by the Newton step of this lap's attempt */
-            double sl = w->learned[c.bs_zone] + zb->next_ds;
+          /* an accepted point moves by the Newton step of its residual for
+           * the next lap (lapsim_retry_braking) */
+          if (judged == 2) w->learned[c.bs_zone] = NAN;
+          else if (judged == 0 || isnan(w->learned[c.bs_zone]) || zb->tries > 0) {
+            double sl = sb + (judged == 0 ? zb->next_ds : 0.0);
             w->learned[c.bs_zone] = w->closed ? fmod(sl + 2 * w->lL, w->lL) : sl;
           }
-          if (judged == 2) w->learned[c.bs_zone] = NAN;
-          else if (isnan(w->learned[c.bs_zone]) || zb->tries > 0) w->learned[c.bs_zone] = sb;
         }
       }
     }

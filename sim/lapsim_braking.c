@@ -56,6 +56,14 @@ static double brake_shift(double s_gap, double u_pbs, double u_max, double a1, d
   return r0;
 }
 
+/* The residual within which an attempt of laps 2.. is accepted, s (the
+ * braking start it leaves open costs about as much lap time): 0.1 ms, an
+ * order below the 1e-4 of a ~20 s objective that issue 14 asks the ratio
+ * scan to stay within summed over a lap's corners. 1 ms (the old search
+ * tolerance, 3 ms for a point kept from the lap before) left neighbouring
+ * ratios up to 1.3e-4 apart on FSG and FSI. */
+#define BRAKE_TOL_S 1e-4
+
 /* Judges a braking attempt that ended (or failed: the car left the track)
  * and, if its braking point must move, rewinds the run to the new point:
  * eq. (152)–(158) with relaxation. Returns 1 when it rewound *c, 0 when the
@@ -74,6 +82,7 @@ int lapsim_retry_braking(sim_lap *w, car_state *c, int force_late) {
   if (c->bs_zone == SIZE_MAX) return 0;
   brake_plan *bp = &w->zp[c->bs_zone];
   if (bp->lap != c->lap) return 0;
+  bp->next_ds = 0;
   double tb = c->bs_t_end - c->bs_t;
   /* An attempt that reached its aim at once (within 20 ms) measured no
    * deceleration. Before s_be its point is early all the same: the car was
@@ -107,58 +116,66 @@ int lapsim_retry_braking(sim_lap *w, car_state *c, int force_late) {
   else
     dt1 = lap_fmax(c->bs_zone_total - c->bs_s_end, 0.0) / ub;
   if (force_late && dt1 > -0.1) dt1 = -0.1; /* a car that left the track must brake earlier */
-  /* A point an earlier lap found is not searched again while this lap's
-   * Δt_1 stays within 3 ms: it moves by the Newton step −Δt_1 / (dΔt_1/dt_b)
-   * (the slope its search measured; eq. 158 overshoots the root 2-5 times
-   * near it) for the next lap, without a rewind. A search in every lap
-   * would cost 30 % more run time; keeping points within a wider tolerance
-   * (10 ms) made the lap time step by up to 1e-4 with the ratios wherever
-   * one lap searched and its neighbour did not (a braking point 1 ms off
-   * its root costs ~0.7 ms). At 3 ms such a step is below 2e-5. Lap 2 kept
-   * points of the standing-start lap within 10 ms: it is in the objective,
-   * and that made lap 2 differ from laps 3 and 4 by up to 7e-4
-   * (gen_endurance_2) and the FSI scan jump by 1.3e-4; now 3 ms as for any
-   * lap. Lap 1, not in the objective, accepts a search within 30 ms (was
-   * 10 ms): its points are only the start of lap 2's, which then searches
-   * within 1 ms anyway. */
-  int kept = bp->tries == 0 && !isnan(w->learned[c->bs_zone]);
-  bp->next_ds = 0;
-  if (kept && !force_late && fabs(dt1) <= 0.003) {
-    double sl = w->zslope[c->bs_zone];
-    if (!(sl < -1.0 && sl > -6.0)) sl = -3.0;
+  /* One search for every attempt, a point an earlier lap found or not
+   * (issue 14: "the same search, the same bracket"): the attempt is accepted
+   * when its residual is within tol, and the point then moves by the Newton
+   * step −Δt_1 / (dΔt_1/dt_b) for the next lap (the slope the corner's
+   * search measured). A point an earlier lap found used to be kept within
+   * 3 ms without a rewind while a search accepted within 1 ms: the lap time
+   * stepped wherever a ratio decided whether a corner was kept or searched
+   * (a point 1 ms off its root costs ~0.7 ms), ~1e-4 of the objective on
+   * FSG and FSI. The tolerance is now far below that scale, and a kept
+   * point is one whose first attempt already lies within it. Lap 1, not in
+   * the objective, accepts within 30 ms except at its last corner, whose
+   * exit is the start of lap 2 (at 30 ms there, gen_endurance_3 began lap 2
+   * at 13.6 m/s instead of 14.1 and lost 0.1 s in it). */
+  int last_of_lap1 = c->lap == 0 && w->closed && w->nz && w->zorder[c->bs_zone] == w->nz - 1;
+  double tol = c->lap == 0 && !last_of_lap1 ? 0.03 : BRAKE_TOL_S;
+  double sl = w->zslope[c->bs_zone];
+  if (!(sl < -0.3 && sl > -50.0)) sl = -3.0;
+  if (!force_late && !(fabs(dt1) > tol)) {
+    /* converged: keep the slope of the last two attempts for the next lap */
+    if (isfinite(bp->g_prev) && fabs(c->bs_t - bp->t_prev) > 1e-7) {
+      double s2 = (dt1 - bp->g_prev) / (c->bs_t - bp->t_prev);
+      if (s2 < -0.3 && s2 > -50.0) w->zslope[c->bs_zone] = s2, sl = s2;
+    }
     bp->next_ds = c->bs_u * (-dt1 / sl);
 #ifdef SIM_LAP_TRACE
-    fprintf(stderr, "KEPT t=%.3f lap=%d zone=%zu dt1=%.4f slope=%.2f ds=%.3f\n", c->t, c->lap, c->bs_zone, dt1, sl, bp->next_ds);
+    fprintf(stderr, "%s t=%.3f lap=%d zone=%zu dt1=%.5f slope=%.2f ds=%.4f tries=%d\n", bp->tries ? "CONV" : "KEPT", c->t, c->lap, c->bs_zone, dt1, sl, bp->next_ds, bp->tries);
 #endif
     return 0;
   }
-  /* lap 1 (not in the objective) accepts within 30 ms, except at its last
-   * corner, whose exit is the start of lap 2 (at 30 ms there, gen_endurance_3
-   * began lap 2 at 13.6 m/s instead of 14.1 and lost 0.1 s in it) */
-  int last_of_lap1 = c->lap == 0 && w->closed && w->nz && w->zorder[c->bs_zone] == w->nz - 1;
-  double tol = c->lap == 0 && !last_of_lap1 ? 0.03 : w->st.dt;
-  if (!force_late && !(fabs(dt1) > tol)) {
-    /* converged: the root within dt; keep the slope of the bracket */
-    if (isfinite(bp->t_early) && isfinite(bp->t_late) && isfinite(bp->g_late) &&
-        bp->t_late > bp->t_early)
-      w->zslope[c->bs_zone] = (bp->g_late - bp->g_early) / (bp->t_late - bp->t_early);
-    return 0;
-  }
   int late = dt1 < 0;
-  if (late && c->bs_t <= bp->t_late) bp->t_late = c->bs_t, bp->g_late = force_late ? NAN : dt1;
-  if (!late && c->bs_t >= bp->t_early) bp->t_early = c->bs_t, bp->g_early = dt1;
+  /* the bracket, with the Illinois weights: an end kept twice in a row has
+   * its residual halved, so that regula falsi does not creep towards the
+   * root from one side (FSI's 44 m hairpin: each try 0.45 of the last) */
+  int had_bracket = isfinite(bp->t_early) && isfinite(bp->t_late);
+  if (late && c->bs_t <= bp->t_late) {
+    if (had_bracket && bp->side == -1 && isfinite(bp->g_early)) bp->g_early *= 0.5;
+    bp->t_late = c->bs_t, bp->g_late = bp->r_late = force_late ? NAN : dt1, bp->side = -1;
+  }
+  if (!late && c->bs_t >= bp->t_early) {
+    if (had_bracket && bp->side == 1 && isfinite(bp->g_late)) bp->g_late *= 0.5;
+    bp->t_early = c->bs_t, bp->g_early = bp->r_early = dt1, bp->side = 1;
+  }
   int bracket = isfinite(bp->t_early) && isfinite(bp->t_late);
-  /* out of tries, or the bracket within dt: settle on the last start found
-   * early (safe); one more run from there, accepted as it is */
-  if (bp->tries >= 2 * w->st.brake_iterations || (bracket && bp->t_late - bp->t_early <= w->st.dt)) {
+  /* out of tries, or the bracket within 10 µs (a residual that jumps at its
+   * root): settle on the last start found early (safe); one more run from
+   * there, accepted as it is */
+  if (bp->tries >= 3 * w->st.brake_iterations || (bracket && bp->t_late - bp->t_early <= 1e-5)) {
     if (!late) return 0; /* an early attempt is safe: accepted, as the last try would be */
     if (!isfinite(bp->t_early)) return 2;
     bp->final = 1;
   }
   double g = dt1;
-  if (!force_late && !isfinite(bp->g_prev) && a2u < -0.5) {
-    double d158 = brake_shift(c->bs_zone_total - c->bs_s, c->bs_u, umax_be, c->bs_a1, a2u, a2s);
-    if (d158 * g > 0) dt1 = d158;
+  /* the first move: the Newton step with the slope this corner's search
+   * measured in an earlier lap; else eq. (158)'s Δt_1 when it agrees in sign */
+  if (!force_late && !isfinite(bp->g_prev)) {
+    if (isfinite(w->zslope[c->bs_zone])) dt1 = -g / sl;
+    else if (a2u < -0.5) {
+      double d158 = brake_shift(c->bs_zone_total - c->bs_s, c->bs_u, umax_be, c->bs_a1, a2u, a2s);
+      if (d158 * g > 0) dt1 = d158;
+    }
   }
   if (fabs(dt1) > 0.05) dt1 *= w->st.brake_relaxation; /* relaxation (§3.6) */
   /* Two attempts on the same side: the secant through them, kept between
@@ -177,17 +194,16 @@ int lapsim_retry_braking(sim_lap *w, car_state *c, int force_late) {
   double tnew = c->bs_t + dt1;
   /* Inside a bracket: eq. (158)'s shift Δt_1(t_b) is a continuous function
    * of the start t_b with its root at the braking point, so regula falsi on
-   * it between the two ends (kept off the ends by a tenth of the bracket);
-   * bisection without a measured late end (the car left the track). Eq.
-   * (158) alone, relaxed, approaches the root from alternate sides in 5-8
-   * tries; this takes 2-4. */
+   * it between the two ends, with the Illinois weights (superlinear; kept
+   * off the ends by 1 % of the bracket); bisection without a measured late
+   * end (the car left the track). */
   if (bracket) {
     double wb = bp->t_late - bp->t_early;
     if (isfinite(bp->g_late) && bp->g_early - bp->g_late > 0)
       tnew = bp->t_early + wb * bp->g_early / (bp->g_early - bp->g_late);
     else
       tnew = 0.5 * (bp->t_early + bp->t_late);
-    tnew = lap_fmin(lap_fmax(tnew, bp->t_early + 0.1 * wb), bp->t_late - 0.1 * wb);
+    tnew = lap_fmin(lap_fmax(tnew, bp->t_early + 0.01 * wb), bp->t_late - 0.01 * wb);
   }
   if (bp->final) tnew = bp->t_early;
   /* A start inside the braking for the corner before changes nothing (the
@@ -245,7 +261,7 @@ static brake_plan *zone_plan(sim_lap *w, size_t zone, int lap) {
     zp->lap = lap, zp->tries = 0, zp->forced_t = NAN, zp->final = 0;
     zp->uscale = w->zscale[zone], zp->lowered = 0;
     zp->t_early = -INFINITY, zp->t_late = INFINITY, zp->done_t = NAN;
-    zp->g_early = zp->g_late = NAN, zp->next_ds = 0, zp->t_prev = zp->g_prev = NAN;
+    zp->g_early = zp->g_late = zp->r_early = zp->r_late = NAN, zp->side = 0, zp->next_ds = 0, zp->t_prev = zp->g_prev = NAN;
     zp->u_pass = NAN, zp->u_fail = INFINITY, zp->t_rewind = NAN, zp->last_bs_t = NAN;
   }
   return zp;

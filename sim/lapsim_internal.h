@@ -84,7 +84,10 @@ typedef struct {
   double forced_t; /* brake at this time (NaN: at the planned point) */
   int tries;
   double t_early, t_late; /* latest start found too early, earliest found too late */
-  double g_early, g_late; /* eq. (158)'s shift Δt_1 measured from those two starts */
+  double g_early, g_late; /* eq. (158)'s shift Δt_1 measured from those two starts (the
+                           * Illinois weights applied: regula falsi's end values) */
+  double r_early, r_late; /* the same, as measured (for the slope) */
+  int side;               /* the end the last attempt moved: 1 early, -1 late */
   double next_ds;         /* m: move of the learned point for the next lap (0: none) */
   double t_prev, g_prev;  /* the previous attempt's start and Δt_1 (NaN: none) */
   double u_pass, u_fail;  /* highest aim that got round, lowest that left the track (this lap) */
