@@ -380,8 +380,8 @@ static double parabola_residual(const double *x, const double *y, int n) {
 /* one window of 11 points, steps of 1e-4 of ratio g about `centre`; the
  * largest neighbour jump and parabola residual / objective, the largest
  * deviation of laps 2-4 from their mean */
-static void scan_window(fixture *f, const sim_track *t, int g, double centre, double *jump,
-                        double *resid, double *spread) {
+static void scan_window(fixture *f, const sim_track *t, const char *name, int g, double centre,
+                        double *jump, double *resid, double *spread) {
   double r[5] = {20.357, 11.899, 10.519, 9.3531, 7.127}, x[11], y[11];
   const int n = 11;
   dogbox_error e;
@@ -399,9 +399,9 @@ static void scan_window(fixture *f, const sim_track *t, int g, double centre, do
     if (k) *jump = fmax(*jump, fabs(y[k] - y[k - 1]) / y[k]);
   }
   *resid = parabola_residual(x, y, n) / y[n / 2];
-  fprintf(stderr, "  gen_endurance_2, r%d %.4f ±0.05 %%: objective %.4f s, largest jump %.2e, "
+  fprintf(stderr, "  %s, r%d %.4f ±0.05 %%: objective %.4f s, largest jump %.2e, "
                   "parabola residual %.2e, laps 2-4 within %.2e\n",
-          g + 1, centre, y[n / 2], *jump, *resid, *spread);
+          name, g + 1, centre, y[n / 2], *jump, *resid, *spread);
 }
 
 static void lap_time_continuous_in_the_ratios(void **state) {
@@ -409,8 +409,18 @@ static void lap_time_continuous_in_the_ratios(void **state) {
   sim_track *t = read_track(DOGBOX_SOURCE_DIR "/data/tracks/generated/gen_endurance_2.csv");
   assert_non_null(t);
   double jump4, resid4, spread4, jump5, resid5, spread5;
-  scan_window(f, t, 3, 9.3531, &jump4, &resid4, &spread4);
-  scan_window(f, t, 4, 7.127 * 1.005, &jump5, &resid5, &spread5);
+  scan_window(f, t, "gen_endurance_2", 3, 9.3531, &jump4, &resid4, &spread4);
+  scan_window(f, t, "gen_endurance_2", 4, 7.127 * 1.005, &jump5, &resid5, &spread5);
+  /* FSI, r3 of the design box: on c16b260 this window jumped by 2.1e-4
+   * with a residual of 1.1e-4 (sticky slip solves at the differential's
+   * bias torque, braking points kept within 3 ms and searched within 1 ms,
+   * regula falsi creeping from one side); now ~4e-5 / 2e-5 */
+  sim_track *fsi = read_track(DOGBOX_SOURCE_DIR "/data/tracks/amz_fssim/derived/FSI_centerline.csv");
+  assert_non_null(fsi);
+  double jump3, resid3, spread3;
+  scan_window(f, fsi, "FSI", 2, 10.519, &jump3, &resid3, &spread3);
+  sim_track_free(&fsi);
+  assert_true(jump3 < 1e-4 && resid3 < 1e-4 && spread3 < 1e-3);
   dogbox_error e;
   assert_int_equal(sim_lap_set_gears(f->w, 4, RATIOS4, &e), 0);
   sim_track_free(&t);
