@@ -402,6 +402,8 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
   } else
     rear_axle(w, c, T_in, Fbr, vl, mf);
 #ifdef SIM_LAP_TRACE
+  /* D lines (DOGBOX_TRACE_D=1): the rear axle and the driver's drive limit
+   * each step; they showed the sticky slip solves at the bias torque */
   if (getenv("DOGBOX_TRACE_D"))
     fprintf(stderr, "D %.4f %d sg=%g Tin=%.3f Fdrv=%.3f Frmax=%.3f Facc=%.3f thr=%.4f F3=%.3f F4=%.3f K3=%.5f K4=%.5f Fy3=%.2f Fy4=%.2f fxm3=%.2f fxm4=%.2f bias=%.3f\n", c->t, c->lap, c->diff_sg, T_in, F_drive, Frear_max, Facc_max, c->throttle, c->Fx[2], c->Fx[3], c->K[2], c->K[3], c->Fy[2], c->Fy[3], fxm[2], fxm[3], w->v.diff_preload + fabs(T_in) * (T_in >= 0 ? w->v.diff_lut_drive : w->v.diff_lut_overrun));
 #endif
