@@ -419,6 +419,16 @@ static void lap_time_continuous_in_the_ratios(void **state) {
   scan_window(f, t, "gen_endurance_2", 3, 9.3531, &jump4, &resid4, &spread4);
   scan_window(f, t, "gen_endurance_2", 4, 7.127 * 1.005, &jump5, &resid5, &spread5);
   scan_window(f, t3, "gen_endurance_3", 3, 9.3531 * 1.0012, &jump3, &resid3, &spread3);
+  /* FSI, r3 of the design box: on c16b260 this window jumped by 2.1e-4
+   * with a residual of 1.1e-4 (sticky slip solves at the differential's
+   * bias torque, braking points kept within 3 ms and searched within 1 ms,
+   * regula falsi creeping from one side); now ~4e-5 / 2e-5 */
+  sim_track *fsi = read_track(DOGBOX_SOURCE_DIR "/data/tracks/amz_fssim/derived/FSI_centerline.csv");
+  assert_non_null(fsi);
+  double jumpi, residi, spreadi;
+  scan_window(f, fsi, "FSI", 2, 10.519, &jumpi, &residi, &spreadi);
+  sim_track_free(&fsi);
+  assert_true(jumpi < 1e-4 && residi < 1e-4 && spreadi < 1e-3);
   dogbox_error e;
   assert_int_equal(sim_lap_set_gears(f->w, 4, RATIOS4, &e), 0);
   sim_track_free(&t);
