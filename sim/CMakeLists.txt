@@ -7,7 +7,7 @@ target_include_directories(sim SYSTEM PRIVATE ${IPOPT_INCLUDE_DIRS})
 target_compile_options(sim PRIVATE ${IPOPT_CFLAGS_OTHER})
 target_compile_definitions(sim PRIVATE DOGBOX_IPOPT_SONAME="${DOGBOX_IPOPT_SONAME}")
 target_sources(sim PRIVATE tyre.c track.c lapsim.c lapsim_car.c lapsim_gearbox.c lapsim_plan.c
-            lapsim_braking.c optimise.c optimise_sensitivity.c trackgen.c segments.c fitcache.c)
+            lapsim_braking.c optimise.c optimise_sensitivity.c optimise_quadratic.c trackgen.c segments.c fitcache.c)
 # The eq. (147) fit cache (fitcache.h): its key holds a hash of the code the
 # fits run (sim/, core/ and the build files that set their flags) and of the
 # build (compiler, flags), made again whenever one of those files changes.

@@ -17,6 +17,31 @@ int sim_brent(double (*fn)(double, void *), void *ctx, double lo, double hi, dou
 dogbox_status sim_opt_check_params(const sim_opt_params *p, dogbox_error *err);
 int sim_opt_feasible(const double *r, int gears, double crit);
 
+/* optimise_sensitivity.c: min ½ xᵀGx + dᵀx subject to A x ≥ b (nc rows of
+ * n), G positive definite, from a feasible x (overwritten with the
+ * solution); the primal active-set method of Nocedal & Wright Alg. 16.3, at
+ * most SIM_MAX_GEARS variables and 4·SIM_MAX_GEARS active rows. 0, or -1. */
+int sim_opt_qp(int n, const double *G, const double *dvec, int nc, const double *A,
+               const double *b, double *x);
+
+/* optimise_quadratic.c: the search's local quadratic surrogate.
+ * sim_opt_quad_coefs: its coefficients for nf variables (1 + nf + nf(nf+1)/2).
+ * sim_opt_quad_fit: q(z) = q0 + gᵀz + ½ zᵀHz fitted to n points z (n × nf,
+ * row-major) with objectives f and weights w (a point of weight 0 or a
+ * non-finite f is left out) by GSL's weighted least squares; rms is the
+ * weighted rms residual corrected for the coefficients fitted. 0, or -1
+ * (too few points, GSL failed). */
+int sim_opt_quad_coefs(int nf);
+int sim_opt_quad_fit(int n, int nf, const double *z, const double *f, const double *w,
+                     double *q0, double *g, double *H, double *rms);
+/* The step u (nf entries) minimising gᵀu + ½ uᵀHu (H shifted to be positive
+ * definite where it is not) from the centre y0 (ln r of all m gears, the
+ * gears past nf fixed) under eq. (197) in ln r (y_j − y_j+1 ≥ c, c = ln
+ * ratio_crit) and |u_a| ≤ delta; gain is the model's decrease q(0) − q(u).
+ * 0, or -1 (u = 0). */
+int sim_opt_quad_min(int nf, int m, const double *y0, double c, const double *g,
+                     const double *H, double delta, double *u, double *gain);
+
 #include "tyre_mf.h" /* sim_mf, sim_mf_fx, sim_mf_fy */
 void sim_mf_init(const sim_tyre_params *t, double Fz, sim_mf *c);
 /* the same for a tyre that carries no longitudinal force this step (a free

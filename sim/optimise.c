@@ -27,6 +27,7 @@ void sim_opt_params_default(sim_opt_params *p) {
   p->stall_window = 48;
   p->stall_tol = 2e-4;
   p->batch = 8;
+  p->method = SIM_OPT_SURROGATE;
   p->seed = 1;
 }
 
@@ -52,6 +53,10 @@ dogbox_status sim_opt_check_params(const sim_opt_params *p, dogbox_error *err) {
       !(p->exponent_rough > 0) || !(p->exponent_precise > 0)) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "optimiser settings out of range: ratio_crit >= 1, "
                        "0 < range < 1, exponents > 0 are needed");
+  }
+  if (p->method != SIM_OPT_THESIS && p->method != SIM_OPT_SURROGATE) {
+    return dogbox_fail(err, DOGBOX_BAD_INPUT, "unknown optimiser method %d (thesis or surrogate)",
+                       p->method);
   }
   if (p->evaluations < 1 || p->rough_max < 1 || p->stall_window < 1 || p->batch < 1 ||
       !(p->stall_tol >= 0) || p->threads < 0) {
@@ -123,6 +128,151 @@ static void evaluate_round(candidate *c, int n, int gears, sim_opt_eval_fn f, vo
   }
 }
 
+/* ------------------------------------------------ the surrogate's phase
+ * SIM_OPT_SURROGATE (sim_optimise.h). Why: one evaluation of the default car
+ * is laps on three tracks (~0.9 s of CPU), and §4's precise phase learns
+ * nothing from its history but the best point; the objective is smooth at
+ * the scale of a few % of a ratio (a valley, noisy at ~1e-4 relative in
+ * steps), where a quadratic fitted to the points already driven says where
+ * the floor is. The fit and its minimum are optimise_quadratic.c. */
+#define SURR_DELTA_MIN 1e-3 /* the trust region's least half-width, ln r: 0.1 % */
+
+typedef struct {
+  double delta;       /* trust region half-width, ln r */
+  double gain, noise; /* the last fit's predicted gain and residual noise, objective units */
+  double ustep;       /* |u|∞ of the last step */
+  double best_before; /* the best objective before the round */
+  int cand;           /* the round's leading candidates set by the surrogate (0 or 2) */
+  int quiet;          /* rounds in a row with gain and the round's gain below the noise */
+  double *z, *w, *f, *d, *ds;
+} surr_state;
+
+/* evaluations of the rough phase: enough to fit the quadratic twice over,
+ * in whole rounds, the start included */
+static void surr_free(surr_state *S) {
+  free(S->z), free(S->w), free(S->f), free(S->d), free(S->ds);
+}
+
+static int surr_rough(const sim_opt_params *p, int nf) {
+  int need = 2 * sim_opt_quad_coefs(nf) + 4;
+  int n = (need + p->batch - 1) / p->batch * p->batch;
+  return n < p->rough_max ? n : p->rough_max;
+}
+
+static int cmp_dbl(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The surrogate fitted around the best point (the n evaluations so far) and
+ * its minimum ymin (ln r of all gears); 0, or -1 when there is no usable fit
+ * (ymin is then the best point). */
+static int surr_minimum(const sim_opt_params *p, const sim_opt_result *out, int n, int nf,
+                        const double *best, double best_obj, surr_state *S, double *ymin) {
+  const int m = p->gears, nc = sim_opt_quad_coefs(nf);
+  double yb[SIM_MAX_GEARS];
+  for (int k = 0; k < m; ++k) yb[k] = ymin[k] = log(best[k]);
+  int nfin = 0;
+  for (int i = 0; i < n; ++i) {
+    const double *r = out->history_ratios + (size_t)i * (size_t)m;
+    double s2 = 0;
+    for (int a = 0; a < nf; ++a) {
+      S->z[(size_t)i * (size_t)nf + (size_t)a] = log(r[a]) - yb[a];
+      s2 += S->z[(size_t)i * (size_t)nf + (size_t)a] * S->z[(size_t)i * (size_t)nf + (size_t)a];
+    }
+    S->d[i] = sqrt(s2);
+    S->f[i] = out->history_objective[i] - best_obj;
+    if (isfinite(S->f[i])) S->ds[nfin++] = S->d[i];
+  }
+  if (nfin < nc + 2) return -1;
+  /* weights: a Gaussian in the distance from the best whose width reaches
+   * the 2·coefficients nearest points and covers the trust region twice
+   * over; points far up the walls (f − f_best beyond ten times the
+   * typical rise of those nearest points) count less, as a quadratic fits
+   * a valley's walls badly */
+  qsort(S->ds, (size_t)nfin, sizeof *S->ds, cmp_dbl);
+  int K = 2 * nc < nfin ? 2 * nc : nfin - 1;
+  double dK = S->ds[K], rho = fmax(fmax(dK, 2 * S->delta), 1e-6);
+  int nr = 0;
+  for (int i = 0; i < n; ++i)
+    if (isfinite(S->f[i]) && S->d[i] <= dK) S->ds[nr++] = S->f[i];
+  qsort(S->ds, (size_t)nr, sizeof *S->ds, cmp_dbl);
+  double fs = fmax(10 * S->ds[nr / 2], 1e-12 * fabs(best_obj) + 1e-300);
+  for (int i = 0; i < n; ++i) {
+    double up = S->f[i] > 0 ? S->f[i] / fs : 0;
+    S->w[i] = isfinite(S->f[i]) ? exp(-(S->d[i] / rho) * (S->d[i] / rho)) / (1 + up * up) : 0;
+    if (S->w[i] < 1e-6) S->w[i] = 0;
+  }
+  double q0, g[SIM_MAX_GEARS], H[SIM_MAX_GEARS * SIM_MAX_GEARS], u[SIM_MAX_GEARS], gain;
+  if (sim_opt_quad_fit(n, nf, S->z, S->f, S->w, &q0, g, H, &S->noise)) return -1;
+  if (sim_opt_quad_min(nf, m, yb, log(p->ratio_crit), g, H, S->delta, u, &gain)) return -1;
+  S->gain = gain, S->ustep = 0;
+  for (int a = 0; a < nf; ++a) ymin[a] = yb[a] + u[a], S->ustep = fmax(S->ustep, fabs(u[a]));
+  return 0;
+}
+
+/* One round of the surrogate phase into c[0..nb): the surrogate's minimum
+ * and the point halfway to it (when it moves), then draws of eq.
+ * (205)/(206) around that minimum within the trust region and eq.
+ * (202)–(204). Returns the draws refused by eq. (197), or -1 when no
+ * feasible draw could be made. */
+static int surr_round(const sim_opt_params *p, const sim_opt_result *out, int n, int nf,
+                      const double *best, double best_obj, surr_state *S, gsl_rng *rng,
+                      candidate *c, int nb) {
+  const int m = p->gears;
+  double ymin[SIM_MAX_GEARS], mean[SIM_MAX_GEARS];
+  S->gain = INFINITY, S->noise = 0, S->cand = 0, S->best_before = best_obj;
+  int fitted = surr_minimum(p, out, n, nf, best, best_obj, S, ymin) == 0;
+  for (int k = 0; k < m; ++k) mean[k] = k < nf ? exp(ymin[k]) : best[k];
+  int j = 0;
+  if (fitted && S->ustep >= 0.25 * SURR_DELTA_MIN && nb >= 2 &&
+      sim_opt_feasible(mean, m, p->ratio_crit)) {
+    memcpy(c[0].r, mean, (size_t)m * sizeof(double));
+    for (int k = 0; k < m; ++k)
+      c[1].r[k] = k < nf ? exp(0.5 * (ymin[k] + log(best[k]))) : best[k];
+    if (sim_opt_feasible(c[1].r, m, p->ratio_crit)) j = S->cand = 2;
+  }
+  if (!S->cand) memcpy(mean, best, (size_t)m * sizeof(double));
+  int rejected = 0;
+  for (; j < nb; ++j) {
+    int tries = 0;
+    do {
+      if (++tries > 10000) return -1;
+      for (int k = 0; k < m; ++k) {
+        if (k >= nf) {
+          c[j].r[k] = mean[k];
+          continue;
+        }
+        double lo, hi;
+        precise_bounds(mean, m, k, p->range, &lo, &hi);
+        lo = fmax(lo, mean[k] * exp(-S->delta));
+        hi = fmin(hi, mean[k] * exp(S->delta));
+        c[j].r[k] = beta_draw(rng, lo, mean[k], hi, p->exponent_precise);
+      }
+      if (!sim_opt_feasible(c[j].r, m, p->ratio_crit)) ++rejected;
+    } while (!sim_opt_feasible(c[j].r, m, p->ratio_crit));
+  }
+  return rejected;
+}
+
+/* After the round: the trust region by how well the real objective
+ * followed the prediction; 1 when the search is over (sim_optimise.h). */
+static int surr_update(const sim_opt_params *p, surr_state *S, const candidate *c,
+                       double best_obj) {
+  if (S->cand) {
+    double fc = fmin(c[0].obj, c[1].obj), ratio = -1;
+    if (isfinite(fc) && S->gain > 0) ratio = (S->best_before - fc) / S->gain;
+    if (ratio < 0.25) S->delta *= 0.5;
+    else if (ratio > 0.75 && S->ustep > 0.9 * S->delta) S->delta = fmin(2 * S->delta, p->range);
+  } else if (isfinite(S->gain)) {
+    S->delta *= 0.5; /* the surrogate puts the floor at the best point */
+  }
+  double gained = S->best_before - best_obj;
+  if (isfinite(S->gain) && S->gain <= S->noise && gained <= S->noise) ++S->quiet;
+  else S->quiet = 0;
+  return S->quiet >= 2 || S->delta < SURR_DELTA_MIN;
+}
+
 void sim_opt_result_free(sim_opt_result *r) {
   if (!r) return;
   free(r->history_best);
@@ -143,9 +293,21 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
   out->history_ratios = malloc((size_t)N * (size_t)m * sizeof(double));
   candidate *c = malloc((size_t)p->batch * sizeof *c);
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-  if (!out->history_best || !out->history_objective || !out->history_ratios || !c || !rng) {
+  const int surrogate = p->method == SIM_OPT_SURROGATE;
+  const int free_gears = p->fix_last ? m - 1 : m;
+  surr_state S = {p->range / 3, INFINITY, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL};
+  int work_ok = 1;
+  if (surrogate && free_gears > 0) {
+    S.z = malloc((size_t)N * (size_t)free_gears * sizeof(double));
+    S.w = malloc((size_t)N * sizeof(double)), S.f = malloc((size_t)N * sizeof(double));
+    S.d = malloc((size_t)N * sizeof(double)), S.ds = malloc((size_t)N * sizeof(double));
+    work_ok = S.z && S.w && S.f && S.d && S.ds;
+  }
+  if (!out->history_best || !out->history_objective || !out->history_ratios || !c || !rng ||
+      !work_ok) {
     free(c);
     if (rng) gsl_rng_free(rng);
+    surr_free(&S);
     sim_opt_result_free(out);
     return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
   }
@@ -174,6 +336,7 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
                      "the start gearbox cannot be evaluated: %.480s", text);
     free(c);
     gsl_rng_free(rng);
+    surr_free(&S);
     sim_opt_result_free(out);
     return st;
   }
@@ -187,20 +350,40 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
 
   int precise = 0, phase_start = 0; /* index of the phase's first evaluation */
   const double *mean = p->start;    /* eq. (200); in the precise phase eq. (203): the best */
-  int free_gears = p->fix_last ? m - 1 : m;
+  /* the surrogate's rough phase is a fixed share (a fit needs points, not a
+   * stall); with no free gear there is nothing to fit */
+  const int rough_max = surrogate && free_gears > 0 ? surr_rough(p, free_gears) : p->rough_max;
   while (n < N) {
     if (prog && prog(prog_ctx, n, N, best_obj)) {
       free(c);
       gsl_rng_free(rng);
+      surr_free(&S);
       sim_opt_result_free(out);
       return dogbox_fail(err, DOGBOX_CANCELLED, "the search was cancelled after %d evaluations",
                          n);
     }
     int nb = p->batch < N - n ? p->batch : N - n;
-    if (!precise && p->rough_max - n < nb) nb = p->rough_max - n; /* the rough share is exact */
+    if (!precise && rough_max - n < nb) nb = rough_max - n; /* the rough share is exact */
     /* draw the round in the calling thread: the stream does not depend on
      * how the evaluations are spread over threads */
-    for (int j = 0; j < nb; ++j) {
+    int surr_round_now = surrogate && precise && free_gears > 0;
+    if (surr_round_now) {
+      int rej = surr_round(p, out, n, free_gears, best, best_obj, &S, rng, c, nb);
+      if (rej < 0) {
+        dogbox_fail(err, DOGBOX_NO_SOLUTION,
+                    "no gearbox satisfying eq. (197) (each ratio at least %g times the next) "
+                    "could be drawn around %g..%g in 10000 tries",
+                    p->ratio_crit, best[0], best[m - 1]);
+        free(c);
+        gsl_rng_free(rng);
+        surr_free(&S);
+        sim_opt_result_free(out);
+        return DOGBOX_NO_SOLUTION;
+      }
+      out->rejected += rej;
+      out->surrogate_rounds += S.cand > 0;
+    }
+    for (int j = 0; j < nb && !surr_round_now; ++j) {
       int tries = 0;
       do {
         if (++tries > 10000) {
@@ -210,6 +393,7 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
                       p->ratio_crit, mean[0], mean[m - 1]);
           free(c);
           gsl_rng_free(rng);
+          surr_free(&S);
           sim_opt_result_free(out);
           return DOGBOX_NO_SOLUTION;
         }
@@ -252,16 +436,20 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
       int stalled = done >= p->stall_window &&
                     out->history_best[n - p->stall_window] - best_obj <=
                         p->stall_tol * fabs(best_obj);
-      if (stalled || n >= p->rough_max) {
+      if ((stalled && !surrogate) || n >= rough_max) {
         precise = 1;
         phase_start = n;
         out->rough_evaluations = n;
         mean = best;
       }
     }
-    if (precise && n - phase_start >= p->stall_window &&
-        out->history_best[n - p->stall_window] - best_obj <= p->stall_tol * fabs(best_obj))
+    if (surr_round_now) {
+      if (surr_update(p, &S, c, best_obj)) break; /* the surrogate sees no gain left */
+    } else if (precise && n - phase_start >= p->stall_window &&
+               out->history_best[n - p->stall_window] - best_obj <=
+                   p->stall_tol * fabs(best_obj)) {
       break; /* the precise phase stalled too: the search is over */
+    }
   }
   if (!precise) out->rough_evaluations = n;
   if (!isfinite(best_obj)) {
@@ -270,6 +458,7 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
                      out->first_failure);
     free(c);
     gsl_rng_free(rng);
+    surr_free(&S);
     sim_opt_result_free(out);
     return st;
   }
@@ -279,6 +468,7 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
   memcpy(out->ratios, best, (size_t)m * sizeof(double));
   free(c);
   gsl_rng_free(rng);
+  surr_free(&S);
   return 0;
 }
 

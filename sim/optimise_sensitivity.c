@@ -205,9 +205,10 @@ done:
  * the feasible x (overwritten with the solution): the primal active-set
  * method of Nocedal & Wright (2006) Algorithm 16.3. Hand-written: GSL has no
  * QP, and this one has at most 11 variables and 3·11 rows, solved a few
- * hundred times per sensitivity (Ipopt's set-up alone would cost more). */
-static int qp(int n, const double *G, const double *dvec, int nc, const double *A, const double *b,
-              double *x) {
+ * hundred times per sensitivity (Ipopt's set-up alone would cost more).
+ * Shared with the search's surrogate phase (internal.h). */
+int sim_opt_qp(int n, const double *G, const double *dvec, int nc, const double *A,
+               const double *b, double *x) {
   if (n == 0) return 0;
   int W[4 * MAXG], nw = 0, rc = -1;
   const int NMAX = MAXG + 4 * MAXG;
@@ -386,7 +387,7 @@ static void floor_at(const setup *s, const pool *P, const double *centre, int k,
     row[a] = -1;
     memcpy(A + nc * n, row, (size_t)n * sizeof *row), bb[nc++] = -hi;
   }
-  if (qp(n, G, d, nc, A, bb, u)) return;
+  if (sim_opt_qp(n, G, d, nc, A, bb, u)) return;
   double yq[MAXG];
   memcpy(yq, y, sizeof yq);
   for (int a = 0; a < n; ++a) yq[o[a]] = centre[o[a]] + u[a];

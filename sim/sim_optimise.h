@@ -21,7 +21,27 @@ DOGBOX_BEGIN_DECLS
  * round are taken in the order they were drawn, and the precise phase's mean
  * point is renewed after each round (the thesis renews it after every run;
  * a round of one does that exactly). So a seed gives the same result whatever
- * the number of threads. */
+ * the number of threads.
+ *
+ * Two methods (sim_opt_params.method):
+ * - SIM_OPT_THESIS: the rough phase until it stalls (or rough_max), then the
+ *   precise phase of eq. (202)–(204) until it stalls (stall_window,
+ *   stall_tol) or the budget is spent; §4 as written.
+ * - SIM_OPT_SURROGATE (the default): a short rough phase of eq. (199)–(201)
+ *   (enough draws to fit a quadratic: 2·coefficients + 4, rounded up to
+ *   whole rounds, at most rough_max), then a surrogate-assisted precise
+ *   phase. Each round fits a quadratic in the log ratios to the history
+ *   (weighted towards the best point), puts its first candidate at the
+ *   surrogate's minimum under eq. (197) within a trust region, its second
+ *   halfway there, and draws the rest by eq. (205)/(206) (exponent_precise)
+ *   around that minimum within the trust region and eq. (202)–(204). The
+ *   trust region grows when the real objective follows the prediction and
+ *   shrinks when it does not; the search ends when, twice running, the
+ *   predicted gain is below the fit's own residual noise and the round
+ *   gained no more than that noise, or when the trust region falls below
+ *   0.1 % of a ratio (the lap objective's noise scale), or at the budget.
+ *   Every candidate is a real evaluation; the best one is the result. */
+enum { SIM_OPT_THESIS = 0, SIM_OPT_SURROGATE = 1 };
 
 /* Evaluates one gearbox: writes the objective (smaller is better) and returns
  * 0, or returns nonzero with err when the candidate cannot be driven (it is then
@@ -50,6 +70,7 @@ typedef struct {
   int stall_window;
   double stall_tol;
   int batch;                   /* candidates per round (>= 1) */
+  int method;                  /* SIM_OPT_THESIS or SIM_OPT_SURROGATE (above) */
   unsigned long seed;
   int threads;                 /* OpenMP threads; 0: OpenMP's default */
 } sim_opt_params;
@@ -66,6 +87,7 @@ typedef struct {
   int start_failed;             /* 1: the start was one of them (start_objective is +inf) */
   int rejected;                 /* draws refused by eq. (197) and redrawn (not evaluated) */
   int rough_evaluations;        /* evaluations of the rough phase (start point included) */
+  int surrogate_rounds;         /* SIM_OPT_SURROGATE: rounds with a surrogate candidate */
   /* per evaluation, in draw order (arrays of length evaluations, malloc'ed;
    * free with sim_opt_result_free): the best objective so far, the
    * candidate's own objective (INFINITY if it failed), and its ratios

@@ -46,6 +46,7 @@ static void setup(sim_opt_params *p) {
   p->stall_window = 200;
   p->stall_tol = 1e-7;
   p->seed = 7;
+  p->method = SIM_OPT_THESIS; /* §4 as written; the surrogate's own tests set theirs */
 }
 
 /* The search finds the bowl's minimum: each free ratio within 1 %. */
@@ -340,6 +341,96 @@ static void sensitivity_same_on_any_threads(void **st) {
   sim_opt_result_free(&r);
 }
 
+/* The surrogate-assisted search (issue 17) against §4's on a coupled bowl
+ * that is not a quadratic, with a lap-like noise of 1e-4, u = ln(r/r*):
+ *   f = 1 + uᵀQu + 2 u1³ + 1e-4 sin(1e5 (r1 + 2.1 r2 + 3.3 r3)),
+ * Q = [6 −3 0; −3 5 −1; 0 −1 3] (positive definite, eigenvalues 1.8–8.4):
+ * 1 % off the optimum costs 2–8e-4, a few times the noise. Both searches
+ * with the design's settings (sim_opt_params_default: a budget of 400, the
+ * thesis' stall rule 48 evaluations / 2e-4) from 5–8 % off, seeds 1–5: the
+ * surrogate's best must be within 1 % of r* in each free ratio and within
+ * 2e-4 of the noiseless minimum, in fewer evaluations than §4's search took
+ * on the same seed, and at most 100. */
+static int coupled_eval(void *ctx, int thread, int gears, const double *r, double *obj,
+                        dogbox_error *err) {
+  (void)ctx, (void)thread, (void)gears, (void)err;
+  static const double Q[3][3] = {{6, -3, 0}, {-3, 5, -1}, {0, -1, 3}};
+  double u[3], f = 1;
+  for (int k = 0; k < 3; ++k) u[k] = log(r[k] / TARGET[k]);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) f += u[a] * Q[a][b] * u[b];
+  f += 2 * u[0] * u[0] * u[0];
+  if (ctx) f += 1e-4 * sin(1e5 * (r[0] + 2.1 * r[1] + 3.3 * r[2]));
+  *obj = f;
+  return 0;
+}
+
+static void surrogate_beats_thesis_on_noisy_bowl(void **st) {
+  (void)st;
+  int noisy = 1;
+  for (unsigned long seed = 1; seed <= 5; ++seed) {
+    sim_opt_result r[2];
+    for (int method = 0; method < 2; ++method) {
+      sim_opt_params p;
+      sim_opt_params_default(&p);
+      p.gears = 4, p.fix_last = 1, p.seed = seed;
+      p.method = method ? SIM_OPT_SURROGATE : SIM_OPT_THESIS;
+      double s[4] = {13.0, 10.4, 7.6, 7.1};
+      memcpy(p.start, s, sizeof s);
+      dogbox_error e;
+      assert_int_equal(sim_opt_run(&p, coupled_eval, &noisy, NULL, NULL, &r[method], &e), 0);
+    }
+    double clean[2];
+    for (int method = 0; method < 2; ++method)
+      coupled_eval(NULL, 0, 4, r[method].ratios, &clean[method], NULL);
+    printf("# seed %lu: thesis %d evaluations, f - 1 = %.2e (noiseless %.2e); surrogate %d "
+           "evaluations (%d rough, %d surrogate rounds), f - 1 = %.2e (noiseless %.2e), "
+           "%.4f %.4f %.4f\n",
+           seed, r[0].evaluations, r[0].objective - 1, clean[0] - 1, r[1].evaluations,
+           r[1].rough_evaluations, r[1].surrogate_rounds, r[1].objective - 1, clean[1] - 1,
+           r[1].ratios[0], r[1].ratios[1], r[1].ratios[2]);
+    for (int k = 0; k < 3; ++k)
+      if (fabs(r[1].ratios[k] / TARGET[k] - 1) > 0.01)
+        fail_msg("seed %lu: gear %d at %.4f, the minimum's %.4f", seed, k + 1, r[1].ratios[k],
+                 TARGET[k]);
+    assert_true(r[1].ratios[3] == 7.1);
+    assert_true(clean[1] - 1 <= 2e-4);
+    assert_true(r[1].evaluations < r[0].evaluations);
+    assert_true(r[1].evaluations <= 100);
+    assert_true(r[1].surrogate_rounds > 0);
+    for (int n = 0; n < r[1].evaluations; ++n)
+      for (int k = 1; k < 4; ++k)
+        assert_true(r[1].history_ratios[n * 4 + k - 1] / r[1].history_ratios[n * 4 + k] >=
+                    1.01 * (1 - 1e-9));
+    sim_opt_result_free(&r[0]);
+    sim_opt_result_free(&r[1]);
+  }
+}
+
+/* The surrogate's rounds are fitted and drawn in the calling thread: a seed
+ * gives the same search bit for bit on 1 and 3 threads. */
+static void surrogate_same_on_any_threads(void **st) {
+  (void)st;
+  int noisy = 1;
+  sim_opt_result r1, r3;
+  sim_opt_params p;
+  sim_opt_params_default(&p);
+  p.gears = 4, p.fix_last = 1, p.seed = 3;
+  double s[4] = {13.0, 10.4, 7.6, 7.1};
+  memcpy(p.start, s, sizeof s);
+  dogbox_error e;
+  p.threads = 1;
+  assert_int_equal(sim_opt_run(&p, coupled_eval, &noisy, NULL, NULL, &r1, &e), 0);
+  p.threads = 3;
+  assert_int_equal(sim_opt_run(&p, coupled_eval, &noisy, NULL, NULL, &r3, &e), 0);
+  assert_int_equal(r1.evaluations, r3.evaluations);
+  assert_memory_equal(r1.history_ratios, r3.history_ratios,
+                      (size_t)r1.evaluations * 4 * sizeof(double));
+  assert_memory_equal(r1.ratios, r3.ratios, sizeof r1.ratios);
+  sim_opt_result_free(&r1);
+  sim_opt_result_free(&r3);
+}
+
 /* eq. (1)–(3): the fastest team scores the maximum, a time at the window's
  * edge the minimum; values from the formulas by hand. */
 static void event_points(void **st) {
@@ -368,6 +459,8 @@ int main(void) {
       cmocka_unit_test(sensitivity_walks_the_valley),
       cmocka_unit_test(sensitivity_flat_ratio_and_coupled_end),
       cmocka_unit_test(sensitivity_same_on_any_threads),
+      cmocka_unit_test(surrogate_beats_thesis_on_noisy_bowl),
+      cmocka_unit_test(surrogate_same_on_any_threads),
       cmocka_unit_test(event_points),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
