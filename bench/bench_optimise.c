@@ -1,11 +1,15 @@
-/* bench_optimise.c — wall time of the stochastic ratio search (thesis §4)
- * with the car file's default settings: a 4-speed gearbox from the analytic
- * optimum on the given tracks combined by eq. (196), all cores. Prints the
- * evaluations, wall and CPU time, time per evaluation and the result. Not a
- * test: it asserts nothing about time.
+/* bench_optimise.c — the stochastic ratio search (thesis §4) with the car
+ * file's settings: a gearbox from the analytic optimum on the given tracks
+ * combined by eq. (196), all cores. Prints the evaluations, wall and CPU
+ * time, time per evaluation and the result. Not a test: it asserts nothing.
  *
- *   build/bench/bench_optimise [--threads T] TRACK [TRACK ...]
- *       (default tracks: the car file's optimiser.tracks)
+ *   build/bench/bench_optimise [--car F.yaml] [--threads T] [TRACK ...]
+ *       one search with the car's optimiser.method
+ *   build/bench/bench_optimise [--car F.yaml] [--threads T] --seeds A-B [TRACK ...]
+ *       issue 17: for each seed A..B, §4's search (optimiser.method thesis) and
+ *       the surrogate's side by side: objective, evaluations, wall time with
+ *       the load, and their difference; then the means
+ *   (default tracks: the car file's optimiser.tracks)
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
@@ -23,20 +27,51 @@ static double now(clockid_t c) {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
+typedef struct {
+  double objective, wall, cpu;
+  int evaluations, rough;
+  double ratios[SIM_MAX_GEARS];
+  char load[64];
+} run;
+
+static int search(dogbox_ctx *ctx, design_car *car, const design_optimise_in *in, run *out) {
+  design_optimise_result res;
+  double w0 = now(CLOCK_MONOTONIC), c0 = now(CLOCK_PROCESS_CPUTIME_ID);
+  if (design_optimise(ctx, car, in, &res)) {
+    char err[DOGBOX_PLACE_MAX + DOGBOX_MSG_MAX];
+    fprintf(stderr, "%s\n", dogbox_error_text(&ctx->error, err, sizeof err));
+    return 1;
+  }
+  out->wall = now(CLOCK_MONOTONIC) - w0, out->cpu = now(CLOCK_PROCESS_CPUTIME_ID) - c0;
+  out->objective = res.search.objective;
+  out->evaluations = res.search.evaluations, out->rough = res.search.rough_evaluations;
+  memcpy(out->ratios, res.search.ratios, sizeof out->ratios);
+  bench_loadavg(out->load, sizeof out->load);
+  design_optimise_free(&res);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   dogbox_ctx_init(NULL); /* turns GSL's abort handler off */
   static design_car car;
   io_car_errors errs;
-  if (io_car_load(NULL, NULL, 0, &car, NULL, &errs)) {
+  const char *car_path = NULL, *names[DESIGN_MAX_TRACKS];
+  int nt = 0, threads = -1, seed_a = 0, seed_b = -1;
+  for (int k = 1; k < argc; ++k) {
+    if (!strcmp(argv[k], "--threads") && k + 1 < argc) threads = atoi(argv[++k]);
+    else if (!strcmp(argv[k], "--car") && k + 1 < argc) car_path = argv[++k];
+    else if (!strcmp(argv[k], "--seeds") && k + 1 < argc) {
+      if (sscanf(argv[++k], "%d-%d", &seed_a, &seed_b) != 2 || seed_a < 0 || seed_b < seed_a) {
+        fprintf(stderr, "--seeds A-B, 0 <= A <= B\n");
+        return 2;
+      }
+    } else if (nt < DESIGN_MAX_TRACKS) names[nt++] = argv[k];
+  }
+  if (io_car_load(car_path, NULL, 0, &car, NULL, &errs)) {
     fprintf(stderr, "%s\n", errs.lines[0]);
     return 1;
   }
-  const char *names[DESIGN_MAX_TRACKS];
-  int nt = 0;
-  for (int k = 1; k < argc && nt < DESIGN_MAX_TRACKS; ++k) {
-    if (!strcmp(argv[k], "--threads") && k + 1 < argc) car.optimiser.threads = atoi(argv[++k]);
-    else names[nt++] = argv[k];
-  }
+  if (threads >= 0) car.optimiser.threads = threads;
   if (!nt)
     for (size_t j = 0; j < car.optimiser.n_tracks; ++j) names[nt++] = car.optimiser.tracks[j].name;
   char err[DOGBOX_PLACE_MAX + DOGBOX_MSG_MAX];
@@ -49,27 +84,52 @@ int main(int argc, char **argv) {
   }
   int m = car.optimiser.gears;
   design_optimise_in in = {&tracks.tracks, nt == 1 ? 0 : DESIGN_TARGET_ALL, m, NULL, 0, 0};
-  design_optimise_result res;
-  double w0 = now(CLOCK_MONOTONIC), c0 = now(CLOCK_PROCESS_CPUTIME_ID);
-  if (design_optimise(&ctx, &car, &in, &res)) {
-    fprintf(stderr, "%s\n", dogbox_error_text(&ctx.error, err, sizeof err));
-    return 1;
-  }
-  const sim_opt_result r = res.search;
-  double wall = now(CLOCK_MONOTONIC) - w0, cpu = now(CLOCK_PROCESS_CPUTIME_ID) - c0;
-  printf("%d-speed on %d track%s (", m, nt, nt == 1 ? "" : "s");
+  printf("%s: %d-speed on %d track%s (", car_path ? car_path : "default car", m, nt,
+         nt == 1 ? "" : "s");
   for (int j = 0; j < nt; ++j) printf("%s%s", j ? ", " : "", names[j]);
-  printf("), %d laps each, seed %d, batch %d, threads %d\n", car.lap_laps, car.optimiser.seed,
-         car.optimiser.batch, car.optimiser.threads);
-  printf("evaluations %d (rough %d, failed %d)\n", r.evaluations, r.rough_evaluations, r.failed);
-  char la[64];
-  printf("wall %.1f s, CPU %.1f s, %.3f s wall per evaluation (%.3f s per lap run) [load %s]\n",
-         wall, cpu, wall / r.evaluations, cpu / (r.evaluations * (double)nt),
-         bench_loadavg(la, sizeof la));
-  printf("objective %.4f s -> %.4f s; ratios", r.start_objective, r.objective);
-  for (int k = 0; k < m; ++k) printf(" %.3f", r.ratios[k]);
-  printf("\n");
-  design_optimise_free(&res);
+  printf("), %d laps each, batch %d, threads %d, budget %d\n", car.lap_laps, car.optimiser.batch,
+         car.optimiser.threads, car.optimiser.evaluations);
+  int rc = 0;
+  if (seed_b < 0) {
+    run r;
+    if ((rc = search(&ctx, &car, &in, &r))) goto done;
+    printf("method %s, seed %d: evaluations %d (rough %d)\n",
+           car.optimiser.method == SIM_OPT_THESIS ? "thesis" : "surrogate", car.optimiser.seed,
+           r.evaluations, r.rough);
+    printf("wall %.1f s, CPU %.1f s, %.3f s wall per evaluation (%.3f s CPU per lap run) "
+           "[load %s]\n",
+           r.wall, r.cpu, r.wall / r.evaluations, r.cpu / (r.evaluations * (double)nt), r.load);
+    printf("objective %.5f s; ratios", r.objective);
+    for (int k = 0; k < m; ++k) printf(" %.3f", r.ratios[k]);
+    printf("\n");
+    goto done;
+  }
+  /* issue 17: the same seeds with both methods */
+  printf("| seed | thesis objective s | evals | wall s [load] | surrogate objective s | evals | "
+         "wall s [load] | surrogate − thesis s | ratios (surrogate) |\n|---|---|---|---|---|---|---|---|---|\n");
+  double sum[2] = {0, 0};
+  int evals[2] = {0, 0}, seeds = 0, not_worse = 0;
+  for (int s = seed_a; s <= seed_b; ++s, ++seeds) {
+    run r[2];
+    car.optimiser.seed = s;
+    for (int method = 0; method < 2; ++method) {
+      car.optimiser.method = method ? SIM_OPT_SURROGATE : SIM_OPT_THESIS;
+      if ((rc = search(&ctx, &car, &in, &r[method]))) goto done;
+      sum[method] += r[method].objective, evals[method] += r[method].evaluations;
+    }
+    not_worse += r[1].objective <= r[0].objective;
+    printf("| %d | %.5f | %d | %.0f [%s] | %.5f | %d | %.0f [%s] | %+.5f |", s, r[0].objective,
+           r[0].evaluations, r[0].wall, r[0].load, r[1].objective, r[1].evaluations, r[1].wall,
+           r[1].load, r[1].objective - r[0].objective);
+    for (int k = 0; k < m; ++k) printf(" %.3f", r[1].ratios[k]);
+    printf(" |\n");
+    fflush(stdout);
+  }
+  printf("| mean | %.5f | %.1f | | %.5f | %.1f | | %+.5f | |\n", sum[0] / seeds,
+         evals[0] / (double)seeds, sum[1] / seeds, evals[1] / (double)seeds,
+         (sum[1] - sum[0]) / seeds);
+  printf("surrogate at least as good as the thesis on %d of %d seeds\n", not_worse, seeds);
+done:
   io_tracks_free(&tracks);
-  return 0;
+  return rc;
 }

@@ -132,6 +132,7 @@ typedef struct {
     double accel_reference;   /* s: T_min of eq. (1) */
     int evaluations, rough_max, stall_window, batch, seed, threads;
     double stall_tol, range, exponent_rough, exponent_precise;
+    int method;               /* sim_opt_params.method: SIM_OPT_THESIS or SIM_OPT_SURROGATE */
     int fix_last;             /* 1: eq. (30) */
     int downshift;            /* 0: the car's lap.downshift_shift_times, 1: the better per track */
     double merge_tolerance, sensitivity_loss;

@@ -324,6 +324,7 @@ static void search_params(const design_car *car, int gears, const double *start,
   p->stall_window = car->optimiser.stall_window;
   p->stall_tol = car->optimiser.stall_tol;
   p->batch = car->optimiser.batch;
+  p->method = car->optimiser.method;
   p->seed = (unsigned long)car->optimiser.seed;
   p->threads = car->optimiser.threads;
 }

@@ -68,6 +68,8 @@ static const char *E_noyes(int k) { return pick(k, 2, (const char *const[]){"no"
 static const char *E_element(int k) { return pick(k, 2, (const char *const[]){"tet4", "tet10"}); }
 static const char *E_solver(int k) { return pick(k, 2, (const char *const[]){"direct", "pcg"}); }
 static const char *E_downshift(int k) { return pick(k, 2, (const char *const[]){"car", "best"}); }
+/* sim_opt_params.method: SIM_OPT_THESIS 0, SIM_OPT_SURROGATE 1 */
+static const char *E_method(int k) { return pick(k, 2, (const char *const[]){"thesis", "surrogate"}); }
 
 /* "a|b|c" of an enumeration, with sep between the names */
 static const char *enum_join(const char *(*name)(int), const char *sep, char *buf, size_t len) {
@@ -567,10 +569,12 @@ static const key_def SCHEMA[] = {
     INT("optimiser.evaluations", optimiser.evaluations, 1, 1000000, "runs",
         "Evaluation budget of one search, the start point included."),
     INT("optimiser.rough_evaluations_max", optimiser.rough_max, 1, 1000000, "runs",
-        "Most evaluations of the rough phase (eq. 199–201) before the precise one (eq. 202–204)."),
+        "Most evaluations of the rough phase (eq. 199–201) before the precise one (eq. 202–204). "
+        "The surrogate method's rough phase is twice its quadratic's coefficients plus 4, in "
+        "whole batches (24 for 3 free ratios), at most this."),
     INT("optimiser.stall_evaluations", optimiser.stall_window, 1, 1000000, "runs",
-        "Stop rule: a phase ends when the best objective improved by less than "
-        "stall_tolerance over this many evaluations."),
+        "Stop rule of the thesis method: a phase ends when the best objective improved by less "
+        "than stall_tolerance over this many evaluations (the surrogate method has its own)."),
     NUM("optimiser.stall_tolerance", optimiser.stall_tol, 1, 0, 1, 0, "1",
         "Relative improvement that counts as progress for the stop rule."),
     NUM("optimiser.range", optimiser.range, 1, 0, 1, F_MIN_EXCL | F_MAX_EXCL, "1",
@@ -579,6 +583,13 @@ static const key_def SCHEMA[] = {
         "Exponent of eq. (205)/(206) in the rough phase (thesis: 1)."),
     NUM("optimiser.exponent_precise", optimiser.exponent_precise, 1, 0, 100, F_MIN_EXCL, "1",
         "Exponent of eq. (205)/(206) in the precise phase (thesis: 2)."),
+    {"optimiser.method", T_ENUM, OFF(optimiser.method), 0, 1, 0, 0, F_DEFAULT, 0, 0, E_method, "",
+     "Precise phase of the search: `thesis` is §4 as written (eq. 202–204 around the best until "
+     "it stalls); `surrogate` (the default) fits a quadratic to the evaluations so far and puts "
+     "candidates at its minimum under eq. (197) within a trust region, with eq. (205)/(206) draws "
+     "around it, and stops when its predicted gain is below the fit's noise (fewer evaluations "
+     "for the same optimum, issue 17). Part of the result, as the seed is.",
+     NULL, 0, 0, SIM_OPT_SURROGATE},
     INT("optimiser.batch", optimiser.batch, 1, 4096, "runs",
         "Candidates drawn per round and evaluated in parallel. Part of the result: a seed "
         "gives the same gearbox for any number of threads, not for any batch."),

@@ -135,7 +135,11 @@ static void evaluate_round(candidate *c, int n, int gears, sim_opt_eval_fn f, vo
  * the scale of a few % of a ratio (a valley, noisy at ~1e-4 relative in
  * steps), where a quadratic fitted to the points already driven says where
  * the floor is. The fit and its minimum are optimise_quadratic.c. */
-#define SURR_DELTA_MIN 1e-3 /* the trust region's least half-width, ln r: 0.1 % */
+/* the trust region's least half-width, ln r: 0.5 %. The lap objective's
+ * floor is flat to ~1 ms over ±3 % in two directions (the default car), and
+ * noisy at ~1e-4 relative in steps: a smaller region would sample one noise
+ * step, not the floor */
+#define SURR_DELTA_MIN 5e-3
 
 typedef struct {
   double delta;       /* trust region half-width, ln r */
@@ -147,14 +151,18 @@ typedef struct {
   double *z, *w, *f, *d, *ds;
 } surr_state;
 
-/* evaluations of the rough phase: enough to fit the quadratic twice over,
- * in whole rounds, the start included */
 static void surr_free(surr_state *S) {
   free(S->z), free(S->w), free(S->f), free(S->d), free(S->ds);
 }
 
+/* evaluations of the rough phase: four times the quadratic's coefficients,
+ * in whole rounds, the start included (40 for 3 free ratios). Not fewer: on
+ * the default car the objective over the rough box (±15 %) is far from a
+ * quadratic (a global fit leaves 0.1 s of residual, and its minimum points
+ * the wrong way); the rough draws must first find the valley, where a
+ * local fit holds (5 ms of residual within 4 % of the floor). */
 static int surr_rough(const sim_opt_params *p, int nf) {
-  int need = 2 * sim_opt_quad_coefs(nf) + 4;
+  int need = 4 * sim_opt_quad_coefs(nf);
   int n = (need + p->batch - 1) / p->batch * p->batch;
   return n < p->rough_max ? n : p->rough_max;
 }
@@ -255,22 +263,24 @@ static int surr_round(const sim_opt_params *p, const sim_opt_result *out, int n,
   return rejected;
 }
 
-/* After the round: the trust region by how well the real objective
- * followed the prediction; 1 when the search is over (sim_optimise.h). */
+/* After the round: the trust region grows when the surrogate's step found
+ * the new best at the region's edge (the floor lies further), and shrinks
+ * when the round found nothing better (the draws then sample closer to the
+ * best). The noise is the fit's residual, at most stall_tol of the
+ * objective (the thesis' own "no significant progress": on the lap the fit
+ * far from the floor leaves residuals of the valley's shape, not noise).
+ * Returns 1 when the search is over: three rounds running with a predicted
+ * gain and a gain each below the noise (sim_optimise.h). */
 static int surr_update(const sim_opt_params *p, surr_state *S, const candidate *c,
                        double best_obj) {
-  if (S->cand) {
-    double fc = fmin(c[0].obj, c[1].obj), ratio = -1;
-    if (isfinite(fc) && S->gain > 0) ratio = (S->best_before - fc) / S->gain;
-    if (ratio < 0.25) S->delta *= 0.5;
-    else if (ratio > 0.75 && S->ustep > 0.9 * S->delta) S->delta = fmin(2 * S->delta, p->range);
-  } else if (isfinite(S->gain)) {
-    S->delta *= 0.5; /* the surrogate puts the floor at the best point */
-  }
   double gained = S->best_before - best_obj;
-  if (isfinite(S->gain) && S->gain <= S->noise && gained <= S->noise) ++S->quiet;
+  int by_step = S->cand && (c[0].obj == best_obj || c[1].obj == best_obj) && gained > 0;
+  if (by_step && S->ustep > 0.9 * S->delta) S->delta = fmin(2 * S->delta, p->range);
+  else if (!(gained > 0)) S->delta = fmax(0.7 * S->delta, SURR_DELTA_MIN);
+  double noise = fmin(S->noise, p->stall_tol * fabs(best_obj));
+  if (isfinite(S->gain) && S->gain <= noise && gained <= noise) ++S->quiet;
   else S->quiet = 0;
-  return S->quiet >= 2 || S->delta < SURR_DELTA_MIN;
+  return S->quiet >= 3;
 }
 
 void sim_opt_result_free(sim_opt_result *r) {
