@@ -223,6 +223,8 @@ json_t *io_json_optimise(const design_car *car, const design_optimise_result *r,
   json_object_set_new(o, "downshift_rpm", dr);
   json_object_set_new(o, "evaluations", json_integer(r->search.evaluations));
   json_object_set_new(o, "seed", json_integer(car->optimiser.seed));
+  json_object_set_new(o, "method", json_string(car->optimiser.method == SIM_OPT_SURROGATE
+                                                   ? "surrogate" : "thesis"));
   json_object_set_new(o, "history_csv", history_csv ? json_string(history_csv) : json_null());
   if (r->have_sensitivity) {
     json_object_set_new(o, "sensitivity", sensitivity_json(r));
@@ -273,6 +275,8 @@ json_t *io_json_optimiser_design(const design_car *car, const design_optimise_re
   json_object_set_new(o, "rough_evaluations", json_integer(res->rough_evaluations));
   json_object_set_new(o, "failed", json_integer(res->failed));
   json_object_set_new(o, "seed", json_integer(car->optimiser.seed));
+  json_object_set_new(o, "method", json_string(car->optimiser.method == SIM_OPT_SURROGATE
+                                                   ? "surrogate" : "thesis"));
   json_object_set_new(o, "sensitivity_loss", json_real(car->optimiser.sensitivity_loss));
   json_object_set_new(o, "sensitivity", sv);
   if (r->have_sensitivity) sensitivity_meaning(o, r);

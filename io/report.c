@@ -173,16 +173,28 @@ static void optimum(FILE *f, const design_car *car, const design_result *d) {
   fprintf(f, "## Stochastic ratio optimum on the tracks (thesis §4, §5.5)\n\n");
   fprintf(f, "Beta-distributed random search from the analytic %d-speed optimum (", m);
   md_ratios(f, o->start, m);
+  if (car->optimiser.method == SIM_OPT_SURROGATE)
+    fprintf(f,
+            "): a rough phase within ±%.0f %% (eq. 199–201, exponent %g), then a precise phase "
+            "led by a quadratic surrogate fitted to the evaluations so far (%d rounds put "
+            "candidates at its minimum under eq. 197 in a trust region, with draws of eq. "
+            "205/206, exponent %g, around it), ending when its predicted gain and the real one "
+            "stayed below the fit's noise (at most %.2g of the objective) for three rounds",
+            car->optimiser.range * 100, car->optimiser.exponent_rough, res->surrogate_rounds,
+            car->optimiser.exponent_precise, car->optimiser.stall_tol);
+  else
+    fprintf(f,
+            "): a rough phase within ±%.0f %% (eq. 199–201, exponent %g), then a precise phase "
+            "around the best with the bounds of eq. (202)–(204) (exponent %g), each ending when "
+            "the best improved by less than %.2g over %d evaluations",
+            car->optimiser.range * 100, car->optimiser.exponent_rough,
+            car->optimiser.exponent_precise, car->optimiser.stall_tol, car->optimiser.stall_window);
   fprintf(f,
-          "): a rough phase within ±%.0f %% (eq. 199–201, exponent %g), then a precise phase "
-          "around the best with the bounds of eq. (202)–(204) (exponent %g), each ending when "
-          "the best improved by less than %.2g over %d evaluations; ratios kept %s by i_k / "
+          "; ratios kept %s by i_k / "
           "i_k+1 ≥ %.3g (eq. 197)%s. Objective: %d laps on each of %d tracks, the mean of "
           "laps 2–%d per track, combined by eq. (196) (the product of scoring factors; the "
           "winners' times drop out of it, so the geometric mean lap is minimised). Seed %d: "
           "%d evaluations (%d rough, %d could not be driven), %.3f s → **%.3f s**.\n\n",
-          car->optimiser.range * 100, car->optimiser.exponent_rough,
-          car->optimiser.exponent_precise, car->optimiser.stall_tol, car->optimiser.stall_window,
           "ordered", car->gearbox.ratio_crit,
           car->optimiser.fix_last ? ", the last ratio fixed by eq. (30)" : "", car->lap_laps, nt,
           car->lap_laps, car->optimiser.seed, res->evaluations, res->rough_evaluations,

@@ -5,6 +5,7 @@
  * parallel evaluation is OpenMP. Nothing here knows what the objective is:
  * the caller's sim_opt_eval_fn runs lap or acceleration simulations.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <gsl/gsl_eigen.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -148,6 +149,8 @@ typedef struct {
   double best_before; /* the best objective before the round */
   int cand;           /* the round's leading candidates set by the surrogate (0 or 2) */
   int quiet;          /* rounds in a row with gain and the round's gain below the noise */
+  int trusted;        /* the last step gained at least a quarter of its prediction */
+  double H[SIM_MAX_GEARS * SIM_MAX_GEARS]; /* the last fit's Hessian, ln r */
   double *z, *w, *f, *d, *ds;
 } surr_state;
 
@@ -215,8 +218,35 @@ static int surr_minimum(const sim_opt_params *p, const sim_opt_result *out, int 
   if (sim_opt_quad_fit(n, nf, S->z, S->f, S->w, &q0, g, H, &S->noise)) return -1;
   if (sim_opt_quad_min(nf, m, yb, log(p->ratio_crit), g, H, S->delta, u, &gain)) return -1;
   S->gain = gain, S->ustep = 0;
+  memcpy(S->H, H, (size_t)(nf * nf) * sizeof *H);
   for (int a = 0; a < nf; ++a) ymin[a] = yb[a] + u[a], S->ustep = fmax(S->ustep, fabs(u[a]));
   return 0;
+}
+
+/* The eigenvectors of the last fit's Hessian (columns of axes, nf × nf) and
+ * the half-widths of the draws along them: 0, or -1 (GSL failed). */
+static int surr_axes(const sim_opt_params *p, const surr_state *S, int nf, double best_obj,
+                     double *axes, double *half) {
+  gsl_matrix *M = gsl_matrix_alloc((size_t)nf, (size_t)nf), *V = gsl_matrix_alloc((size_t)nf, (size_t)nf);
+  gsl_vector *ev = gsl_vector_alloc((size_t)nf);
+  gsl_eigen_symmv_workspace *ew = gsl_eigen_symmv_alloc((size_t)nf);
+  int rc = -1;
+  if (M && V && ev && ew) {
+    for (int a = 0; a < nf; ++a)
+      for (int b = 0; b < nf; ++b) gsl_matrix_set(M, (size_t)a, (size_t)b, S->H[a * nf + b]);
+    rc = gsl_eigen_symmv(M, ev, V, ew) ? -1 : 0;
+  }
+  double noise = fmin(S->noise, p->stall_tol * fabs(best_obj));
+  for (int i = 0; i < nf && !rc; ++i) {
+    double l = gsl_vector_get(ev, (size_t)i);
+    half[i] = l > 0 && noise > 0 ? fmin(S->delta, sqrt(8 * noise / l)) : S->delta;
+    for (int k = 0; k < nf; ++k) axes[k * nf + i] = gsl_matrix_get(V, (size_t)k, (size_t)i);
+  }
+  if (M) gsl_matrix_free(M);
+  if (V) gsl_matrix_free(V);
+  if (ev) gsl_vector_free(ev);
+  if (ew) gsl_eigen_symmv_free(ew);
+  return rc;
 }
 
 /* One round of the surrogate phase into c[0..nb): the surrogate's minimum
@@ -242,6 +272,27 @@ static int surr_round(const sim_opt_params *p, const sim_opt_result *out, int n,
   }
   if (!S->cand) memcpy(mean, best, (size_t)m * sizeof(double));
   int rejected = 0;
+  /* the draws along the surrogate's own axes (its Hessian's eigenvectors),
+   * each by eq. (205)/(206) symmetric about the minimum, as far as the model
+   * rises by 4 noise (½ λ h² = 4 noise), within the trust region: on the
+   * lap the floor is flat along two directions and sharp along a third, and
+   * draws of the same width on every ratio land mostly on the walls */
+  double axes[SIM_MAX_GEARS * SIM_MAX_GEARS], half[SIM_MAX_GEARS];
+  int rotated = fitted && surr_axes(p, S, nf, best_obj, axes, half) == 0;
+  for (; j < nb && rotated; ++j) {
+    int tries = 0;
+    do {
+      if (++tries > 10000) return -1;
+      double v[SIM_MAX_GEARS];
+      for (int i = 0; i < nf; ++i) v[i] = beta_draw(rng, -half[i], 0, half[i], p->exponent_precise);
+      for (int k = 0; k < m; ++k) {
+        double u = 0;
+        for (int i = 0; i < nf && k < nf; ++i) u += axes[k * nf + i] * v[i];
+        c[j].r[k] = k < nf ? mean[k] * exp(u) : mean[k];
+      }
+      if (!sim_opt_feasible(c[j].r, m, p->ratio_crit)) ++rejected;
+    } while (!sim_opt_feasible(c[j].r, m, p->ratio_crit));
+  }
   for (; j < nb; ++j) {
     int tries = 0;
     do {
@@ -277,8 +328,15 @@ static int surr_update(const sim_opt_params *p, surr_state *S, const candidate *
   int by_step = S->cand && (c[0].obj == best_obj || c[1].obj == best_obj) && gained > 0;
   if (by_step && S->ustep > 0.9 * S->delta) S->delta = fmin(2 * S->delta, p->range);
   else if (!(gained > 0)) S->delta = fmax(0.7 * S->delta, SURR_DELTA_MIN);
+  if (S->cand && S->gain > 0) {
+    double fc = fmin(c[0].obj, c[1].obj);
+    S->trusted = isfinite(fc) && S->best_before - fc >= 0.25 * S->gain;
+  }
+  /* a round is quiet when it gained no more than the noise and the
+   * surrogate promises no more either, or has just broken its promise */
   double noise = fmin(S->noise, p->stall_tol * fabs(best_obj));
-  if (isfinite(S->gain) && S->gain <= noise && gained <= noise) ++S->quiet;
+  int promise = isfinite(S->gain) && S->gain > noise && S->trusted;
+  if (gained <= noise && !promise) ++S->quiet;
   else S->quiet = 0;
   return S->quiet >= 3;
 }
@@ -305,7 +363,7 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   const int surrogate = p->method == SIM_OPT_SURROGATE;
   const int free_gears = p->fix_last ? m - 1 : m;
-  surr_state S = {p->range / 3, INFINITY, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL};
+  surr_state S = {p->range / 3, INFINITY, 0, 0, 0, 0, 0, 1, {0}, NULL, NULL, NULL, NULL, NULL};
   int work_ok = 1;
   if (surrogate && free_gears > 0) {
     S.z = malloc((size_t)N * (size_t)free_gears * sizeof(double));
