@@ -179,7 +179,7 @@ static void optimum(FILE *f, const design_car *car, const design_result *d) {
             "led by a quadratic surrogate fitted to the evaluations so far (%d rounds put "
             "candidates at its minimum under eq. 197 in a trust region, with draws of eq. "
             "205/206, exponent %g, around it), ending when its predicted gain and the real one "
-            "stayed below the fit's noise (at most %.2g of the objective) for three rounds",
+            "stayed below the fit's noise (at most %.2g of the objective) for five rounds",
             car->optimiser.range * 100, car->optimiser.exponent_rough, res->surrogate_rounds,
             car->optimiser.exponent_precise, car->optimiser.stall_tol);
   else

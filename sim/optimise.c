@@ -141,6 +141,11 @@ static void evaluate_round(candidate *c, int n, int gears, sim_opt_eval_fn f, vo
  * noisy at ~1e-4 relative in steps: a smaller region would sample one noise
  * step, not the floor */
 #define SURR_DELTA_MIN 5e-3
+/* quiet rounds that end the search (40 evaluations at batch 8, against the
+ * thesis' 48 of stall_evaluations): at 3 the default car's seeds 1 and 2
+ * stopped 0.3 and 1.4 ms above §4's result, on a floor whose noise is
+ * ~5 ms (the best of the floor's draws is a lottery won by drawing more) */
+#define SURR_QUIET 5
 
 typedef struct {
   double delta;       /* trust region half-width, ln r */
@@ -320,8 +325,8 @@ static int surr_round(const sim_opt_params *p, const sim_opt_result *out, int n,
  * best). The noise is the fit's residual, at most stall_tol of the
  * objective (the thesis' own "no significant progress": on the lap the fit
  * far from the floor leaves residuals of the valley's shape, not noise).
- * Returns 1 when the search is over: three rounds running with a predicted
- * gain and a gain each below the noise (sim_optimise.h). */
+ * Returns 1 when the search is over: SURR_QUIET rounds running with a
+ * predicted gain and a gain each below the noise (sim_optimise.h). */
 static int surr_update(const sim_opt_params *p, surr_state *S, const candidate *c,
                        double best_obj) {
   double gained = S->best_before - best_obj;
@@ -338,7 +343,7 @@ static int surr_update(const sim_opt_params *p, surr_state *S, const candidate *
   int promise = isfinite(S->gain) && S->gain > noise && S->trusted;
   if (gained <= noise && !promise) ++S->quiet;
   else S->quiet = 0;
-  return S->quiet >= 3;
+  return S->quiet >= SURR_QUIET;
 }
 
 void sim_opt_result_free(sim_opt_result *r) {

@@ -27,20 +27,22 @@ DOGBOX_BEGIN_DECLS
  * - SIM_OPT_THESIS: the rough phase until it stalls (or rough_max), then the
  *   precise phase of eq. (202)–(204) until it stalls (stall_window,
  *   stall_tol) or the budget is spent; §4 as written.
- * - SIM_OPT_SURROGATE (the default): a short rough phase of eq. (199)–(201)
- *   (enough draws to fit a quadratic: 2·coefficients + 4, rounded up to
- *   whole rounds, at most rough_max), then a surrogate-assisted precise
- *   phase. Each round fits a quadratic in the log ratios to the history
- *   (weighted towards the best point), puts its first candidate at the
- *   surrogate's minimum under eq. (197) within a trust region, its second
- *   halfway there, and draws the rest by eq. (205)/(206) (exponent_precise)
- *   around that minimum within the trust region and eq. (202)–(204). The
- *   trust region grows when the real objective follows the prediction and
- *   shrinks when it does not; the search ends when, twice running, the
- *   predicted gain is below the fit's own residual noise and the round
- *   gained no more than that noise, or when the trust region falls below
- *   0.1 % of a ratio (the lap objective's noise scale), or at the budget.
- *   Every candidate is a real evaluation; the best one is the result. */
+ * - SIM_OPT_SURROGATE (the default): a shorter rough phase of eq.
+ *   (199)–(201) (four times the coefficients of a quadratic in the free log
+ *   ratios, in whole rounds: 40 for 3 free ratios; at most rough_max), then
+ *   a surrogate-assisted precise phase. Each round fits that quadratic to
+ *   the history (weighted towards the best point, optimise_quadratic.c),
+ *   puts its first candidate at the surrogate's minimum under eq. (197)
+ *   within a trust region, its second halfway there, and draws the rest by
+ *   eq. (205)/(206) (exponent_precise) about that minimum along the fit's
+ *   principal axes, each as far as the model rises by 4 noise, within the
+ *   trust region. The region grows when the surrogate's step finds the new
+ *   best at its edge and shrinks after a round without gain (to 0.5 % at
+ *   least); the search ends after 5 rounds running that gained no more than
+ *   the noise (the fit's weighted residual, at most stall_tol of the
+ *   objective) while the surrogate promised no more (or had just broken its
+ *   promise), or at the budget. Every candidate is a real evaluation; the
+ *   best one is the result. */
 enum { SIM_OPT_THESIS = 0, SIM_OPT_SURROGATE = 1 };
 
 /* Evaluates one gearbox: writes the objective (smaller is better) and returns

@@ -350,7 +350,7 @@ static void sensitivity_same_on_any_threads(void **st) {
  * thesis' stall rule 48 evaluations / 2e-4) from 5–8 % off, seeds 1–5: the
  * surrogate's best must be within 1 % of r* in each free ratio and within
  * 2e-4 of the noiseless minimum, in fewer evaluations than §4's search took
- * on the same seed, and at most 100. */
+ * on the same seed, and at most 120 (the rough 40 and ten rounds). */
 static int coupled_eval(void *ctx, int thread, int gears, const double *r, double *obj,
                         dogbox_error *err) {
   (void)ctx, (void)thread, (void)gears, (void)err;
@@ -396,7 +396,7 @@ static void surrogate_beats_thesis_on_noisy_bowl(void **st) {
     assert_true(r[1].ratios[3] == 7.1);
     assert_true(clean[1] - 1 <= 2e-4);
     assert_true(r[1].evaluations < r[0].evaluations);
-    assert_true(r[1].evaluations <= 100);
+    assert_true(r[1].evaluations <= 120);
     assert_true(r[1].surrogate_rounds > 0);
     for (int n = 0; n < r[1].evaluations; ++n)
       for (int k = 1; k < 4; ++k)
