@@ -426,6 +426,7 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
   /* the surrogate's rough phase is a fixed share (a fit needs points, not a
    * stall); with no free gear there is nothing to fit */
   const int rough_max = surrogate && free_gears > 0 ? surr_rough(p, free_gears) : p->rough_max;
+  const double *around = NULL; /* the centre no candidate satisfying eq. (197) was drawn about */
   while (n < N) {
     if (prog && prog(prog_ctx, n, N, best_obj)) {
       free(c);
@@ -443,15 +444,8 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
     if (surr_round_now) {
       int rej = surr_round(p, out, n, free_gears, best, best_obj, &S, rng, c, nb);
       if (rej < 0) {
-        dogbox_fail(err, DOGBOX_NO_SOLUTION,
-                    "no gearbox satisfying eq. (197) (each ratio at least %g times the next) "
-                    "could be drawn around %g..%g in 10000 tries",
-                    p->ratio_crit, best[0], best[m - 1]);
-        free(c);
-        gsl_rng_free(rng);
-        surr_free(&S);
-        sim_opt_result_free(out);
-        return DOGBOX_NO_SOLUTION;
+        around = best;
+        goto no_draw;
       }
       out->rejected += rej;
       out->surrogate_rounds += S.cand > 0;
@@ -460,15 +454,8 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
       int tries = 0;
       do {
         if (++tries > 10000) {
-          dogbox_fail(err, DOGBOX_NO_SOLUTION,
-                      "no gearbox satisfying eq. (197) (each ratio at least %g times the "
-                      "next) could be drawn around %g..%g in 10000 tries",
-                      p->ratio_crit, mean[0], mean[m - 1]);
-          free(c);
-          gsl_rng_free(rng);
-          surr_free(&S);
-          sim_opt_result_free(out);
-          return DOGBOX_NO_SOLUTION;
+          around = mean;
+          goto no_draw;
         }
         for (int k = 0; k < m; ++k) {
           if (k >= free_gears) {
@@ -543,6 +530,16 @@ dogbox_status sim_opt_run(const sim_opt_params *p, sim_opt_eval_fn f, void *ctx,
   gsl_rng_free(rng);
   surr_free(&S);
   return 0;
+no_draw:
+  dogbox_fail(err, DOGBOX_NO_SOLUTION,
+              "no gearbox satisfying eq. (197) (each ratio at least %g times the next) could be "
+              "drawn around %g..%g in 10000 tries",
+              p->ratio_crit, around[0], around[m - 1]);
+  free(c);
+  gsl_rng_free(rng);
+  surr_free(&S);
+  sim_opt_result_free(out);
+  return DOGBOX_NO_SOLUTION;
 }
 
 /* ----------------------------------------------------------------- points */

@@ -102,29 +102,34 @@ static void start_on_ratio_crit_accepted(void **st) {
 }
 
 /* A seed gives the same result bit for bit with 1 or 2 threads; another
- * seed takes another path. */
+ * seed takes another path. Both methods: the surrogate's rounds are fitted
+ * and drawn in the calling thread too (issue 17). */
 static void seed_reproducible_across_threads(void **st) {
   (void)st;
-  sim_opt_params p;
-  setup(&p);
-  p.evaluations = 300;
-  bowl b = {1.0, INFINITY};
-  sim_opt_result r1, r2, r3;
-  dogbox_error e;
-  p.threads = 1;
-  assert_int_equal(sim_opt_run(&p, bowl_eval, &b, NULL, NULL, &r1, &e), 0);
-  p.threads = 2;
-  assert_int_equal(sim_opt_run(&p, bowl_eval, &b, NULL, NULL, &r2, &e), 0);
-  assert_int_equal(r1.evaluations, r2.evaluations);
-  assert_memory_equal(r1.history_ratios, r2.history_ratios,
-                      (size_t)r1.evaluations * 4 * sizeof(double));
-  assert_memory_equal(r1.ratios, r2.ratios, sizeof r1.ratios);
-  p.seed = 8;
-  assert_int_equal(sim_opt_run(&p, bowl_eval, &b, NULL, NULL, &r3, &e), 0);
-  assert_true(memcmp(r1.history_ratios + 4, r3.history_ratios + 4, 4 * sizeof(double)) != 0);
-  sim_opt_result_free(&r1);
-  sim_opt_result_free(&r2);
-  sim_opt_result_free(&r3);
+  for (int method = SIM_OPT_THESIS; method <= SIM_OPT_SURROGATE; ++method) {
+    sim_opt_params p;
+    setup(&p);
+    p.evaluations = 300;
+    p.method = method;
+    bowl b = {1.0, INFINITY};
+    sim_opt_result r1, r2, r3;
+    dogbox_error e;
+    p.threads = 1;
+    assert_int_equal(sim_opt_run(&p, bowl_eval, &b, NULL, NULL, &r1, &e), 0);
+    p.threads = 2;
+    assert_int_equal(sim_opt_run(&p, bowl_eval, &b, NULL, NULL, &r2, &e), 0);
+    assert_int_equal(r1.evaluations, r2.evaluations);
+    assert_memory_equal(r1.history_ratios, r2.history_ratios,
+                        (size_t)r1.evaluations * 4 * sizeof(double));
+    assert_memory_equal(r1.ratios, r2.ratios, sizeof r1.ratios);
+    if (method == SIM_OPT_SURROGATE) assert_true(r1.surrogate_rounds > 0);
+    p.seed = 8;
+    assert_int_equal(sim_opt_run(&p, bowl_eval, &b, NULL, NULL, &r3, &e), 0);
+    assert_true(memcmp(r1.history_ratios + 4, r3.history_ratios + 4, 4 * sizeof(double)) != 0);
+    sim_opt_result_free(&r1);
+    sim_opt_result_free(&r2);
+    sim_opt_result_free(&r3);
+  }
 }
 
 /* Candidates that cannot be driven are counted and skipped, not fatal. A
@@ -407,30 +412,6 @@ static void surrogate_beats_thesis_on_noisy_bowl(void **st) {
   }
 }
 
-/* The surrogate's rounds are fitted and drawn in the calling thread: a seed
- * gives the same search bit for bit on 1 and 3 threads. */
-static void surrogate_same_on_any_threads(void **st) {
-  (void)st;
-  int noisy = 1;
-  sim_opt_result r1, r3;
-  sim_opt_params p;
-  sim_opt_params_default(&p);
-  p.gears = 4, p.fix_last = 1, p.seed = 3;
-  double s[4] = {13.0, 10.4, 7.6, 7.1};
-  memcpy(p.start, s, sizeof s);
-  dogbox_error e;
-  p.threads = 1;
-  assert_int_equal(sim_opt_run(&p, coupled_eval, &noisy, NULL, NULL, &r1, &e), 0);
-  p.threads = 3;
-  assert_int_equal(sim_opt_run(&p, coupled_eval, &noisy, NULL, NULL, &r3, &e), 0);
-  assert_int_equal(r1.evaluations, r3.evaluations);
-  assert_memory_equal(r1.history_ratios, r3.history_ratios,
-                      (size_t)r1.evaluations * 4 * sizeof(double));
-  assert_memory_equal(r1.ratios, r3.ratios, sizeof r1.ratios);
-  sim_opt_result_free(&r1);
-  sim_opt_result_free(&r3);
-}
-
 /* eq. (1)–(3): the fastest team scores the maximum, a time at the window's
  * edge the minimum; values from the formulas by hand. */
 static void event_points(void **st) {
@@ -460,7 +441,6 @@ int main(void) {
       cmocka_unit_test(sensitivity_flat_ratio_and_coupled_end),
       cmocka_unit_test(sensitivity_same_on_any_threads),
       cmocka_unit_test(surrogate_beats_thesis_on_noisy_bowl),
-      cmocka_unit_test(surrogate_same_on_any_threads),
       cmocka_unit_test(event_points),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
