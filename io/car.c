@@ -570,8 +570,8 @@ static const key_def SCHEMA[] = {
         "Evaluation budget of one search, the start point included."),
     INT("optimiser.rough_evaluations_max", optimiser.rough_max, 1, 1000000, "runs",
         "Most evaluations of the rough phase (eq. 199–201) before the precise one (eq. 202–204). "
-        "The surrogate method's rough phase is twice its quadratic's coefficients plus 4, in "
-        "whole batches (24 for 3 free ratios), at most this."),
+        "The surrogate method's rough phase is four times its quadratic's coefficients, in "
+        "whole batches (40 for 3 free ratios), at most this."),
     INT("optimiser.stall_evaluations", optimiser.stall_window, 1, 1000000, "runs",
         "Stop rule of the thesis method: a phase ends when the best objective improved by less "
         "than stall_tolerance over this many evaluations (the surrogate method has its own)."),
@@ -584,12 +584,13 @@ static const key_def SCHEMA[] = {
     NUM("optimiser.exponent_precise", optimiser.exponent_precise, 1, 0, 100, F_MIN_EXCL, "1",
         "Exponent of eq. (205)/(206) in the precise phase (thesis: 2)."),
     {"optimiser.method", T_ENUM, OFF(optimiser.method), 0, 1, 0, 0, F_DEFAULT, 0, 0, E_method, "",
-     "Precise phase of the search: `thesis` is §4 as written (eq. 202–204 around the best until "
-     "it stalls); `surrogate` (the default) fits a quadratic to the evaluations so far and puts "
+     "Precise phase of the search: `thesis` (the default) is §4 as written (eq. 202–204 around "
+     "the best until it stalls); `surrogate` fits a quadratic to the evaluations so far and puts "
      "candidates at its minimum under eq. (197) within a trust region, with eq. (205)/(206) draws "
-     "around it, and stops when its predicted gain is below the fit's noise (fewer evaluations "
-     "for the same optimum, issue 17). Part of the result, as the seed is.",
-     NULL, 0, 0, SIM_OPT_SURROGATE},
+     "around it, and stops when its predicted gain is below the fit's noise (about 60 % of the "
+     "evaluations; issue 17: not yet shown as good as `thesis` over 5 seeds on the default car). "
+     "Part of the result, as the seed is.",
+     NULL, 0, 0, SIM_OPT_THESIS},
     INT("optimiser.batch", optimiser.batch, 1, 4096, "runs",
         "Candidates drawn per round and evaluated in parallel. Part of the result: a seed "
         "gives the same gearbox for any number of threads, not for any batch."),

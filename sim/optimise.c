@@ -28,7 +28,7 @@ void sim_opt_params_default(sim_opt_params *p) {
   p->stall_window = 48;
   p->stall_tol = 2e-4;
   p->batch = 8;
-  p->method = SIM_OPT_SURROGATE;
+  p->method = SIM_OPT_THESIS; /* until the surrogate is shown as good over 5 seeds (issue 17) */
   p->seed = 1;
 }
 

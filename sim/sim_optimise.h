@@ -24,10 +24,10 @@ DOGBOX_BEGIN_DECLS
  * the number of threads.
  *
  * Two methods (sim_opt_params.method):
- * - SIM_OPT_THESIS: the rough phase until it stalls (or rough_max), then the
+ * - SIM_OPT_THESIS (the default): the rough phase until it stalls (or rough_max), then the
  *   precise phase of eq. (202)–(204) until it stalls (stall_window,
  *   stall_tol) or the budget is spent; §4 as written.
- * - SIM_OPT_SURROGATE (the default): a shorter rough phase of eq.
+ * - SIM_OPT_SURROGATE: a shorter rough phase of eq.
  *   (199)–(201) (four times the coefficients of a quadratic in the free log
  *   ratios, in whole rounds: 40 for 3 free ratios; at most rough_max), then
  *   a surrogate-assisted precise phase. Each round fits that quadratic to
