@@ -27,9 +27,10 @@ static void optimise_json_has_exactly_its_keys(void **st) {
   json_t *j = out_json();
   assert_non_null(j);
   const char *keys[] = {"ratios", "objective_s", "lap_times_s", "downshift_rpm", "evaluations",
-                        "seed", "history_csv"};
-  assert_int_equal(json_object_size(j), 7);
-  for (size_t k = 0; k < 7; ++k) assert_non_null(json_object_get(j, keys[k]));
+                        "seed", "method", "history_csv"};
+  assert_int_equal(json_object_size(j), 8);
+  for (size_t k = 0; k < 8; ++k) assert_non_null(json_object_get(j, keys[k]));
+  assert_string_equal(json_string_value(json_object_get(j, "method")), "thesis"); /* the default */
   json_t *r = json_object_get(j, "ratios");
   assert_int_equal(json_array_size(r), 4); /* optimiser.gears of the default car */
   for (size_t k = 1; k < 4; ++k)
