@@ -21,7 +21,29 @@ DOGBOX_BEGIN_DECLS
  * round are taken in the order they were drawn, and the precise phase's mean
  * point is renewed after each round (the thesis renews it after every run;
  * a round of one does that exactly). So a seed gives the same result whatever
- * the number of threads. */
+ * the number of threads.
+ *
+ * Two methods (sim_opt_params.method):
+ * - SIM_OPT_THESIS (the default): the rough phase until it stalls (or rough_max), then the
+ *   precise phase of eq. (202)–(204) until it stalls (stall_window,
+ *   stall_tol) or the budget is spent; §4 as written.
+ * - SIM_OPT_SURROGATE: a shorter rough phase of eq.
+ *   (199)–(201) (four times the coefficients of a quadratic in the free log
+ *   ratios, in whole rounds: 40 for 3 free ratios; at most rough_max), then
+ *   a surrogate-assisted precise phase. Each round fits that quadratic to
+ *   the history (weighted towards the best point, optimise_quadratic.c),
+ *   puts its first candidate at the surrogate's minimum under eq. (197)
+ *   within a trust region, its second halfway there, and draws the rest by
+ *   eq. (205)/(206) (exponent_precise) about that minimum along the fit's
+ *   principal axes, each as far as the model rises by 4 noise, within the
+ *   trust region. The region grows when the surrogate's step finds the new
+ *   best at its edge and shrinks after a round without gain (to 0.5 % at
+ *   least); the search ends after 5 rounds running that gained no more than
+ *   the noise (the fit's weighted residual, at most stall_tol of the
+ *   objective) while the surrogate promised no more (or had just broken its
+ *   promise), or at the budget. Every candidate is a real evaluation; the
+ *   best one is the result. */
+enum { SIM_OPT_THESIS = 0, SIM_OPT_SURROGATE = 1 };
 
 /* Evaluates one gearbox: writes the objective (smaller is better) and returns
  * 0, or returns nonzero with err when the candidate cannot be driven (it is then
@@ -50,6 +72,7 @@ typedef struct {
   int stall_window;
   double stall_tol;
   int batch;                   /* candidates per round (>= 1) */
+  int method;                  /* SIM_OPT_THESIS or SIM_OPT_SURROGATE (above) */
   unsigned long seed;
   int threads;                 /* OpenMP threads; 0: OpenMP's default */
 } sim_opt_params;
@@ -66,6 +89,7 @@ typedef struct {
   int start_failed;             /* 1: the start was one of them (start_objective is +inf) */
   int rejected;                 /* draws refused by eq. (197) and redrawn (not evaluated) */
   int rough_evaluations;        /* evaluations of the rough phase (start point included) */
+  int surrogate_rounds;         /* SIM_OPT_SURROGATE: rounds with a surrogate candidate */
   /* per evaluation, in draw order (arrays of length evaluations, malloc'ed;
    * free with sim_opt_result_free): the best objective so far, the
    * candidate's own objective (INFINITY if it failed), and its ratios
