@@ -5,7 +5,14 @@
  * test: it asserts nothing about time. Suzuka runs with its crossing allowed
  * (a bridge).
  *
- *   build/bench/bench_lapsim [TRACK ...]     (default: every shipped loop)
+ *   build/bench/bench_lapsim [car=FILE.yaml] [digits=1] [TRACK ...]
+ *                                            (default: every shipped loop)
+ *
+ * car= runs another car file than the shipped default; digits=1 adds one
+ * line per run with every result at 17 significant digits (a `DIGITS` line:
+ * lap times, objective, speeds, deviation, shifts, gear shares, energy
+ * account, steps), for comparing two builds' results beyond the CLI's 10
+ * digits (issue 17: results unchanged to 1e-9 relative).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
@@ -31,14 +38,37 @@ static const char *DEFAULT[] = {
     "Shanghai", "Silverstone", "Sochi", "Spa", "Spielberg", "Suzuka", "YasMarina", "Zandvoort",
     "skidpad"};
 
+/* every result of a run at 17 digits, one line (digits=1) */
+static void print_digits(const char *name, const sim_lap_result *r) {
+  printf("DIGITS %s laps", name);
+  for (int k = 0; k < r->laps; ++k) printf(" %.17g", r->lap_time[k]);
+  printf(" obj %.17g top %.17g low %.17g dev %.17g shifts %d gears", r->objective, r->top_speed,
+         r->min_speed, r->max_deviation, r->shifts);
+  for (int k = 0; k < r->gears; ++k) printf(" %.17g %.17g", r->gear_distance[k], r->gear_time[k]);
+  printf(" dist %.17g time %.17g retries %d steps %ld work %.17g %.17g %.17g %.17g %.17g %.17g "
+         "final %.17g %d\n",
+         r->distance, r->time, r->brake_retries, r->steps, r->work_traction, r->work_drag,
+         r->work_brake, r->work_tyre_slip, r->shift_loss, r->kinetic_change, r->final_speed,
+         r->final_gear);
+}
+
 int main(int argc, char **argv) {
   dogbox_ctx_init(NULL); /* turns GSL's abort handler off */
+  const char *car_path = NULL;
+  int digits = 0;
+  const char *tracks[64];
+  int n_tracks = 0;
+  for (int k = 1; k < argc; ++k) {
+    if (!strncmp(argv[k], "car=", 4)) car_path = argv[k] + 4;
+    else if (!strncmp(argv[k], "digits=", 7)) digits = atoi(argv[k] + 7);
+    else if (n_tracks < 64) tracks[n_tracks++] = argv[k];
+  }
   /* the fits of eq. (147) computed, not read from the fit cache (unless
    * DOGBOX_CACHE_DIR says otherwise): bench_lapcmd times the cache */
   setenv("DOGBOX_CACHE_DIR", "", 0);
   design_car car;
   io_car_errors errs;
-  if (io_car_load(NULL, NULL, 0, &car, NULL, &errs)) {
+  if (io_car_load(car_path, NULL, 0, &car, NULL, &errs)) {
     fprintf(stderr, "%s\n", errs.lines[0]);
     return 1;
   }
@@ -90,16 +120,17 @@ int main(int argc, char **argv) {
       printf("%-16s %8.3f %9.4f %9.4f %9.2f %10.1f %.3f s, %.1f km/h, gear %d [load %s]\n",
              LABEL[k], r.distance / 1e3, wall, cpu, r.time, r.distance / 1e3 / cpu,
              r.lap_time[0], r.top_speed * 3.6, r.final_gear, bench_loadavg(la, sizeof la));
+    if (!rc && digits) print_digits(LABEL[k], &r);
     sim_track_free(&t);
   }
   if (sim_lap_set_gears(w, (int)car.lap_ratios_len, car.lap_ratios, &err)) {
     fprintf(stderr, "%s\n", err.msg);
     return 1;
   }
-  int n = argc > 1 ? argc - 1 : (int)(sizeof DEFAULT / sizeof DEFAULT[0]);
+  int n = n_tracks ? n_tracks : (int)(sizeof DEFAULT / sizeof DEFAULT[0]);
   double tot_km = 0, tot_cpu = 0, fs_km = 0, fs_cpu = 0;
   for (int k = 0; k < n; ++k) {
-    const char *name = argc > 1 ? argv[k + 1] : DEFAULT[k];
+    const char *name = n_tracks ? tracks[k] : DEFAULT[k];
     io_track_points tp;
     sim_track *t = NULL;
     if (io_track_resolve(name, path, sizeof path, &te) || io_track_read(path, &tp, &te)) {
@@ -131,6 +162,7 @@ int main(int argc, char **argv) {
              bench_loadavg(la, sizeof la));
       tot_km += r.distance / 1e3, tot_cpu += cpu;
       if (!strncmp(name, "FS", 2)) fs_km += r.distance / 1e3, fs_cpu += cpu;
+      if (digits) print_digits(name, &r);
     }
     sim_track_free(&t);
   }
