@@ -456,8 +456,15 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
     double kp, ki, kd, kps;
     sim_steer_gains(A, B, w->st.steer_tau, w->st.steer_zeta, w->st.steer_kps_smaller_root, ksteer,
                     &kp, &ki, &kd, &kps);
-    double psi = atan2(c->uy, lap_fmax(c->ux, 1e-6));
-    double be = c->beta + psi + atan(kps * c->sn / Us); /* eq. (166), (167) */
+    /* eq. (166), (167): β_e = β + ψ + arctan(k_ps s_n / U), ψ = atan2(u_y,
+     * u_x) with u_x > 0, so ψ = arctan(u_y / u_x). The two arctangents as one
+     * by arctan a + arctan b = arctan((a + b)/(1 − a b)) when the sum lies in
+     * (−π/2, π/2), i.e. X − w u_y > 0 (always, but in a spin): the same angle
+     * to rounding, with one libm call instead of atan2 and atan on the step's
+     * critical path (the steering feeds the next step's wheel angles). */
+    double X = lap_fmax(c->ux, 1e-6), wv = kps * c->sn / Us, den_be = X - wv * c->uy;
+    double psi_w = den_be > 0 ? atan((c->uy + wv * X) / den_be) : atan2(c->uy, X) + atan(wv);
+    double be = c->beta + psi_w;
     double bed = (be - c->be_prev) / dt;
     c->be_prev = be;
     /* eq. (168) integrated once: δ_steer = −(k_i ∫β_e + k_p β_e + k_d β̇_e);

@@ -72,14 +72,26 @@ static inline void sim_mf_init_bx(const sim_tyre_params *t, sim_mf *c) {
   c->Bx = Kx / (c->Cx * c->Dx * Fz);             /* eq. (84) */
 }
 
-/* sin(1.5 arctan u) by square roots. With θ = arctan u, c = cos θ =
- * 1/√(1 + u²), s = sin θ = u c, h = cos(θ/2) = √((1 + c)/2) and sin(θ/2) =
- * s/(2h) (no cancellation for small u): sin(3θ/2) = s h + c s/(2h). An
- * identity, so equal to sin(1.5 atan u) to a few ulps, at the price of two
- * square roots instead of an atan and a sin (Table 7: pCx1 = 1.5). */
+/* sin(1.5 arctan u) by square roots (Table 7: pCx1 = 1.5). With θ =
+ * arctan u and q = √(1 + u²) = 1/cos θ: tan(θ/2) = u/(1 + q), 1 + tan²(θ/2)
+ * = 2q/(1 + q), and sin 3x = tan x (3 − tan² x)/(1 + tan² x)^{3/2} at x = θ/2
+ * gives, with u² = q² − 1,
+ *   sin(3θ/2) = u (q + 2) / (q r),   r = √(2 q (1 + q)).
+ * An identity, equal to sin(1.5 atan u) to a few ulps, with no cancellation
+ * (every term is positive for u >= 0). Two square roots and one division in
+ * a chain: the lap step evaluates it ~6 times per 1 ms step inside the slip
+ * searches, where each long-latency operation is on the critical path (the
+ * form before this, c = 1/q, h = cos(θ/2) = √((1 + c)/2), s (h + c/(2h)),
+ * had two divisions there; issue 17's time profile put a third of the slip
+ * search's time on it). */
+static inline double sim_mf_sin_three_halves_atan_qr(double u, double *q, double *r) {
+  *q = sqrt(1.0 + u * u);
+  *r = sqrt(2.0 * *q * (1.0 + *q));
+  return u * (*q + 2.0) / (*q * *r);
+}
 static inline double sim_mf_sin_three_halves_atan(double u) {
-  double c = 1.0 / sqrt(1.0 + u * u), s = u * c, h = sqrt(0.5 * (1.0 + c));
-  return s * (h + c / (2.0 * h));
+  double q, r;
+  return sim_mf_sin_three_halves_atan_qr(u, &q, &r);
 }
 
 /* sin[C arctan((1 − E) B σ + E arctan(B σ))], the shape of eq. (79)/(80) */
@@ -110,7 +122,7 @@ static inline int sim_mf_similarity(double K, double tan_alpha, double *sx, doub
 typedef struct {
   int kind;                 /* 0: F_x = 0 at any slip (no load); 1: no σ (K = tan α = 0); 2: */
   double sx, sy, sg, a1, s1; /* eq. (76)–(78), |1 + K| and sign(1 + K) (0 where floored) */
-  double Bs, u, c, s, h, th, S; /* the shape: B σ, u, cos θ, sin θ, cos(θ/2), θ, S(σ) */
+  double Bs, u, q, r, th, S; /* the shape: B σ, u, q = 1/cos θ, r = √(2q(1 + q)), θ, S(σ) */
 } sim_mf_fx_point;
 
 /* F_x of eq. (79), bit for bit sim_mf_fx's (the same operations in the same
@@ -128,12 +140,11 @@ static inline double sim_mf_fx_eval(const sim_mf *c, double K, double tan_alpha,
   double E = c->Ex;
   p->Bs = c->Bx * p->sg;
   p->u = E == 0.0 ? p->Bs : (1.0 - E) * p->Bs + E * atan(p->Bs);
-  if (c->Cx == 1.5) { /* sim_mf_sin_three_halves_atan(u) */
-    p->c = 1.0 / sqrt(1.0 + p->u * p->u), p->s = p->u * p->c, p->h = sqrt(0.5 * (1.0 + p->c));
-    p->S = p->s * (p->h + p->c / (2.0 * p->h));
+  if (c->Cx == 1.5) {
+    p->S = sim_mf_sin_three_halves_atan_qr(p->u, &p->q, &p->r);
     p->th = 0.0; /* not needed */
   } else {
-    p->c = p->s = p->h = 0.0; /* not needed */
+    p->q = p->r = 0.0; /* not needed */
     p->th = atan(p->u);
     p->S = sin(c->Cx * p->th);
   }
@@ -146,8 +157,9 @@ static inline double sim_mf_fx_eval(const sim_mf *c, double K, double tan_alpha,
  *   ∂(K/ρ)/∂K = tan²α/ρ³ = σ_y²/(σ³ |1 + K|),
  *   ∂σ/∂K = (K/ρ − σ sign(1 + K)) / |1 + K|   (0 for the floored locked wheel),
  *   dS/dσ = C cos(C θ) cos²θ du/dσ, du/dσ = B [(1 − E) + E / (1 + (B σ)²)],
- * with cos(3θ/2) = cos θ cos(θ/2) − sin θ sin(θ/2) for C = 1.5 (no further
- * transcendental). 0 for a wheel without load; NaN where the similarity
+ * with cos(3θ/2) cos²θ = (2 − q)(1 + q)/(q³ r) for C = 1.5 (q, r of
+ * sim_mf_sin_three_halves_atan_qr: cos θ = 1/q, cos(θ/2) = r/(2q), sin(θ/2) =
+ * u/r; no further transcendental). 0 for a wheel without load; NaN where the similarity
  * method has no σ (K = tan α = 0: the caller differences there). */
 static inline double sim_mf_fx_dk(const sim_mf *c, const sim_mf_fx_point *p) {
   if (p->kind == 0) return 0.0;
@@ -155,7 +167,7 @@ static inline double sim_mf_fx_dk(const sim_mf *c, const sim_mf_fx_point *p) {
   double E = c->Ex, B = c->Bx;
   double du = E == 0.0 ? B : B * ((1.0 - E) + E / (1.0 + p->Bs * p->Bs));
   double dS;
-  if (c->Cx == 1.5) dS = 1.5 * (p->c * p->h - p->s * (p->s / (2.0 * p->h))) * (p->c * p->c) * du;
+  if (c->Cx == 1.5) dS = 1.5 * (2.0 - p->q) * (1.0 + p->q) * du / (p->q * p->q * p->q * p->r);
   else dS = c->Cx * cos(c->Cx * p->th) / (1.0 + p->u * p->u) * du;
   double q = p->sx / p->sg, dq = p->sy * p->sy / (p->sg * p->sg * p->sg * p->a1);
   double dsg = (q - p->s1 * p->sg) / p->a1;
