@@ -205,18 +205,31 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
   c->Fz[2] = lap_fmax(Fr + 0.5 * c->dFp + rr, 0.0);
   c->Fz[3] = lap_fmax(Fr + 0.5 * c->dFp - rr, 0.0);
 
-  /* steering, eq. (160), (161) */
+  /* steering, eq. (160), (161): the wheel angles δ_1,2 = a ± b, a = c1 δ_s +
+   * c3 δ_s³, b = c2 δ_s² (the Ackermann share). Their cosines and sines by
+   * the angle-sum formulas from one sincos of a and b's short Taylor series
+   * (|b| is a few 0.01 rad: c2 = 8.7e-5 °/°² gives 0.018 rad at the 110° stop;
+   * the series' next terms are below 1e-19 relative for |b| <= 0.05), instead
+   * of a sincos per wheel: the same values to a few ulps. */
   double ds_ = c->steer;
-  double d1 = v->steer_c1 * ds_ + v->steer_c2 * ds_ * ds_ + v->steer_c3 * ds_ * ds_ * ds_;
-  double d2 = v->steer_c1 * ds_ - v->steer_c2 * ds_ * ds_ + v->steer_c3 * ds_ * ds_ * ds_;
-  double del[2] = {d1, d2};
+  double sa_ = v->steer_c1 * ds_ + v->steer_c3 * ds_ * ds_ * ds_, sb_ = v->steer_c2 * ds_ * ds_;
+  double sin_a, cos_a, sin_b, cos_b;
+  sin_a = sin(sa_), cos_a = cos(sa_); /* one sincos call (GCC) */
+  if (fabs(sb_) <= 0.05) {
+    double b2 = sb_ * sb_;
+    sin_b = sb_ * (1 - b2 / 6 * (1 - b2 / 20 * (1 - b2 / 42 * (1 - b2 / 72))));
+    cos_b = 1 - b2 / 2 * (1 - b2 / 12 * (1 - b2 / 30 * (1 - b2 / 56)));
+  } else
+    sin_b = sin(sb_), cos_b = cos(sb_);
 
   /* wheel-ground velocities and slip angles, eq. (74), (75) */
   double vl[4], cs[4], sn[4];
+  /* the rear wheels are not steered: cos 0 = 1 and sin 0 = 0 exactly */
+  sn[0] = sin_a * cos_b + cos_a * sin_b, cs[0] = cos_a * cos_b - sin_a * sin_b; /* δ_1 = a + b */
+  sn[1] = sin_a * cos_b - cos_a * sin_b, cs[1] = cos_a * cos_b + sin_a * sin_b; /* δ_2 = a − b */
+  sn[2] = sn[3] = 0.0, cs[2] = cs[3] = 1.0;
   for (int i = 0; i < 4; ++i) {
     double vx = c->ux - c->r * w->pos_y[i], vy = c->uy + c->r * w->pos_x[i];
-    /* the rear wheels are not steered: cos 0 = 1 and sin 0 = 0 exactly */
-    cs[i] = i < 2 ? cos(del[i]) : 1.0, sn[i] = i < 2 ? sin(del[i]) : 0.0;
     double lon = cs[i] * vx + sn[i] * vy, lat = -sn[i] * vx + cs[i] * vy;
     vl[i] = lap_fmax(lon, U_FLOOR);
     c->ta[i] = -lat / vl[i]; /* tan α, eq. (75) */

@@ -22,11 +22,12 @@ typedef struct {
 /* The load-dependent coefficients, inline for the lap step's four wheels (as
  * calls, with their argument shuffling and the exp's call, they were 6 % of a
  * lap). sim_mf_init (tyre.c) is sim_mf_init_lateral followed by
- * sim_mf_init_bx: the same operations in the same order as before, bit for bit
- * the same coefficients. */
+ * sim_mf_init_bx. */
 
-/* (Fz − Fz0)/Fz0, the load change of eq. (82), (85), (87) */
-static inline double sim_mf_dfz(const sim_tyre_params *t, double Fz) { return (Fz - t->Fz0) / t->Fz0; }
+/* (Fz − Fz0)/Fz0, the load change of eq. (82), (85), (87), as Fz (1/Fz0) − 1:
+ * the division by the constant Fz0 runs beside the step's chain instead of in
+ * it (the load of this step, the friction, B_x, the slip search: issue 17) */
+static inline double sim_mf_dfz(const sim_tyre_params *t, double Fz) { return Fz * (1.0 / t->Fz0) - 1.0; }
 
 /* eq. (82)/(93) and (87)/(94): the friction coefficients D_x, D_y from dfz */
 static inline double sim_mf_friction_x(const sim_tyre_params *t, double dfz) {
@@ -60,16 +61,21 @@ static inline void sim_mf_init_lateral_inline(const sim_tyre_params *t, double F
   c->Cy = t->pCy1;                              /* eq. (86) */
   c->Dy = sim_mf_friction_y(t, dfz);            /* eq. (87) */
   c->Ey = t->pEy1;                              /* eq. (88) */
-  double Ky = sim_mf_cornering_stiffness(t, Fz); /* eq. (90) */
-  c->By = Ky / (c->Cy * c->Dy * Fz);            /* eq. (89) */
+  /* eq. (89), (90): B_y = K_y/(C_y D_y F_z) with K_y = 2 pKy1 Fz0 q/(1 + q²),
+   * q = Fz/(pKy2 Fz0) (sim_mf_cornering_stiffness), so that F_z cancels:
+   * B_y = (2 pKy1/pKy2)/((1 + q²) C_y D_y), one division on the load's chain
+   * instead of three */
+  double q = Fz * (1.0 / (t->pKy2 * t->Fz0));
+  c->By = (2.0 * t->pKy1 / t->pKy2) / ((1.0 + q * q) * (c->Cy * c->Dy));
 }
 
 /* B_x of a tyre whose other coefficients sim_mf_init_lateral_inline set */
 static inline void sim_mf_init_bx(const sim_tyre_params *t, sim_mf *c) {
   if (!(c->Fz > 0.0)) return;
-  double Fz = c->Fz, dfz = sim_mf_dfz(t, Fz);
-  double Kx = t->pKx1 * Fz * exp(t->pKx3 * dfz); /* eq. (85) */
-  c->Bx = Kx / (c->Cx * c->Dx * Fz);             /* eq. (84) */
+  double dfz = sim_mf_dfz(t, c->Fz);
+  /* eq. (84), (85): B_x = K_x/(C_x D_x F_z), K_x = pKx1 F_z exp(pKx3 dfz):
+   * F_z cancels */
+  c->Bx = t->pKx1 * exp(t->pKx3 * dfz) / (c->Cx * c->Dx);
 }
 
 /* sin(1.5 arctan u) by square roots (Table 7: pCx1 = 1.5). With θ =
@@ -186,6 +192,14 @@ static inline double sim_mf_fx(const sim_mf *c, double K, double tan_alpha) {
 
 static inline double sim_mf_fy(const sim_mf *c, double K, double tan_alpha) {
   double sx, sy, sg;
+  if (K == 0.0) {
+    /* a free-rolling wheel (the unbraked front wheels at most steps): the
+     * general path's values without its divisions and square root, bit for
+     * bit: |1 + K| = 1, σ_y = tan α, σ = √(tan²α) = |tan α| exactly (no
+     * underflow above its 1e-15), σ_y/σ = ±1 */
+    if (!(c->Fz > 0.0) || !(fabs(tan_alpha) >= 1e-15)) return 0.0;
+    return copysign(1.0, tan_alpha) * c->Fz * c->Dy * sim_mf_shape(c->By, c->Cy, c->Ey, fabs(tan_alpha));
+  }
   if (!(c->Fz > 0.0) || !sim_mf_similarity(K, tan_alpha, &sx, &sy, &sg) || sy == 0.0) return 0.0;
   return sy / sg * c->Fz * c->Dy * sim_mf_shape(c->By, c->Cy, c->Ey, sg); /* eq. (80) */
 }
