@@ -201,6 +201,41 @@ static void fx_slope_is_the_derivative(void **state) {
   assert_true(sim_mf_fx_eval(&c0, 0.1, 0.02, &p0) == 0.0 && sim_mf_fx_dk(&c0, &p0) == 0.0);
 }
 
+/* The lap step's closed forms against the equations they replace (issue 17):
+ * sin(1.5 arctan u) as u (q + 2)/(q r) against libm's sin and atan, within
+ * 8 ulps of the shape's scale over u in [0, 1e4]; B_x and B_y (eq. 84, 89)
+ * with F_z cancelled against K_x/(C_x D_x F_z) and K_y/(C_y D_y F_z) from
+ * the written-out K_x, K_y of eq. (85), (90), within 1e-14 relative; and the
+ * free-rolling F_y (K = 0) bit for bit the general combined-slip path's
+ * (sim_mf_forces), at slip angles of either sign and none. */
+static void closed_forms_match_the_equations(void **state) {
+  (void)state;
+  double worst = 0;
+  for (int i = 0; i <= 20000; ++i) {
+    double u = i < 10000 ? 1e-4 * i : pow(10.0, 4.0 * (i - 10000) / 10000.0);
+    double S = sim_mf_sin_three_halves_atan(u), ref = sin(1.5 * atan(u));
+    worst = fmax(worst, fabs(S - ref));
+  }
+  assert_true(worst <= 8 * 0x1p-53); /* |S| <= 1 */
+  sim_vehicle_params v = fixture_vehicle();
+  const double tas[] = {0.0, 1e-9, 0.01, -0.03, 0.12, -0.4};
+  for (size_t l = 0; l < sizeof LOADS / sizeof LOADS[0]; ++l) {
+    double Fz = LOADS[l];
+    sim_mf c;
+    sim_mf_init(&v.tyre, Fz, &c);
+    double Kx = 47 * Fz * exp(-0.4 * (Fz - 780) / 780);
+    double Ky = 45 * 780 * sin(2 * atan(Fz / (1.5 * 780)));
+    assert_float_equal(c.Bx, Kx / (1.5 * Dx(&v.tyre, Fz) * Fz), 1e-14 * c.Bx);
+    assert_float_equal(c.By, Ky / (1.4 * Dy(&v.tyre, Fz) * Fz), 1e-14 * c.By);
+    for (size_t a = 0; a < sizeof tas / sizeof tas[0]; ++a) {
+      double x, y;
+      sim_mf_forces(&c, 0.0, tas[a], &x, &y);
+      assert_true(sim_mf_fy(&c, 0.0, tas[a]) == y);
+      assert_true(sim_mf_fy(&c, -0.0, tas[a]) == y);
+    }
+  }
+}
+
 int main(void) {
   dogbox_ctx_init(NULL); /* turns GSL's abort handler off */
   const struct CMUnitTest tests[] = {
@@ -211,6 +246,7 @@ int main(void) {
       cmocka_unit_test(lifted_wheel_has_no_force),
       cmocka_unit_test(slip_for_force_inverts),
       cmocka_unit_test(fx_slope_is_the_derivative),
+      cmocka_unit_test(closed_forms_match_the_equations),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
