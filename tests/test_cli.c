@@ -307,10 +307,13 @@ static void ratios_json_has_exactly_its_keys(void **state) {
   assert_int_equal(json_array_size(arr), 4);
   static const char *keys[] = {"gears", "ratios", "n_start_rpm", "upshift_rpm", "delta_t_s",
                                "accel_time_s", "wheel_torque_max_Nm", "u_max_kmh",
-                               "launch_first_gear_ratio", "steps_at_ratio_crit", "note"};
+                               "launch_first_gear_ratio", "steps_at_ratio_crit", "solver",
+                               "note"};
   for (size_t k = 0; k < 4; ++k) {
     json_t *o = json_array_get(arr, k);
-    /* the default car at U_max 100 km/h: no step on ratio_crit, no note (issue 14) */
+    /* the default car at U_max 100 km/h: no step on ratio_crit, no note (issue 14); Ipopt
+     * converges (analytic.solver ipopt, no fallback) */
+    assert_string_equal(json_string_value(json_object_get(o, "solver")), "ipopt");
     assert_int_equal(json_integer_value(json_object_get(o, "steps_at_ratio_crit")), 0);
     assert_string_equal(json_string_value(json_object_get(o, "note")), "");
     assert_int_equal(json_object_size(o), sizeof keys / sizeof *keys);
