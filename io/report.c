@@ -214,8 +214,9 @@ static void optimum(FILE *f, const design_car *car, const design_result *d) {
              "whole set of gearboxes (eq. 197) whose objective is within %.2g %% of the best, "
              "≤ %.4f s. Ratio k's interval runs from its lowest to its highest value over that "
              "set, the other ratios free (each end is a gearbox evaluated on the laps, in "
-             "results.json); it is not how far one ratio moves with the others held. Any two "
-             "seeds that reach the valley find the same set, wherever in it they stop. An end "
+             "results.json); it is not how far one ratio moves with the others held. Each end is the farthest "
+             "gearbox that walks from this search's members reached: a part of the set that no "
+             "walk reaches is missing, so another seed can give wider ends (issue 14). An end "
              "set by the search box (start/1.5 to 1.5·start) is a ratio the objective does not "
              "bound (%d more evaluations).\n\n",
           100 * car->optimiser.sensitivity_loss, o->sens.limit, o->sensitivity_evaluations);
