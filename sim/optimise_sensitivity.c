@@ -58,7 +58,6 @@
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
-#include <gsl/gsl_multifit.h>
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
@@ -134,16 +133,6 @@ static int admissible(const setup *s, const double *y) {
 
 /* ------------------------------------------------------------ surrogate */
 
-static int n_coef(int nf) { return 1 + nf + nf * (nf + 1) / 2; }
-
-static void features(const double *z, int nf, double *phi) {
-  int q = 0;
-  phi[q++] = 1;
-  for (int i = 0; i < nf; ++i) phi[q++] = z[i];
-  for (int i = 0; i < nf; ++i)
-    for (int j = i; j < nf; ++j) phi[q++] = z[i] * z[j];
-}
-
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -156,18 +145,16 @@ static int cmp_double(const void *a, const void *b) {
  * up the valley fit a quadratic badly). Returns 0, or -1 when there are too
  * few points or GSL fails. */
 static int fit(const setup *s, const pool *P, const double *centre, double *g, double *H) {
-  const int nf = s->nf, nc = n_coef(nf);
+  const int nf = s->nf, nc = sim_opt_quad_coefs(nf);
   int n = 0;
   for (int i = 0; i < P->n; ++i) n += isfinite(P->v[i].f);
   if (n < nc + 2) return -1;
   double *d = malloc((size_t)n * sizeof *d), *ds = malloc((size_t)n * sizeof *ds);
+  double *z = malloc((size_t)n * (size_t)nf * sizeof *z), *resp = malloc((size_t)n * sizeof *resp),
+         *w = malloc((size_t)n * sizeof *w);
   int *idx = malloc((size_t)n * sizeof *idx);
-  gsl_matrix *X = gsl_matrix_alloc((size_t)n, (size_t)nc), *cov = gsl_matrix_alloc((size_t)nc, (size_t)nc);
-  gsl_vector *yv = gsl_vector_alloc((size_t)n), *w = gsl_vector_alloc((size_t)n),
-             *cf = gsl_vector_alloc((size_t)nc);
-  gsl_multifit_linear_workspace *ws = gsl_multifit_linear_alloc((size_t)n, (size_t)nc);
   int rc = -1;
-  if (!d || !ds || !idx || !X || !cov || !yv || !w || !cf || !ws) goto done;
+  if (!d || !ds || !z || !resp || !w || !idx) goto done;
   int q = 0;
   for (int i = 0; i < P->n; ++i) {
     if (!isfinite(P->v[i].f)) continue;
@@ -181,41 +168,19 @@ static int fit(const setup *s, const pool *P, const double *centre, double *g, d
   int useful = 0;
   for (int r = 0; r < n; ++r) {
     const point *pt = &P->v[idx[r]];
-    double z[MAXG], phi[1 + MAXG + MAXG * (MAXG + 1) / 2];
-    for (int j = 0; j < nf; ++j) z[j] = pt->y[j] - centre[j];
-    features(z, nf, phi);
-    for (int c = 0; c < nc; ++c) gsl_matrix_set(X, (size_t)r, (size_t)c, phi[c]);
-    double resp = (pt->f - s->fstar) / (s->loss * s->fstar);
-    double up = resp > 0 ? resp / 20 : 0;
+    for (int j = 0; j < nf; ++j) z[(size_t)r * (size_t)nf + j] = pt->y[j] - centre[j];
+    resp[r] = (pt->f - s->fstar) / (s->loss * s->fstar);
+    double up = resp[r] > 0 ? resp[r] / 20 : 0;
     double wt = exp(-(d[r] / rho) * (d[r] / rho)) / (1 + up * up);
     if (wt > 1e-3) ++useful;
-    gsl_vector_set(yv, (size_t)r, resp);
-    gsl_vector_set(w, (size_t)r, wt + 1e-12);
+    w[r] = wt + 1e-12;
   }
   if (useful < nc + 1) goto done;
-  double chisq;
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int st = gsl_multifit_wlinear(X, w, yv, cf, cov, &chisq, ws);
-  gsl_set_error_handler(old);
-  if (st) goto done;
-  q = 1;
-  for (int i = 0; i < nf; ++i) g[i] = gsl_vector_get(cf, (size_t)q++);
-  for (int i = 0; i < nf; ++i)
-    for (int j = i; j < nf; ++j) {
-      double a = gsl_vector_get(cf, (size_t)q++);
-      H[i * nf + j] = H[j * nf + i] = i == j ? 2 * a : a;
-    }
-  rc = 0;
-  for (int i = 0; i < nf; ++i) rc |= !isfinite(g[i]);
-  rc = rc ? -1 : 0;
+  /* the weighted least squares itself is the search's (optimise_quadratic.c) */
+  double q0, rms;
+  rc = sim_opt_quad_fit(n, nf, z, resp, w, &q0, g, H, &rms);
 done:
-  free(d), free(ds), free(idx);
-  if (X) gsl_matrix_free(X);
-  if (cov) gsl_matrix_free(cov);
-  if (yv) gsl_vector_free(yv);
-  if (w) gsl_vector_free(w);
-  if (cf) gsl_vector_free(cf);
-  if (ws) gsl_multifit_linear_free(ws);
+  free(d), free(ds), free(z), free(resp), free(w), free(idx);
   return rc;
 }
 
