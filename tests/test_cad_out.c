@@ -280,6 +280,22 @@ static void stl_reimported_closed_with_the_right_volume(void **state) {
  * the volume here). The ring's STL (dogs on both faces, or one) holds the
  * same volume (to the 1 µm polygon, 2e-4). tests/check_shop_files.py reads
  * the design's files with a reader that does not link libdogbox. */
+/* Writes gear `o` as a STEP solid (dog_faces, back-cut hook), reads it back
+ * and requires one valid solid within 1e-4 of the exact volume. */
+static void step_one_valid_solid(const char *path, const geartooth_outline *o, double w, double h,
+                                 int faces, double hook, double tol, double exact,
+                                 const char *name, int gear, const char *what) {
+  cad_step_info made, back;
+  dogbox_error ce;
+  if (cad_body_step(path, "test gear", o, w, h, faces, hook, tol, &made, &ce) != 0)
+    fail_msg("%s gear %d, %s: %s", name, gear, what, ce.msg);
+  if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
+  assert_int_equal(back.solids, 1);
+  assert_true(back.valid);
+  if (!(fabs(back.volume - exact) < 1e-4 * exact))
+    fail_msg("%s gear %d, %s: STEP %.9g m³, exact %.9g m³", name, gear, what, back.volume, exact);
+}
+
 static void step_solids_with_the_outline_volume(void **state) {
   (void)state;
   const double w = 11e-3, h = 4e-3, tol = 1e-6;
@@ -306,14 +322,7 @@ static void step_solids_with_the_outline_volume(void **state) {
        * hold the ruled solid's exact volume */
       if (CASES[k].body[i].feature != GEARTOOTH_BODY_NONE) {
         double hook = 8 * DEG, ex = geartooth_outline_volume(&o[i], w, h, 1, tan(hook));
-        if (cad_body_step(path, "test gear", &o[i], w, h, 1, hook, tol, &made, &ce) != 0)
-          fail_msg("%s gear %d back-cut: %s", CASES[k].name, i + 1, ce.msg);
-        if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
-        assert_int_equal(back.solids, 1);
-        assert_true(back.valid);
-        if (!(fabs(back.volume - ex) < 1e-4 * ex))
-          fail_msg("%s gear %d back-cut: STEP %.9g m³, exact %.9g m³", CASES[k].name, i + 1,
-                   back.volume, ex);
+        step_one_valid_solid(path, &o[i], w, h, 1, hook, tol, ex, CASES[k].name, i + 1, "back-cut");
         assert_true(fabs(ex - exact) > 1e-3 * exact); /* the back-cut is there */
         char sp[128];
         snprintf(sp, sizeof sp, "%s.stl", path);
@@ -328,14 +337,8 @@ static void step_solids_with_the_outline_volume(void **state) {
         if (CASES[k].body[i].feature == GEARTOOTH_BODY_DOGS) {
           double ex3 = geartooth_outline_volume(&o[i], w, h, 3, tan(hook));
           assert_true(fabs((ex3 - ex) - (ex - o[i].area * w)) < 1e-12 * ex3);
-          if (cad_body_step(path, "test gear", &o[i], w, h, 3, hook, tol, &made, &ce) != 0)
-            fail_msg("%s gear %d, dogs on both faces: %s", CASES[k].name, i + 1, ce.msg);
-          if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
-          assert_int_equal(back.solids, 1);
-          assert_true(back.valid);
-          if (!(fabs(back.volume - ex3) < 1e-4 * ex3))
-            fail_msg("%s gear %d, dogs on both faces: STEP %.9g m³, exact %.9g m³", CASES[k].name,
-                     i + 1, back.volume, ex3);
+          step_one_valid_solid(path, &o[i], w, h, 3, hook, tol, ex3, CASES[k].name, i + 1,
+                               "dogs on both faces");
           if (cad_mesh_write_dog_faces(sp, "stlb", &o[i], w, h, 3, hook, tol, &ms, &ce) != 0)
             fail_msg("%s", ce.msg);
           const struct aiScene *sc = aiImportFile(sp, 0);
