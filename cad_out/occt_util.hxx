@@ -20,6 +20,9 @@
 #include <Message_Messenger.hxx>
 #include <Message_Printer.hxx>
 #include <STEPControl_Writer.hxx>
+#include <StepBasic_Product.hxx>
+#include <StepData_StepModel.hxx>
+#include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS_Shape.hxx>
 
@@ -122,6 +125,17 @@ inline dogbox_status write_step(const TopoDS_Shape &shape, const char *path, con
     Interface_Static::SetIVal("write.surfacecurve.mode", pcurves ? 1 : 0);
     if (w.Transfer(shape, STEPControl_ManifoldSolidBrep) != IFSelect_RetDone)
       return fail(err, DOGBOX_IO, std::string("cannot convert ") + product + " to STEP for " + path);
+    /* OpenCASCADE appends a process-wide transfer counter to the product's
+     * id and name ("dogbox gear 2-1 7"), in the order the lock is taken, so
+     * the same design gave different files from run to run: name it as asked */
+    Handle(TCollection_HAsciiString) name = new TCollection_HAsciiString(product);
+    const Handle(StepData_StepModel) &model = w.Model();
+    for (Standard_Integer i = 1; i <= model->NbEntities(); ++i) {
+      Handle(StepBasic_Product) p = Handle(StepBasic_Product)::DownCast(model->Value(i));
+      if (p.IsNull()) continue;
+      p->SetId(name);
+      p->SetName(name);
+    }
     if (w.Write(tmp.c_str()) != IFSelect_RetDone) {
       unlink(tmp.c_str());
       return fail(err, DOGBOX_IO, std::string("cannot write ") + path);

@@ -282,6 +282,23 @@ static void stl_reimported_closed_with_the_right_volume(void **state) {
  * the design's files with a reader that does not link libdogbox. */
 /* Writes gear `o` as a STEP solid (dog_faces, back-cut hook), reads it back
  * and requires one valid solid within 1e-4 of the exact volume. */
+/* The file names its product as asked, with no transfer counter appended
+ * (OpenCASCADE's is process-wide: the same gear gave another name per run). */
+static void step_names_its_product(const char *path, const char *product) {
+  FILE *f = fopen(path, "rb");
+  if (!f) fail_msg("cannot read %s", path);
+  char line[512], want[256];
+  snprintf(want, sizeof want, "PRODUCT('%s','%s',", product, product);
+  int found = 0, products = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (strstr(line, "= PRODUCT(")) ++products;
+    if (strstr(line, want)) ++found;
+  }
+  fclose(f);
+  if (products != 1 || found != 1)
+    fail_msg("%s: %d PRODUCT entities, %d named exactly '%s'", path, products, found, product);
+}
+
 static void step_one_valid_solid(const char *path, const geartooth_outline *o, double w, double h,
                                  int faces, double hook, double tol, double exact,
                                  const char *name, int gear, const char *what) {
@@ -290,6 +307,7 @@ static void step_one_valid_solid(const char *path, const geartooth_outline *o, d
   if (cad_body_step(path, "test gear", o, w, h, faces, hook, tol, &made, &ce) != 0)
     fail_msg("%s gear %d, %s: %s", name, gear, what, ce.msg);
   if (cad_step_read_info(path, &back, &ce) != 0) fail_msg("%s", ce.msg);
+  step_names_its_product(path, "test gear");
   assert_int_equal(back.solids, 1);
   assert_true(back.valid);
   if (!(fabs(back.volume - exact) < 1e-4 * exact))
