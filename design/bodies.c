@@ -13,6 +13,8 @@
 #include "internal.h"
 #include "parallel.h"
 
+static void design_body_free_parts(design_body_model *g);
+
 dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_pair *sp,
                           const design_material *material, int pair, int gear,
                           design_body_model *g) {
@@ -37,17 +39,26 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
                                                : FEA_DRIVE_BORE;
   /* A sliding gear's dogs carry the torque of the gear they engage, not its
    * own pair's (in first gear the slider next to gear 1 on the output shaft
-   * carries gear 1's wheel torque). Each engagement is a load case: its
-   * torque on the dogs of the face towards that gear. The model holds the
-   * dogs of one face, loaded (fea.h); the engagement through the other face
-   * of a gear with dogs on both (design_dog_faces) is its mirror image
-   * z → width − z, which maps the mesh force across the width, the bore's
-   * reaction and the dogs' tangential pressure onto themselves. So one solve
-   * at the largest torque gives every case, the model being linear: σ_e =
-   * σ · T_e / T (design_body_cases_of). */
+   * carries gear 1's wheel torque), and they hand it to the spline: its own
+   * teeth idle then, their mate turning freely on the other shaft (no mesh
+   * force, no bearing reaction; fea.h teeth_idle). Each engagement is a load
+   * case: its torque on the dogs of the face towards that gear. The model
+   * holds the dogs of one face, loaded; the engagement through the other
+   * face of a gear with dogs on both (design_dog_faces) is its mirror image
+   * z → width − z, which maps the bore's shear and the dogs' tangential
+   * pressure onto themselves (the back-cut's pull onto its mirror). So one
+   * solve at the largest engagement torque gives every engagement, the
+   * model being linear: σ_e = σ · T_e / T_max. When its own pair's ratio is
+   * selected (a slider on the other shaft engages its mate), its teeth carry
+   * its pair's torque into the spline while its dogs idle: a second solve,
+   * FEA_DRIVE_BORE at that torque on the same body, dogs meshed unloaded. */
   g->engaged = 0;
+  double T_own = g->torque, T_eng = 0;
+  int own_selected = 0;
   for (size_t s = 0; g->drive == FEA_DRIVE_DOGS && s < car->shiftdrum.n_sliders; ++s) {
     const design_drum_slider *sl = &car->shiftdrum.sliders[s];
+    if (sl->shaft != gear)
+      for (size_t e = 0; e < sl->engages_len; ++e) own_selected |= sl->engages[e] == pair + 1;
     if (sl->ring || sl->gear != pair + 1 || sl->shaft != gear) continue;
     for (size_t e = 0; e < sl->engages_len && g->n_cases < 2; ++e) {
       int t = sl->engages[e] - 1;
@@ -55,21 +66,28 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
       const int *zt = car->gears.pairs[t].teeth;
       double Tt = gear == 0 ? Tp : Tp * zt[1] / zt[0];
       design_engagement_case *c = &g->cases[g->n_cases++];
-      c->gear = t + 1, c->torque = Tt, c->face = 0;
+      c->gear = t + 1, c->torque = Tt, c->face = 0, c->own = 0;
       for (int f = 1; f <= 2 && !c->face; ++f) {
         int right;
         if (design_dog_face_gear(car, pair, gear, f, &right) == t + 1) c->face = f;
       }
-      if (!g->engaged || Tt > g->torque) g->torque = Tt, g->engaged = t + 1;
+      if (!g->engaged || Tt > T_eng) T_eng = Tt, g->engaged = t + 1;
     }
   }
+  int n_eng = g->n_cases;
+  if (n_eng && own_selected) {
+    design_engagement_case *c = &g->cases[g->n_cases++];
+    c->gear = pair + 1, c->torque = T_own, c->face = 0, c->own = 1;
+  }
+  if (n_eng) g->torque = T_eng;
   const strength_material *mat = &material->mat;
   snprintf(g->material, sizeof g->material, "%s", mat->name);
   g->yield = mat->yield;
   g->elastic.E = mat->E, g->elastic.nu = mat->nu;
   fea_gear_params fp = {sp->face_width, car->fea.mesh_size, car->fea.root_size, car->fea.layers,
                         car->fea.quadratic ? FEA_TET10 : FEA_TET4, g->torque, g->drive,
-                        {mat->E, mat->nu}, car->gear_body.dog_height, car->gear_body.dog_backcut};
+                        {mat->E, mat->nu}, car->gear_body.dog_height, car->gear_body.dog_backcut,
+                        n_eng > 0, 0};
   /* the context's threads (0: OpenMP's default, OMP_NUM_THREADS or one per
    * core); the answer is the same for any count (fea.h) */
   fea_solve_options so = {car->fea.solver_pcg ? FEA_SOLVER_PCG : FEA_SOLVER_DIRECT, 1e-10, 500,
@@ -88,20 +106,52 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
     fea_gear_model_free(&g->model);
     return dogbox_error_within(err, "gear %d of pair %d", gear + 1, pair + 1);
   }
+  for (int c = 0; c < n_eng; ++c) /* linear: each engagement scales the solved one */
+    g->cases[c].max_von_mises = g->result.max_von_mises * g->cases[c].torque / g->torque;
+  g->worst_case = 0;
+  for (int c = 1; c < n_eng; ++c)
+    if (g->cases[c].max_von_mises > g->cases[g->worst_case].max_von_mises) g->worst_case = c;
+  if (g->n_cases > n_eng) { /* the own pair's case: teeth loaded, reacted on the spline */
+    fea_gear_model own;
+    fea_result ro;
+    fp.torque = T_own, fp.drive = FEA_DRIVE_BORE, fp.teeth_idle = 0, fp.idle_dogs = 1;
+    dogbox_progress(ctx, "body", 1, 2, "gear body: pair %d gear %d, its own pair's case",
+                    pair + 1, gear + 1);
+    st = fea_gear_model_build(p, gear, &sp->outline[gear], &fp, &own, err);
+    if (!st) {
+      st = fea_solve_with(&own.mesh, &fp.material, &own.loads, &so, &ro, err);
+      if (st) fea_gear_model_free(&own);
+    }
+    if (st) {
+      design_body_free_parts(g);
+      return dogbox_error_within(err, "gear %d of pair %d, its own pair's case", gear + 1,
+                                 pair + 1);
+    }
+    g->cases[n_eng].max_von_mises = ro.max_von_mises;
+    if (ro.max_von_mises > g->cases[g->worst_case].max_von_mises) { /* keep the worse */
+      fea_result_free(&g->result), fea_gear_model_free(&g->model);
+      g->result = ro, g->model = own;
+      g->worst_case = n_eng, g->torque = T_own;
+    } else {
+      fea_result_free(&ro), fea_gear_model_free(&own);
+    }
+  }
   g->body_max = fea_gear_body_max(&g->model, &g->result, NULL);
   g->safety_factor = g->yield / g->result.max_von_mises;
-  for (int c = 0; c < g->n_cases; ++c) /* linear: each case scales the solved one */
-    g->cases[c].max_von_mises = g->result.max_von_mises * g->cases[c].torque / g->torque;
   g->have = 1;
   dogbox_progress(ctx, "body", 2, 2, "%zu dofs, %.0f MPa, %.2f s", g->result.dofs,
                   g->result.max_von_mises / 1e6, design_now() - t0);
   return DOGBOX_OK;
 }
 
-void design_body_free(design_body_model *g) {
-  if (!g->have) return;
+static void design_body_free_parts(design_body_model *g) {
   fea_result_free(&g->result);
   fea_gear_model_free(&g->model);
+}
+
+void design_body_free(design_body_model *g) {
+  if (!g->have) return;
+  design_body_free_parts(g);
   g->have = 0;
 }
 
@@ -113,7 +163,7 @@ dogbox_status design_body_summary_of(const design_body_model *g, int z, design_b
   const fea_result *r = &g->result;
   s->pair = g->pair, s->gear = g->gear, s->z = z, s->torque = g->torque, s->drive = g->drive;
   s->engaged = g->engaged;
-  s->n_cases = g->n_cases;
+  s->n_cases = g->n_cases, s->worst_case = g->worst_case;
   memcpy(s->cases, g->cases, sizeof s->cases);
   s->yield = g->yield, s->safety_factor = g->safety_factor;
   s->nodes = g->model.mesh.n_nodes, s->elements = g->model.mesh.n_elements, s->dofs = r->dofs;

@@ -90,27 +90,36 @@ dogbox_status design_drum(dogbox_ctx *ctx, const design_car *car, const design_d
 
 /* --------------------------------------------------------- the gear bodies */
 
-/* One engagement of a sliding gear: the gear it engages (1-based), the
- * torque its dogs carry then (N·m), the face they stand on (1: z = width, 2:
- * z = 0) and the largest von Mises stress in that load case (Pa). */
+/* One load case of a sliding gear. An engagement (own 0): the gear it
+ * engages (1-based), the torque its dogs carry then (N·m), the face they
+ * stand on (1: z = width, 2: z = 0), its own teeth idle (the dogs hand the
+ * torque to the spline). Its own pair's ratio (own 1): gear is its own, the
+ * torque its pair's, face 0, its teeth loaded and reacted on the spline.
+ * max_von_mises: the largest von Mises stress in that case (Pa). */
 typedef struct {
   int gear;
   double torque;
   int face;
+  int own;
   double max_von_mises;
 } design_engagement_case;
+#define DESIGN_MAX_BODY_CASES 3 /* two engagements and the own pair */
 
 /* One gear body, meshed, loaded and solved: the model of fea.h kept whole
  * (for VTU and CalculiX decks). */
 typedef struct {
   int pair, gear;       /* 0-based pair, 0 pinion / 1 wheel */
-  double torque;        /* N·m; a sliding gear's: that of the gear its dogs engage (the largest) */
-  int engaged;          /* a sliding gear: the 1-based gear whose torque it carries; else 0 */
+  double torque;        /* N·m; a sliding gear's: that of its worst load case (the one
+                         * model and result hold) */
+  int engaged;          /* a sliding gear: the 1-based gear of its largest engagement torque;
+                         * else 0 */
   /* a sliding gear's load cases, one per gear it engages (two for one that
-   * engages gears on both sides): the gear, its torque and the face
-   * (1 z = width, 2 z = 0) whose dogs carry it; see design_body */
-  design_engagement_case cases[2];
+   * engages gears on both sides: the gear, its torque and the face
+   * (1 z = width, 2 z = 0) whose dogs carry it, the teeth idle), then its
+   * own pair's case when that ratio is ever selected; see design_body */
+  design_engagement_case cases[DESIGN_MAX_BODY_CASES];
   int n_cases;
+  int worst_case;       /* the case model and result hold (n_cases > 0) */
   fea_drive drive;      /* pockets or dogs: engaged through them; else fixed, at the bore */
   double yield;         /* Pa */
   fea_material elastic; /* E, ν as the solve used them */
@@ -139,8 +148,8 @@ typedef struct {
   int z;
   double torque;
   int engaged; /* see design_body_model */
-  design_engagement_case cases[2];
-  int n_cases;
+  design_engagement_case cases[DESIGN_MAX_BODY_CASES];
+  int n_cases, worst_case;
   fea_drive drive;
   double yield, safety_factor;
   size_t nodes, elements, dofs;

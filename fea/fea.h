@@ -213,6 +213,17 @@ typedef struct {
    * shear on the bore. The dogs themselves are meshed straight: the
    * back-cut widens them above the root only. */
   double dog_backcut;
+  /* FEA_DRIVE_DOGS: the gear's own teeth idle (a sliding gear in one of its
+   * engagements: its dogs hand the engaged gear's torque to the spline, and
+   * its own mate turns freely on the other shaft). No mesh force and no
+   * bearing reaction: the dogs' torque +T leaves as uniform tangential
+   * shear −T on the bore (the spline's), the back-cut's pull as before.
+   * 0: the dogs' torque is reacted by the mesh force on the gear's tooth. */
+  int teeth_idle;
+  /* FEA_DRIVE_BORE with dog_height > 0: the dogs are meshed standing proud
+   * but carry nothing (a sliding gear in its own pair's ratio: its teeth
+   * load the spline), so that body is the one of its engagement cases. */
+  int idle_dogs;
 } fea_gear_params;
 
 /* One gear body, meshed, loaded and solved (thesis §7.4). The loads are
@@ -232,7 +243,10 @@ typedef struct {
  * clockwise (−e_θ; the mating pockets push it counter-clockwise like the
  * pockets' loaded walls), over the full dog height: every dog carries an
  * equal share — the frictionless contact of thesis §7.4 approximated as
- * for the pockets. */
+ * for the pockets. With teeth_idle the tooth carries nothing and the bore
+ * takes the dogs' torque back as uniform tangential shear (no bearing
+ * reaction: a pure torque passes through the body); with idle_dogs a bore
+ * drive is modelled on the body with its dogs meshed and unloaded. */
 typedef struct {
   fea_mesh3d mesh;
   fea_mesh2d plane;  /* the 2D mesh extruded: its vertex k is node k, l·n + k of layer l */
@@ -248,6 +262,7 @@ typedef struct {
   unsigned char *in_dog; /* per triangle of plane */
   double mesh_s;
   double check_force[3], check_moment_z; /* sums of the applied loads (≈ 0 and ≈ 0) */
+  double mesh_force[2]; /* the mesh force applied on the tooth, N (0, 0 with teeth_idle) */
 } fea_gear_model;
 
 dogbox_status fea_gear_model_build(const geartooth_pair *pair, int gear, const geartooth_outline *o,

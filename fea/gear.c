@@ -169,7 +169,8 @@ dogbox_status fea_gear_model_build(const geartooth_pair *pair, int gear, const g
   }
   /* rings: the material outline, then (a gear driven through its dogs)
    * the dogs' footprints as inner constraints, so the mesh follows them */
-  int dogs = p->drive == FEA_DRIVE_DOGS;
+  int dogs = p->drive == FEA_DRIVE_DOGS || (p->drive == FEA_DRIVE_BORE && p->idle_dogs);
+  int idle = p->drive == FEA_DRIVE_DOGS && p->teeth_idle; /* no mesh force, no bearing */
   if (dogs && !(p->dog_height > 0)) {
     return dogbox_fail(err, DOGBOX_BAD_INPUT, "fea: a gear driven through its dogs needs a dog "
                        "height > 0 (gear_body.dog_height_mm)");
@@ -247,32 +248,36 @@ dogbox_status fea_gear_model_build(const geartooth_pair *pair, int gear, const g
   if (!out->force || !unit || fea_mesh2d_boundary(&m2, &be, &nb, err) != 0) goto fail;
 
   /* ---- the mesh force: pressure on the left (counter-clockwise-facing)
-   * flank of tooth 0 within ±m/4 of the operating pitch circle */
+   * flank of tooth 0 within ±m/4 of the operating pitch circle (none when
+   * the teeth idle) */
   const geartooth_profile *pr = &o->profile;
   double rw = pair->g[gear].dw / 2, band = 0.25 * pair->p.m;
-  size_t *flank = malloc(2 * nb * sizeof *flank), nfl = 0;
-  if (!flank) goto fail;
-  for (size_t k = 0; k < nb; ++k) {
-    const double *a = m2.xy + 2 * be[2 * k], *b = m2.xy + 2 * be[2 * k + 1];
-    double mx = 0.5 * (a[0] + b[0]), my = 0.5 * (a[1] + b[1]), th = atan2(my, mx);
-    double ra_ = hypot(a[0], a[1]), rb_ = hypot(b[0], b[1]);
-    /* edges that reach into the band (a coarse outline may step over it) */
-    if (fmin(ra_, rb_) <= rw + band && fmax(ra_, rb_) >= rw - band && th > 0 && th < pr->psi_space)
-      flank[2 * nfl] = be[2 * k], flank[2 * nfl + 1] = be[2 * k + 1], ++nfl;
-  }
-  if (nfl == 0 || load_walls(m, n2, L, flank, nfl, flank_pressure, NULL, unit, err) != 0) {
-    free(flank);
-    if (nfl == 0)
-      dogbox_fail(err, DOGBOX_BAD_INPUT,
-                  "fea: no flank faces near the pitch circle: refine fea.root_size_mm");
-    goto fail;
-  }
-  free(flank);
-  double Mt = moment_z(m, unit);
   double Ftooth[2] = {0, 0};
-  for (size_t k = 0; k < 3 * m->n_nodes; ++k) out->force[k] += p->torque / -Mt * unit[k];
-  for (size_t k = 0; k < m->n_nodes; ++k) Ftooth[0] += out->force[3 * k], Ftooth[1] += out->force[3 * k + 1];
   out->r_body = pr->rf;
+  if (!idle) {
+    size_t *flank = malloc(2 * nb * sizeof *flank), nfl = 0;
+    if (!flank) goto fail;
+    for (size_t k = 0; k < nb; ++k) {
+      const double *a = m2.xy + 2 * be[2 * k], *b = m2.xy + 2 * be[2 * k + 1];
+      double mx = 0.5 * (a[0] + b[0]), my = 0.5 * (a[1] + b[1]), th = atan2(my, mx);
+      double ra_ = hypot(a[0], a[1]), rb_ = hypot(b[0], b[1]);
+      /* edges that reach into the band (a coarse outline may step over it) */
+      if (fmin(ra_, rb_) <= rw + band && fmax(ra_, rb_) >= rw - band && th > 0 && th < pr->psi_space)
+        flank[2 * nfl] = be[2 * k], flank[2 * nfl + 1] = be[2 * k + 1], ++nfl;
+    }
+    if (nfl == 0 || load_walls(m, n2, L, flank, nfl, flank_pressure, NULL, unit, err) != 0) {
+      free(flank);
+      if (nfl == 0)
+        dogbox_fail(err, DOGBOX_BAD_INPUT,
+                    "fea: no flank faces near the pitch circle: refine fea.root_size_mm");
+      goto fail;
+    }
+    free(flank);
+    double Mt = moment_z(m, unit);
+    for (size_t k = 0; k < 3 * m->n_nodes; ++k) out->force[k] += p->torque / -Mt * unit[k];
+    for (size_t k = 0; k < m->n_nodes; ++k) Ftooth[0] += out->force[3 * k], Ftooth[1] += out->force[3 * k + 1];
+  }
+  out->mesh_force[0] = Ftooth[0], out->mesh_force[1] = Ftooth[1];
 
   /* ---- classify the boundary edges */
   double r_in = o->feature_r_in, r_out = o->feature_r_out;
@@ -327,23 +332,31 @@ dogbox_status fea_gear_model_build(const geartooth_pair *pair, int gear, const g
     for (size_t k = 0; k < m->n_nodes; ++k) Bz += unit[3 * k + 2];
     for (size_t k = 0; k < m->n_nodes; ++k) out->force[3 * k + 2] -= Fz / Bz * unit[3 * k + 2];
   }
-
-  /* ---- the bearing reaction: cosine pressure on the half bore facing −F_tooth */
-  memset(unit, 0, 3 * m->n_nodes * sizeof *unit);
-  double Fl = hypot(Ftooth[0], Ftooth[1]), R[2] = {-Ftooth[0] / Fl, -Ftooth[1] / Fl};
-  if (load_walls(m, n2, L, bore, nbo, bearing, R, unit, err) != 0) goto fail_bp;
-  double along = 0;
-  for (size_t k = 0; k < m->n_nodes; ++k) along += unit[3 * k] * R[0] + unit[3 * k + 1] * R[1];
-  for (size_t k = 0; k < 3 * m->n_nodes; ++k) out->force[k] += Fl / along * unit[k];
-  /* the cosine pressure's sideways part is not exactly zero on a polygon:
-   * remove the small residual so the load set is in equilibrium */
-  double res[2] = {0, 0};
-  for (size_t k = 0; k < m->n_nodes; ++k) res[0] += out->force[3 * k], res[1] += out->force[3 * k + 1];
-  double wsum = 0;
-  for (size_t k = 0; k < m->n_nodes; ++k) wsum += hypot(unit[3 * k], unit[3 * k + 1]);
-  for (size_t k = 0; k < m->n_nodes; ++k) {
-    double w = hypot(unit[3 * k], unit[3 * k + 1]) / wsum;
-    out->force[3 * k] -= res[0] * w, out->force[3 * k + 1] -= res[1] * w;
+  if (idle) {
+    /* the teeth idle: the spline takes the dogs' torque back as uniform
+     * tangential shear on the bore, −T, and nothing else (fea.h) */
+    memset(unit, 0, 3 * m->n_nodes * sizeof *unit);
+    if (load_walls(m, n2, L, bore, nbo, tangential, NULL, unit, err) != 0) goto fail_bp;
+    double Mb = moment_z(m, unit);
+    for (size_t k = 0; k < 3 * m->n_nodes; ++k) out->force[k] -= p->torque / Mb * unit[k];
+  } else {
+    /* ---- the bearing reaction: cosine pressure on the half bore facing −F_tooth */
+    memset(unit, 0, 3 * m->n_nodes * sizeof *unit);
+    double Fl = hypot(Ftooth[0], Ftooth[1]), R[2] = {-Ftooth[0] / Fl, -Ftooth[1] / Fl};
+    if (load_walls(m, n2, L, bore, nbo, bearing, R, unit, err) != 0) goto fail_bp;
+    double along = 0;
+    for (size_t k = 0; k < m->n_nodes; ++k) along += unit[3 * k] * R[0] + unit[3 * k + 1] * R[1];
+    for (size_t k = 0; k < 3 * m->n_nodes; ++k) out->force[k] += Fl / along * unit[k];
+    /* the cosine pressure's sideways part is not exactly zero on a polygon:
+     * remove the small residual so the load set is in equilibrium */
+    double res[2] = {0, 0};
+    for (size_t k = 0; k < m->n_nodes; ++k) res[0] += out->force[3 * k], res[1] += out->force[3 * k + 1];
+    double wsum = 0;
+    for (size_t k = 0; k < m->n_nodes; ++k) wsum += hypot(unit[3 * k], unit[3 * k + 1]);
+    for (size_t k = 0; k < m->n_nodes; ++k) {
+      double w = hypot(unit[3 * k], unit[3 * k + 1]) / wsum;
+      out->force[3 * k] -= res[0] * w, out->force[3 * k + 1] -= res[1] * w;
+    }
   }
   for (size_t k = 0; k < m->n_nodes; ++k)
     for (int d = 0; d < 3; ++d) out->check_force[d] += out->force[3 * k + d];

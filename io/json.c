@@ -713,15 +713,19 @@ json_t *io_json_body_design(const design_body_summary *g) {
   json_object_set_new(o, "torque_Nm", json_real(g->torque));
   json_object_set_new(o, "drive", json_string(fea_drive_name(g->drive)));
   if (g->engaged) json_object_set_new(o, "torque_of_engaged_gear", json_integer(g->engaged));
-  if (g->n_cases) { /* a sliding gear: one load case per gear it engages */
+  if (g->n_cases) { /* a sliding gear: one load case per gear it engages, and its own pair */
     json_t *cases = json_array();
-    for (int c = 0; c < g->n_cases; ++c)
+    for (int c = 0; c < g->n_cases; ++c) {
+      const design_engagement_case *e = &g->cases[c];
+      double S = g->yield / e->max_von_mises;
       json_array_append_new(
-          cases, json_pack("{s:i,s:f,s:s,s:f,s:f}", "gear", g->cases[c].gear, "torque_Nm",
-                           g->cases[c].torque, "face",
-                           g->cases[c].face == 2 ? "z=0" : g->cases[c].face == 1 ? "z=width" : "",
-                           "max_von_mises_MPa", g->cases[c].max_von_mises / 1e6, "safety_factor",
-                           g->yield / g->cases[c].max_von_mises));
+          cases, json_pack("{s:i,s:f,s:s,s:s,s:s,s:f,s:f,s:s,s:b}", "gear", e->gear, "torque_Nm",
+                           e->torque, "face", e->face == 2 ? "z=0" : e->face == 1 ? "z=width" : "",
+                           "case", e->own ? "own_pair" : "engagement", "teeth",
+                           e->own ? "loaded" : "idle", "max_von_mises_MPa",
+                           e->max_von_mises / 1e6, "safety_factor", S, "verdict",
+                           S >= 1 ? "PASS" : "FAIL", "worst", c == g->worst_case));
+    }
     json_object_set_new(o, "engagements", cases);
   }
   json_object_set_new(o, "body_max_von_mises_MPa", json_real(g->body_max / 1e6));

@@ -446,12 +446,14 @@ static void bodies(FILE *f, const design_car *car, const design_bodies_result *b
              "Linear elastic %s model of each body (the geartooth outline extruded to the face "
              "width), loaded at the engine's largest torque: the mesh force as pressure on one "
              "flank around the pitch circle, the drive torque on the loaded walls of the dog "
-             "pockets (gears with pockets), on the dogs (sliding gears: the torque of the gear "
-             "they engage, the largest of their engagements; one that engages gears on both sides "
-             "lists each engagement as a load case with its safety, the dogs of the face towards "
-             "that gear loaded) or on the bore (gears fixed to the "
-             "shaft), the "
-             "bearing reaction on the bore; self-equilibrated loads on a 3-2-1 support. The "
+             "pockets (gears with pockets) or on the bore (gears fixed to the shaft), the bearing "
+             "reaction on the bore. A sliding gear has one load case per gear it engages: that "
+             "gear's torque on the dogs of the face towards it, handed to the spline as uniform "
+             "shear on the bore, its own teeth idle (their mate turns freely on the other shaft: "
+             "no mesh force, no bearing reaction); and, when its own pair's ratio is selected, "
+             "its own pair's torque on its teeth, reacted on the spline. Each case is listed "
+             "with its torque, safety and verdict; the row's figures are its worst case's. "
+             "Self-equilibrated loads on a 3-2-1 support. The "
              "largest von Mises stress is compared with the yield strength of the material; "
              "the teeth themselves are ISO 6336's business (the section above).\n\n"
              "| gear | z | torque [N·m] | drive | dofs | von Mises max [MPa] | body (inside root circle) "
@@ -460,14 +462,24 @@ static void bodies(FILE *f, const design_car *car, const design_bodies_result *b
           car->fea.quadratic ? "TET10" : "TET4");
   for (size_t k = 0; k < b->n; ++k) {
     const design_body_summary *s = &b->body[k];
-    char drive[160];
-    if (s->n_cases > 1) { /* every engagement is a load case */
-      size_t q = (size_t)snprintf(drive, sizeof drive, "%s", fea_drive_name(s->drive));
-      for (int c = 0; c < s->n_cases && q < sizeof drive; ++c)
-        q += (size_t)snprintf(drive + q, sizeof drive - q, "%s gear %d %.1f N·m (%s) S %.2f",
-                              c ? ";" : " (engaging", s->cases[c].gear, s->cases[c].torque,
-                              s->cases[c].face == 2 ? "z = 0" : "z = width",
-                              s->yield / s->cases[c].max_von_mises);
+    char drive[400];
+    if (s->n_cases > 0) { /* every engagement, and the own pair, is a load case */
+      size_t q = (size_t)snprintf(drive, sizeof drive, "%s (", fea_drive_name(s->drive));
+      for (int c = 0; c < s->n_cases && q < sizeof drive; ++c) {
+        const design_engagement_case *e = &s->cases[c];
+        double S = s->yield / e->max_von_mises;
+        if (e->own)
+          q += (size_t)snprintf(drive + q, sizeof drive - q,
+                                "%sown pair %d, teeth to spline, %.1f N·m, %.0f MPa, S %.2f %s",
+                                c ? "; " : "", e->gear, e->torque, e->max_von_mises / 1e6, S,
+                                S >= 1 ? "PASS" : "FAIL");
+        else
+          q += (size_t)snprintf(drive + q, sizeof drive - q,
+                                "%sengaging gear %d, dogs (%s) to spline, teeth idle, %.1f N·m, "
+                                "%.0f MPa, S %.2f %s",
+                                c ? "; " : "", e->gear, e->face == 2 ? "z = 0" : "z = width",
+                                e->torque, e->max_von_mises / 1e6, S, S >= 1 ? "PASS" : "FAIL");
+      }
       if (q < sizeof drive) snprintf(drive + q, sizeof drive - q, ")");
     } else if (s->engaged)
       snprintf(drive, sizeof drive, "%s (engaging gear %d)", fea_drive_name(s->drive), s->engaged);

@@ -511,24 +511,49 @@ static void bodies(int c, design_car *car, dogbox_ctx *ctx) {
         }
       }
       assert_true(torque > 0 && b.engaged > 0);
-      if (c == 0) assert_true(fabs(b.torque - T0 * 36 / 14) < 1e-9);
       /* the car files' slider 4 (output shaft, order 2 5 3 4 1) engages
        * gear 3 on its left and gear 1 on its right: dogs on both faces, and
        * each engagement a load case on the face towards its gear (z = 0
-       * towards 3, z = width towards 1), its stress the solved one's at its
-       * torque (linear); the largest case is the solved one */
+       * towards 3, z = width towards 1), its teeth idle: one solve, so the
+       * engagements' stresses are in the ratio of their torques (linear,
+       * 1e-12). Slider 3 on the input shaft engages gear 4's pinion, so
+       * gear 4's ratio is selected and this slider's own teeth then carry
+       * pair 4's wheel torque into the spline: a third case, solved on its
+       * own (issue 15). The worst case is the one the model holds: its
+       * stress is the result's and its torque the body's (1e-12). */
       assert_int_equal(p->pair[T[k].pair].outline[T[k].gear].dog_faces, 3);
-      assert_int_equal(b.n_cases, 2);
-      double worst = 0;
+      assert_int_equal(b.n_cases, 3);
+      double worst = 0, eng_max = 0;
+      const design_engagement_case *e0 = NULL;
       for (int q = 0; q < b.n_cases; ++q) {
         const design_engagement_case *ec = &b.cases[q];
-        assert_int_equal(ec->face, ec->gear == 3 ? 2 : ec->gear == 1 ? 1 : -1);
         const int *zt = car->gears.pairs[ec->gear - 1].teeth;
         assert_true(rel_diff(ec->torque, T0 * zt[1] / zt[0]) < 1e-12);
-        assert_true(rel_diff(ec->max_von_mises, b.result.max_von_mises * ec->torque / b.torque) < 1e-12);
+        assert_true(ec->max_von_mises > 0);
         worst = fmax(worst, ec->max_von_mises);
+        if (ec->own) {
+          assert_int_equal(q, 2);
+          assert_int_equal(ec->gear, T[k].pair + 1);
+          assert_int_equal(ec->face, 0);
+          continue;
+        }
+        assert_int_equal(ec->face, ec->gear == 3 ? 2 : ec->gear == 1 ? 1 : -1);
+        if (ec->torque > eng_max) eng_max = ec->torque;
+        if (!e0) e0 = ec;
+        else
+          assert_true(rel_diff(ec->max_von_mises / e0->max_von_mises, ec->torque / e0->torque) < 1e-12);
       }
+      assert_true(b.cases[2].own);
+      assert_true(rel_diff(eng_max, torque) < 1e-12);
+      if (c == 0) assert_true(fabs(eng_max - T0 * 36 / 14) < 1e-9);
+      assert_true(b.worst_case >= 0 && b.worst_case < b.n_cases);
       assert_true(rel_diff(worst, b.result.max_von_mises) < 1e-12);
+      assert_true(rel_diff(b.cases[b.worst_case].max_von_mises, worst) < 1e-12);
+      torque = b.cases[b.worst_case].torque;
+      printf("  car %d gear %d.%d: engaging 3 %.0f MPa, engaging 1 %.0f MPa (teeth idle), own "
+             "pair %.0f MPa\n", c, T[k].pair + 1, T[k].gear + 1,
+             b.cases[b.cases[0].gear == 3 ? 0 : 1].max_von_mises / 1e6,
+             b.cases[b.cases[0].gear == 1 ? 0 : 1].max_von_mises / 1e6, b.cases[2].max_von_mises / 1e6);
     }
     assert_true(rel_diff(b.torque, torque) < 1e-12);
     assert_true(rel_diff(b.safety_factor, mat.mat.yield / b.result.max_von_mises) < 1e-12);

@@ -348,7 +348,7 @@ static void dog_gear(int dogs, fea_element type, double mesh, double root, int l
                              5, 36 * M_PI / 180, 4e-3, 0, 0, 0, 0};
   assert_int_equal(geartooth_outline_make(p, 1, &b, o, &ge), 0);
   fea_gear_params g = {12e-3, mesh, root, layers, type, 250.0, dogs ? FEA_DRIVE_DOGS : FEA_DRIVE_POCKETS,
-                       STEEL, 5e-3, 0};
+                       STEEL, 5e-3, 0, 0, 0};
   *gp = g;
   dogbox_error err;
   if (fea_gear_model_build(p, 1, o, gp, gm, &err) != 0) fail_msg("%s", err.msg);
@@ -414,15 +414,98 @@ static void dog_backcut_pull(void **state) {
   assert_true(sigma[1] >= sigma[0]);
 }
 
+/* The load path of a sliding gear (issue 15). In an engagement its dogs hand
+ * the engaged gear's torque to the spline while its own teeth idle: the
+ * loads are the dogs' +T and the bore's uniform shear −T, and nothing on the
+ * teeth (no mesh force, no bearing reaction). In its own pair's ratio its
+ * teeth carry the torque into the spline and the dogs idle. Checked on the
+ * nodal forces: Σ r × F over the dog nodes (the band, face and up) is +T,
+ * over the bore nodes −T (idle teeth) or +T (own pair), to 1e-9 relative;
+ * every tooth node carries exactly nothing in the idle case (and the dogs
+ * nothing in the own-pair case); the set is in equilibrium (1e-9 N). The
+ * stress field is that case's: with the teeth idle, the largest von Mises
+ * stress on the teeth (outside the root circle) is below 2 % of the loaded
+ * tooth's root stress in the own-pair case (a pure torque through the hub
+ * leaves the teeth nearly unstressed; it prints both). */
+static void slider_load_path(void **state) {
+  (void)state;
+  const double T = 250.0;
+  double tooth_vm[2] = {0, 0};
+  for (int own = 0; own < 2; ++own) {
+    geartooth_pair p;
+    geartooth_outline o;
+    fea_gear_params gp;
+    fea_gear_model gm;
+    dogbox_error err;
+    dog_gear(1, FEA_TET4, 6e-3, 2e-3, 3, &p, &o, &gp, &gm);
+    fea_gear_model_free(&gm);
+    gp.dog_backcut = 6 * M_PI / 180; /* the pull stays axial: no moment about z */
+    if (own) gp.drive = FEA_DRIVE_BORE, gp.idle_dogs = 1;
+    else gp.teeth_idle = 1;
+    if (fea_gear_model_build(&p, 1, &o, &gp, &gm, &err) != 0) fail_msg("%s", err.msg);
+    const fea_mesh3d *m = &gm.mesh;
+    double r_hub = o.feature_r_in - o.hub * 0.5, rf = o.profile.rf;
+    double M_dogs = 0, M_bore = 0, M_teeth = 0, F_teeth = 0, M_all = 0;
+    size_t n_dog_nodes = 0;
+    for (size_t k = 0; k < m->n_nodes; ++k) {
+      const double *x = m->xyz + 3 * k, *F = gm.force + 3 * k;
+      double r = hypot(x[0], x[1]), Mz = x[0] * F[1] - x[1] * F[0];
+      M_all += Mz;
+      if (r >= o.feature_r_in * (1 - 1e-9) && r <= o.feature_r_out * (1 + 1e-9) &&
+          x[2] >= 12e-3 * (1 - 1e-9)) /* the dogs' band, from the face up */
+        M_dogs += Mz, n_dog_nodes += x[2] > 12e-3 * (1 + 1e-9);
+      else if (r < r_hub) M_bore += Mz;
+      else if (r > rf) M_teeth += Mz, F_teeth += fabs(F[0]) + fabs(F[1]) + fabs(F[2]);
+    }
+    printf("  %s: dogs %.12g N·m, bore %.12g N·m, teeth %.12g N·m (|F| %.3g N), mesh force "
+           "(%.6g, %.6g) N, net force (%.3g, %.3g, %.3g) N\n",
+           own ? "own pair (teeth loaded, dogs idle)" : "engagement (teeth idle)", M_dogs, M_bore,
+           M_teeth, F_teeth, gm.mesh_force[0], gm.mesh_force[1], gm.check_force[0],
+           gm.check_force[1], gm.check_force[2]);
+    assert_true(n_dog_nodes > 0);
+    for (int d = 0; d < 3; ++d) assert_true(fabs(gm.check_force[d]) < 1e-9);
+    assert_true(fabs(M_all) < 1e-9 * T);
+    if (!own) {
+      if (!(fabs(M_dogs - T) < 1e-9 * T && fabs(M_bore + T) < 1e-9 * T))
+        fail_msg("teeth idle: dogs %.12g, bore %.12g N·m against +-%g", M_dogs, M_bore, T);
+      assert_true(F_teeth == 0 && gm.mesh_force[0] == 0 && gm.mesh_force[1] == 0);
+    } else {
+      if (!(fabs(M_dogs) < 1e-12 * T && fabs(M_bore - T) < 1e-9 * T && fabs(M_teeth + T) < 1e-9 * T))
+        fail_msg("own pair: dogs %.12g, bore %.12g, teeth %.12g N·m", M_dogs, M_bore, M_teeth);
+      assert_true(hypot(gm.mesh_force[0], gm.mesh_force[1]) > 0);
+    }
+    fea_result r;
+    if (fea_solve(m, &gp.material, &gm.loads, &r, &err) != 0) fail_msg("%s", err.msg);
+    for (size_t k = 0; k < m->n_nodes; ++k) {
+      const double *x = m->xyz + 3 * k;
+      if (hypot(x[0], x[1]) > rf * (1 + 1e-6)) tooth_vm[own] = fmax(tooth_vm[own], r.von_mises[k]);
+    }
+    fea_result_free(&r);
+    fea_gear_model_free(&gm);
+    geartooth_outline_free(&o);
+  }
+  printf("  largest von Mises stress on the teeth: %.3f MPa with the teeth idle, %.3f MPa in the "
+         "own pair's case (ratio %.4f)\n", tooth_vm[0] / 1e6, tooth_vm[1] / 1e6,
+         tooth_vm[0] / tooth_vm[1]);
+  assert_true(tooth_vm[1] > 0 && tooth_vm[0] < 0.02 * tooth_vm[1]);
+}
+
 static void gear_body_against_calculix(void **state) {
   (void)state;
-  for (int dogs = 0; dogs < 2; ++dogs) {
+  /* 0 pockets, 1 dogs, 2 dogs with the teeth idle (a sliding gear's
+   * engagement: dogs to spline, issue 15) */
+  for (int dogs = 0; dogs < 3; ++dogs) {
   geartooth_pair p;
   geartooth_outline o;
   fea_gear_params gp;
   fea_gear_model gm;
   dogbox_error err;
-  dog_gear(dogs, FEA_TET10, 6e-3, 2e-3, 3, &p, &o, &gp, &gm);
+  dog_gear(dogs > 0, FEA_TET10, 6e-3, 2e-3, 3, &p, &o, &gp, &gm);
+  if (dogs == 2) {
+    fea_gear_model_free(&gm);
+    gp.teeth_idle = 1;
+    if (fea_gear_model_build(&p, 1, &o, &gp, &gm, &err) != 0) fail_msg("%s", err.msg);
+  }
   /* the applied loads are in equilibrium, so the 3-2-1 support carries nothing */
   assert_true(fabs(gm.check_force[0]) < 1e-9 && fabs(gm.check_force[1]) < 1e-9);
   assert_true(fabs(gm.check_moment_z) < 1e-3 * 250.0);
@@ -457,7 +540,8 @@ static void gear_body_against_calculix(void **state) {
   }
   fclose(f);
   printf("  gear body with %s, %zu dofs: max displacement %.6f mm (CalculiX %.6f), worst integration-point "
-         "von Mises %.3f MPa (CalculiX %.3f)\n", dogs ? "dogs" : "pockets",
+         "von Mises %.3f MPa (CalculiX %.3f)\n",
+         dogs == 2 ? "dogs, teeth idle" : dogs ? "dogs" : "pockets",
          r.dofs, r.max_displacement * 1e3, umax * 1e3, r.max_von_mises_gauss / 1e6, vmax / 1e6);
   assert_true(umax > 0 && vmax > 0);
   assert_true(fabs(r.max_displacement - umax) / umax < 0.005);
@@ -753,6 +837,7 @@ int main(void) {
       cmocka_unit_test(bad_inputs),
       cmocka_unit_test(gear_body_against_calculix),
       cmocka_unit_test(dog_backcut_pull),
+      cmocka_unit_test(slider_load_path),
       cmocka_unit_test(meshing_is_reproducible),
       cmocka_unit_test(dog_gear_mesh),
       cmocka_unit_test(pcg_against_direct),
