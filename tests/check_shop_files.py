@@ -225,21 +225,35 @@ def polylines(doc, layer):
 
 def fe_cases(r, k, i, name, dfaces):
     """results.json's FE of a sliding gear with dogs on both faces: one
-    load case per engagement, on the face the shop files put towards that
-    gear, the largest the solved one."""
+    load case per engagement (its teeth idle), on the face the shop files put
+    towards that gear, and at most one case of its own pair (teeth loaded,
+    no face); the largest the solved one, the only one marked worst."""
     fe = [b for b in r['fea'] if b['pair'] == k + 1 and b['gear'] == i + 1]
     if not fe:
         return  # the FE did not run in this design
     cases = fe[0].get('engagements', [])
     want = sorted((f['engages'], f['face']) for f in dfaces)
-    got = sorted((c['gear'], c['face']) for c in cases)
+    eng = [c for c in cases if c['case'] == 'engagement']
+    own = [c for c in cases if c['case'] == 'own_pair']
+    got = sorted((c['gear'], c['face']) for c in eng)
     check(got == want, '%s: FE load cases %s, one per face engagement %s' % (name, got, want))
+    check(all(c['teeth'] == 'idle' for c in eng), '%s: the engagements\' teeth idle' % name)
+    check(len(own) <= 1 and all(c['gear'] == k + 1 and c['face'] == '' and c['teeth'] == 'loaded'
+                                for c in own), '%s: its own pair\'s FE case %s' % (name, own))
+    check(len(eng) + len(own) == len(cases), '%s: FE cases of a known kind' % name)
+    check(all(c['verdict'] == ('PASS' if c['safety_factor'] >= 1 else 'FAIL') for c in cases),
+          '%s: each FE case\'s verdict is its safety\'s' % name)
     if cases:
+        check(sum(1 for c in cases if c['worst']) == 1 and
+              max(cases, key=lambda c: c['max_von_mises_MPa'])['worst'],
+              '%s: the worst FE case is marked' % name)
         worst = max(c['max_von_mises_MPa'] for c in cases)
         check(abs(worst - fe[0]['max_von_mises_MPa']) <= 1e-9 * worst,
               '%s: the FE\'s worst case %.1f MPa is the solved one %.1f MPa' % (name, worst, fe[0]['max_von_mises_MPa']))
-        print('%-10s FE load cases: %s' % (name, '; '.join('gear %d %.1f N.m on %s: %.0f MPa, S %.2f' % (
-            c['gear'], c['torque_Nm'], c['face'], c['max_von_mises_MPa'], c['safety_factor']) for c in cases)))
+        print('%-10s FE load cases: %s' % (name, '; '.join('%s %d %.1f N.m%s: %.0f MPa, S %.2f %s' % (
+            'own pair' if c['case'] == 'own_pair' else 'gear', c['gear'], c['torque_Nm'],
+            ' on ' + c['face'] if c['face'] else '', c['max_von_mises_MPa'], c['safety_factor'],
+            c['verdict']) for c in cases)))
 
 
 def main():
