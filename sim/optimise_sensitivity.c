@@ -84,6 +84,12 @@
 #define SENS_PROBE_RISE 0.5  /* a probe's predicted rise, loss units */
 #define SENS_PROBE_MIN 1e-3  /* a probe's step, ln r, at least */
 #define SENS_PROBE_MAX 0.03  /* and at most */
+#ifndef SENS_ANCHORS /* -DSENS_ANCHORS=0: the walks alone, as on 7a7a194 */
+#define SENS_ANCHORS 3       /* archive anchors descended at most (see pick_anchors) */
+#endif
+#define SENS_ANCHOR_LEVEL 3.0 /* an anchor's objective: at most f* (1 + this · loss) */
+#define SENS_ANCHOR_SEP 0.02 /* ln r (largest over the free gears) from every member and anchor */
+#define SENS_DESCENTS 2      /* Newton steps per anchor at most */
 
 typedef struct {
   double y[MAXG]; /* ln r of every gear */
@@ -441,9 +447,9 @@ static int extreme(const setup *s, const pool *P, int k, int dir) {
 static int newton_across(const setup *s, pool *P, int thread, int k, double *y, double *fy,
                          int *evals, int budget, int *placed) {
   const int nf = s->nf;
-  if (nf < 2) return 0;
+  if (nf < (k >= 0 ? 2 : 1)) return 0;
   double g[MAXG], H[MAXG * MAXG];
-  int o[MAXG], n = 0;
+  int o[MAXG], n = 0; /* the gears across the walk: all free ones for k = −1 */
   for (int j = 0; j < nf; ++j)
     if (j != k) o[n++] = j;
   double V[MAXG * MAXG], lam[MAXG];
@@ -520,6 +526,90 @@ static int newton_across(const setup *s, pool *P, int thread, int k, double *y, 
     }
   }
   memcpy(y, ybest, sizeof ybest), *fy = fbest;
+  return 0;
+}
+
+/* ------------------------------------------------------------- anchors
+ *
+ * The near-optimal set need not be one piece: on the default car two seeds'
+ * lowest third gears are joined by a line whose middle lies ~1 loss unit
+ * above the limit, and a walk, which follows the valley floor from one
+ * member, never leaves its piece. So before the walks, other pieces are
+ * looked for where the search has already been: its archive's points within
+ * SENS_ANCHOR_LEVEL losses of the best that lie beyond the members' extent
+ * in some ratio (the only points that can move an end) and away from every
+ * member, best first, each at least SENS_ANCHOR_SEP from those before.
+ * The search's start is one of them when it qualifies (the first point of
+ * the history, the same for every seed). Each such anchor is descended by
+ * Newton steps on the real objective (newton_across over every free gear),
+ * up to SENS_DESCENTS times, and stops as soon as it is inside the limit; a
+ * descent that gains less than a quarter of a loss gives up. Its points join
+ * the pool the walks start from, so a walk starts from the member farthest
+ * along its ratio whichever piece holds it. The archive depends on the seed,
+ * but only through where the rough phase drew: every piece whose
+ * neighbourhood (SENS_ANCHOR_LEVEL losses) the rough phase sampled is found
+ * by any seed. */
+
+static double dist_free(const setup *s, const double *a, const double *b) {
+  double d = 0;
+  for (int j = 0; j < s->nf; ++j) d = fmax(d, fabs(a[j] - b[j]));
+  return d;
+}
+
+/* the anchors' candidates, best first: indices into P, at most SENS_ANCHORS */
+static int pick_anchors(const setup *s, const pool *P, int *pick) {
+  double mlo[MAXG], mhi[MAXG];
+  int members = 0;
+  for (int j = 0; j < s->nf; ++j) mlo[j] = INFINITY, mhi[j] = -INFINITY;
+  for (int i = 0; i < P->n; ++i) {
+    if (!(P->v[i].f <= s->limit) || !admissible(s, P->v[i].y)) continue;
+    ++members;
+    for (int j = 0; j < s->nf; ++j)
+      mlo[j] = fmin(mlo[j], P->v[i].y[j]), mhi[j] = fmax(mhi[j], P->v[i].y[j]);
+  }
+  if (!members) return 0;
+  const double level = s->fstar * (1 + SENS_ANCHOR_LEVEL * s->loss);
+  int n = 0;
+  for (;;) {
+    int best = -1;
+    for (int i = 0; i < P->n; ++i) {
+      const point *q = &P->v[i];
+      if (q->f <= s->limit || !(q->f <= level) || !admissible(s, q->y)) continue;
+      if (best >= 0 && !(q->f < P->v[best].f)) continue;
+      int beyond = 0;
+      for (int j = 0; j < s->nf; ++j)
+        beyond |= q->y[j] < mlo[j] - end_tol(s, j, mlo[j]) || q->y[j] > mhi[j] + end_tol(s, j, mhi[j]);
+      if (!beyond) continue;
+      int near = 0;
+      for (int a = 0; a < n && !near; ++a) near = dist_free(s, q->y, P->v[pick[a]].y) < SENS_ANCHOR_SEP;
+      for (int r = 0; r < P->n && !near; ++r)
+        near = P->v[r].f <= s->limit && dist_free(s, q->y, P->v[r].y) < SENS_ANCHOR_SEP;
+      if (!near) best = i;
+    }
+    if (best < 0 || n == SENS_ANCHORS) break;
+    pick[n++] = best;
+  }
+  return n;
+}
+
+/* descends one anchor; its evaluations go into *mine (hist is not changed) */
+static int descend(const setup *s, const pool *hist, int thread, const point *a, pool *mine,
+                   int *evals) {
+  pool P = {0};
+  for (int i = 0; i < hist->n; ++i)
+    if (pool_add(&P, &hist->v[i])) return free(P.v), -1;
+  double y[MAXG], f = a->f;
+  memcpy(y, a->y, sizeof y);
+  for (int d = 0; d < SENS_DESCENTS && !(f <= s->limit); ++d) {
+    double f0 = f;
+    int placed = 0;
+    if (newton_across(s, &P, thread, -1, y, &f, evals, *evals + 2 * s->nf + 1, &placed))
+      return free(P.v), -1;
+    if (!(f0 - f > 0.25 * s->loss * s->fstar)) break;
+  }
+  for (int i = hist->n; i < P.n; ++i)
+    if (pool_add(mine, &P.v[i])) return free(P.v), -1;
+  free(P.v);
   return 0;
 }
 
@@ -706,6 +796,34 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
    * at 13.21 while the second gear's had a member at 15.35). So a further
    * round (up to SENS_ROUNDS) walks each such end again, from every point so
    * far; and every end is at least the farthest member any walk evaluated. */
+  /* other pieces of the set, from the archive (see pick_anchors) */
+  {
+    int pick[SENS_ANCHORS + 1], na = pick_anchors(&s, &hist, pick), rc_a[SENS_ANCHORS + 1] = {0};
+    int ev_a[SENS_ANCHORS + 1] = {0};
+    pool got[SENS_ANCHORS + 1];
+    memset(got, 0, sizeof got);
+    int nt = par_threads(p->threads, na > 0 ? na : 1);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
+    for (int a = 0; a < na; ++a)
+      rc_a[a] = descend(&s, &hist, omp_get_thread_num(), &hist.v[pick[a]], &got[a], &ev_a[a]);
+    int bad = 0;
+    out->anchors = na, out->parts = 1;
+    for (int a = 0; a < na; ++a) {
+      bad |= rc_a[a];
+      out->evaluations += ev_a[a];
+      int in = 0;
+      for (int i = 0; i < got[a].n && !bad; ++i) {
+        in |= got[a].v[i].f <= s.limit && admissible(&s, got[a].v[i].y);
+        bad |= pool_add(&hist, &got[a].v[i]);
+      }
+      out->parts += in;
+      free(got[a].v);
+    }
+    if (bad) {
+      free(hist.v);
+      return dogbox_fail(err, DOGBOX_NO_MEMORY, "out of memory");
+    }
+  }
   const int tasks = 2 * s.nf;
   walk_result wr[2 * MAXG];
   memset(wr, 0, sizeof wr);

@@ -134,7 +134,12 @@ typedef struct {
   double lo_ratios[SIM_MAX_GEARS][SIM_MAX_GEARS], hi_ratios[SIM_MAX_GEARS][SIM_MAX_GEARS];
   double lo_objective[SIM_MAX_GEARS], hi_objective[SIM_MAX_GEARS];
   double box_lo[SIM_MAX_GEARS], box_hi[SIM_MAX_GEARS];
-  int evaluations;                    /* real evaluations made by the walks */
+  int evaluations;                    /* real evaluations made (anchors and walks) */
+  /* anchors: archive points near the limit beyond the members, descended
+   * (sim/optimise_sensitivity.c); parts: 1 + those that reached the set.
+   * parts > 1: the set may be split; each interval is then the hull of the
+   * pieces found (a gap can lie inside it) */
+  int anchors, parts;
 } sim_opt_sensitivity_result;
 
 /* p: the search's parameters (its start sets the box); search: its result

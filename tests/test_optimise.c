@@ -404,6 +404,89 @@ static void sensitivity_follows_a_curved_valley(void **st) {
   }
 }
 
+/* A near-optimal set in two pieces (issue 14: on the default car the line
+ * between two seeds' lowest third gears rises ~1 loss unit above the limit in
+ * the middle), u = ln(r/r*):
+ *   f = 1 + min(Σ c_k u_k², Σ c_k (u_k − b_k)²) (+ lap-like noise),
+ * two equal basins whose sets f ≤ 1 + L are disjoint ellipsoids (half-widths
+ * √(L/c_k) = 4.5 / 4.5 / 3.2 %, centres 14 % apart); the middle of the line
+ * between the centres is at 1 + 2.25 L. The profile of the set is the hull
+ * of the two ellipsoids' profiles: gear k from min(0, b_k) − √(L/c_k) to
+ * max(0, b_k) + √(L/c_k). Which basin a search ends in depends on its seed. */
+static const double SPLIT_C[3] = {0.5, 0.5, 1.0}, SPLIT_B[3] = {0.09, 0.07, 0.05};
+
+static int split_eval(void *ctx, int thread, int gears, const double *r, double *obj,
+                      dogbox_error *err) {
+  (void)thread, (void)gears, (void)err;
+  const double noise = *(const double *)ctx;
+  double fa = 0, fb = 0;
+  for (int k = 0; k < 3; ++k) {
+    double u = log(r[k] / VALLEY_R[k]);
+    fa += SPLIT_C[k] * u * u, fb += SPLIT_C[k] * (u - SPLIT_B[k]) * (u - SPLIT_B[k]);
+  }
+  *obj = 1 + fmin(fa, fb) + noise * sin(1e5 * (r[0] + 2.1 * r[1] + 3.3 * r[2]));
+  return 0;
+}
+
+/* Seeds 1–6 (15 pairs): the searches end in both basins (checked), and
+ * every pair's intervals agree within 10 % of the exact hull's width; each
+ * end is within 5 % of that width of the hull. On 7a7a194 (walks from the
+ * search's own members only) a seed in one basin never reaches the other. */
+static void sensitivity_same_over_a_split_set(void **st) {
+  (void)st;
+  double noise = 1e-4 / 2;
+  enum { NS = 6 };
+  double lo[NS][3], hi[NS][3], w[3] = {0};
+  int basin[2] = {0, 0}, off = 0, evals = 0;
+  for (int s = 0; s < NS; ++s) {
+    sim_opt_params p;
+    sim_opt_result r;
+    sim_opt_sensitivity_result sr;
+    dogbox_error e;
+    setup(&p);
+    p.seed = (unsigned long)(1 + s);
+    /* the start between the basins, off the line joining them */
+    const double off0[3] = {0.02, -0.02, 0.02};
+    for (int k = 0; k < 3; ++k) p.start[k] = VALLEY_R[k] * exp(0.5 * SPLIT_B[k] + off0[k]);
+    p.start[3] = VALLEY_R[3];
+    assert_int_equal(sim_opt_run(&p, split_eval, &noise, NULL, NULL, &r, &e), 0);
+    assert_int_equal(sim_opt_sensitivity(&p, split_eval, &noise, &r, VL, &sr, &e), 0);
+    int in_b = log(r.ratios[0] / VALLEY_R[0]) > 0.5 * SPLIT_B[0];
+    ++basin[in_b];
+    evals += sr.evaluations;
+    const double Lk = sr.limit - 1;
+    printf("# split seed %d: optimum %.4f %.4f %.4f in basin %c (f - 1 = %.2e), %d more "
+           "evaluations, %d anchors, %d parts\n",
+           s + 1, r.ratios[0], r.ratios[1], r.ratios[2], in_b ? 'B' : 'A', r.objective - 1,
+           sr.evaluations, sr.anchors, sr.parts);
+    for (int k = 0; k < 3; ++k) {
+      double h = sqrt(Lk / SPLIT_C[k]);
+      double elo = VALLEY_R[k] * exp(fmin(0, SPLIT_B[k]) - h);
+      double ehi = VALLEY_R[k] * exp(fmax(0, SPLIT_B[k]) + h);
+      w[k] = ehi - elo;
+      printf("#   gear %d: %.4f (%s) .. %.4f (%s), hull %.4f .. %.4f: %+.1f %% / %+.1f %%\n", k + 1,
+             sr.lo[k], sim_sens_limit_name(sr.lo_limit[k]), sr.hi[k],
+             sim_sens_limit_name(sr.hi_limit[k]), elo, ehi, 100 * (sr.lo[k] - elo) / w[k],
+             100 * (sr.hi[k] - ehi) / w[k]);
+      if (fabs(sr.lo[k] - elo) > 0.05 * w[k] || fabs(sr.hi[k] - ehi) > 0.05 * w[k]) ++off;
+      lo[s][k] = sr.lo[k], hi[s][k] = sr.hi[k];
+    }
+    sim_opt_result_free(&r);
+  }
+  printf("# split: %.1f evaluations per seed on average\n", (double)evals / NS);
+  if (!basin[0] || !basin[1])
+    fail_msg("the seeds' searches all ended in basin %c: the test needs both", basin[0] ? 'A' : 'B');
+  double worst = 0;
+  for (int a = 0; a < NS; ++a)
+    for (int b = a + 1; b < NS; ++b)
+      for (int k = 0; k < 3; ++k)
+        worst = fmax(worst, fmax(fabs(lo[a][k] - lo[b][k]), fabs(hi[a][k] - hi[b][k])) / w[k]);
+  printf("# split: worst disagreement over %d pairs %.1f %% of the width\n", NS * (NS - 1) / 2,
+         100 * worst);
+  if (off) fail_msg("%d split-set ends are more than 5 %% of the width off the hull", off);
+  if (worst > 0.1) fail_msg("two seeds differ by %.1f %% of the width (at most 10 %%)", 100 * worst);
+}
+
 /* A ratio the objective ignores stops at the search box, the same for every
  * seed (start/1.5 .. 1.5·start); its lower end is eq. (197) against the second
  * gear's own lowest value in the set: r1 ≥ ratio_crit · r2* e^(−√(L/C)). */
@@ -533,6 +616,7 @@ int main(void) {
       cmocka_unit_test(sensitivity_matches_bowl),
       cmocka_unit_test(sensitivity_walks_the_valley),
       cmocka_unit_test(sensitivity_follows_a_curved_valley),
+      cmocka_unit_test(sensitivity_same_over_a_split_set),
       cmocka_unit_test(sensitivity_flat_ratio_and_coupled_end),
       cmocka_unit_test(sensitivity_same_on_any_threads),
       cmocka_unit_test(surrogate_beats_thesis_on_noisy_bowl),
