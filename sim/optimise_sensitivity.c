@@ -807,7 +807,7 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
     for (int a = 0; a < na; ++a)
       rc_a[a] = descend(&s, &hist, omp_get_thread_num(), &hist.v[pick[a]], &got[a], &ev_a[a]);
     int bad = 0;
-    out->anchors = na, out->parts = 1;
+    out->anchors = na;
     for (int a = 0; a < na; ++a) {
       bad |= rc_a[a];
       out->evaluations += ev_a[a];
@@ -816,7 +816,7 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
         in |= got[a].v[i].f <= s.limit && admissible(&s, got[a].v[i].y);
         bad |= pool_add(&hist, &got[a].v[i]);
       }
-      out->parts += in;
+      out->anchors_in += in;
       free(got[a].v);
     }
     if (bad) {

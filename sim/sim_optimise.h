@@ -136,10 +136,11 @@ typedef struct {
   double box_lo[SIM_MAX_GEARS], box_hi[SIM_MAX_GEARS];
   int evaluations;                    /* real evaluations made (anchors and walks) */
   /* anchors: archive points near the limit beyond the members, descended
-   * (sim/optimise_sensitivity.c); parts: 1 + those that reached the set.
-   * parts > 1: the set may be split; each interval is then the hull of the
-   * pieces found (a gap can lie inside it) */
-  int anchors, parts;
+   * (sim/optimise_sensitivity.c); anchors_in: those that reached the set.
+   * anchors_in > 0: the set reaches where the search's members did not, and
+   * may be in pieces; each interval is the hull of every piece found (a gap
+   * can lie inside it) */
+  int anchors, anchors_in;
 } sim_opt_sensitivity_result;
 
 /* p: the search's parameters (its start sets the box); search: its result

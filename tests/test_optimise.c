@@ -407,19 +407,22 @@ static void sensitivity_follows_a_curved_valley(void **st) {
 /* A near-optimal set in two pieces (issue 14: on the default car the line
  * between two seeds' lowest third gears rises ~1 loss unit above the limit in
  * the middle), u = ln(r/r*):
- *   f = 1 + min(Σ c_k u_k², Σ c_k (u_k − b_k)²) (+ lap-like noise),
- * two equal basins whose sets f ≤ 1 + L are disjoint ellipsoids (half-widths
- * √(L/c_k) = 4.5 / 4.5 / 3.2 %, centres 14 % apart); the middle of the line
- * between the centres is at 1 + 2.25 L. The profile of the set is the hull
- * of the two ellipsoids' profiles: gear k from min(0, b_k) − √(L/c_k) to
- * max(0, b_k) + √(L/c_k). Which basin a search ends in depends on its seed. */
-static const double SPLIT_C[3] = {0.5, 0.5, 1.0}, SPLIT_B[3] = {0.09, 0.07, 0.05};
+ *   f = 1 + min(Σ c_k u_k², δ + Σ c_k (u_k − b_k)²) (+ lap-like noise),
+ * two basins, the second δ = L/2 shallower, whose sets f ≤ 1 + L are
+ * disjoint ellipsoids (half-widths √(L/c_k) = 3.2 / 3.2 / 2.2 % and
+ * √((L − δ)/c_k) = 2.2 / 2.2 / 1.6 %, centres 9.5 % apart); the line between
+ * the centres rises to ~2.5 L between them. So small a second piece is
+ * rarely drawn by the search: most seeds' archives hold no member of it
+ * (counted below), and walks from the members never cross to it. The
+ * profile of the set is the hull of the two ellipsoids' profiles. */
+static const double SPLIT_C[3] = {1.0, 1.0, 2.0}, SPLIT_B[3] = {0.07, 0.05, 0.04};
+#define SPLIT_DELTA (0.5 * VL)
 
 static int split_eval(void *ctx, int thread, int gears, const double *r, double *obj,
                       dogbox_error *err) {
   (void)thread, (void)gears, (void)err;
   const double noise = *(const double *)ctx;
-  double fa = 0, fb = 0;
+  double fa = 0, fb = SPLIT_DELTA;
   for (int k = 0; k < 3; ++k) {
     double u = log(r[k] / VALLEY_R[k]);
     fa += SPLIT_C[k] * u * u, fb += SPLIT_C[k] * (u - SPLIT_B[k]) * (u - SPLIT_B[k]);
@@ -428,16 +431,17 @@ static int split_eval(void *ctx, int thread, int gears, const double *r, double 
   return 0;
 }
 
-/* Seeds 1–6 (15 pairs): the searches end in both basins (checked), and
- * every pair's intervals agree within 10 % of the exact hull's width; each
- * end is within 5 % of that width of the hull. On 7a7a194 (walks from the
- * search's own members only) a seed in one basin never reaches the other. */
+/* Seeds 1–6 (15 pairs): every pair's intervals agree within 10 % of the
+ * exact hull's width, and each end is within 5 % of that width of the hull.
+ * The test needs a seed whose search never drew a member of the second
+ * piece (checked); on 7a7a194 (walks from the search's members only, as
+ * with -DSENS_ANCHORS=0) those seeds' intervals miss it. */
 static void sensitivity_same_over_a_split_set(void **st) {
   (void)st;
   double noise = 1e-4 / 2;
   enum { NS = 6 };
   double lo[NS][3], hi[NS][3], w[3] = {0};
-  int basin[2] = {0, 0}, off = 0, evals = 0;
+  int blind = 0, off = 0, evals = 0;
   for (int s = 0; s < NS; ++s) {
     sim_opt_params p;
     sim_opt_result r;
@@ -451,18 +455,28 @@ static void sensitivity_same_over_a_split_set(void **st) {
     p.start[3] = VALLEY_R[3];
     assert_int_equal(sim_opt_run(&p, split_eval, &noise, NULL, NULL, &r, &e), 0);
     assert_int_equal(sim_opt_sensitivity(&p, split_eval, &noise, &r, VL, &sr, &e), 0);
-    int in_b = log(r.ratios[0] / VALLEY_R[0]) > 0.5 * SPLIT_B[0];
-    ++basin[in_b];
+    /* the search's members of the second piece */
+    int in_b = 0;
+    for (int i = 0; i < r.evaluations; ++i) {
+      const double *y = r.history_ratios + (size_t)i * 4;
+      double fb = SPLIT_DELTA;
+      for (int k = 0; k < 3; ++k) {
+        double u = log(y[k] / VALLEY_R[k]) - SPLIT_B[k];
+        fb += SPLIT_C[k] * u * u;
+      }
+      in_b += r.history_objective[i] <= sr.limit && 1 + fb <= sr.limit + 2 * noise;
+    }
+    blind += !in_b;
     evals += sr.evaluations;
     const double Lk = sr.limit - 1;
-    printf("# split seed %d: optimum %.4f %.4f %.4f in basin %c (f - 1 = %.2e), %d more "
-           "evaluations, %d anchors, %d parts\n",
-           s + 1, r.ratios[0], r.ratios[1], r.ratios[2], in_b ? 'B' : 'A', r.objective - 1,
-           sr.evaluations, sr.anchors, sr.parts);
+    printf("# split seed %d: optimum %.4f %.4f %.4f (f - 1 = %.2e), %d of %d search points in "
+           "the second piece; %d more evaluations, %d anchors, %d in the set\n",
+           s + 1, r.ratios[0], r.ratios[1], r.ratios[2], r.objective - 1, in_b, r.evaluations,
+           sr.evaluations, sr.anchors, sr.anchors_in);
     for (int k = 0; k < 3; ++k) {
-      double h = sqrt(Lk / SPLIT_C[k]);
-      double elo = VALLEY_R[k] * exp(fmin(0, SPLIT_B[k]) - h);
-      double ehi = VALLEY_R[k] * exp(fmax(0, SPLIT_B[k]) + h);
+      double ha = sqrt(Lk / SPLIT_C[k]), hb = sqrt(fmax(Lk - SPLIT_DELTA, 0) / SPLIT_C[k]);
+      double elo = VALLEY_R[k] * exp(fmin(-ha, SPLIT_B[k] - hb));
+      double ehi = VALLEY_R[k] * exp(fmax(ha, SPLIT_B[k] + hb));
       w[k] = ehi - elo;
       printf("#   gear %d: %.4f (%s) .. %.4f (%s), hull %.4f .. %.4f: %+.1f %% / %+.1f %%\n", k + 1,
              sr.lo[k], sim_sens_limit_name(sr.lo_limit[k]), sr.hi[k],
@@ -474,8 +488,7 @@ static void sensitivity_same_over_a_split_set(void **st) {
     sim_opt_result_free(&r);
   }
   printf("# split: %.1f evaluations per seed on average\n", (double)evals / NS);
-  if (!basin[0] || !basin[1])
-    fail_msg("the seeds' searches all ended in basin %c: the test needs both", basin[0] ? 'A' : 'B');
+  if (!blind) fail_msg("every seed's search drew a member of the second piece: the test needs one that did not");
   double worst = 0;
   for (int a = 0; a < NS; ++a)
     for (int b = a + 1; b < NS; ++b)
