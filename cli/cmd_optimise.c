@@ -172,8 +172,10 @@ static int run(int argc, char **argv, int procedure) {
     }
     if (sensitivity)
       printf("  (%d more evaluations; the set is every gearbox with an objective of at most "
-             "%.4f s: a ratio's interval is its extent over that set, the others free)\n",
-             res->sensitivity_evaluations, res->sens.limit);
+             "%.4f s: a ratio's interval is its extent over that set, the others free, the hull "
+             "of every piece found; %d of %d archive anchors reached the set)\n",
+             res->sensitivity_evaluations, res->sens.limit, res->sens.anchors_in,
+             res->sens.anchors);
     for (int j = 0; j < res->n_tracks; ++j) {
       printf("  %s: %.3f s, downshift (%s) rpm", res->track_name[j], jb->lap_s[j],
              jb->double_shift[j] ? "2·Δt_shift" : "Δt_shift");

@@ -187,12 +187,17 @@ static json_t *sensitivity_json(const design_optimise_result *r) {
   "objective is at most sensitivity_limit_s = best x (1 + sensitivity_loss), the other "     \
   "ratios free; each end is the gearbox low_gearbox/high_gearbox evaluated on the laps; an " \
   "end set by the search box (start/1.5 .. 1.5 x start) is a ratio the objective does not bound; " \
-  "one set by the walk budget reaches at least that far"
+  "one set by the walk budget reaches at least that far; the set can be in pieces (the walks "   \
+  "start from the search's members and from sensitivity_anchors near-optimal archive points "    \
+  "descended into it, sensitivity_anchors_in of which reached it): an interval is the hull of "  \
+  "every piece found, and a gap can lie inside it"
 
 static void sensitivity_meaning(json_t *o, const design_optimise_result *r) {
   json_object_set_new(o, "sensitivity_meaning", json_string(SENSITIVITY_MEANING));
   json_object_set_new(o, "sensitivity_limit_s", json_real(r->sens.limit));
   json_object_set_new(o, "sensitivity_evaluations", json_integer(r->sensitivity_evaluations));
+  json_object_set_new(o, "sensitivity_anchors", json_integer(r->sens.anchors));
+  json_object_set_new(o, "sensitivity_anchors_in", json_integer(r->sens.anchors_in));
 }
 
 static json_t *step_json(const design_optimise_result *f, const design_procedure_step *s) {

@@ -215,11 +215,15 @@ static void optimum(FILE *f, const design_car *car, const design_result *d) {
              "≤ %.4f s. Ratio k's interval runs from its lowest to its highest value over that "
              "set, the other ratios free (each end is a gearbox evaluated on the laps, in "
              "results.json); it is not how far one ratio moves with the others held. Each end is the farthest "
-             "gearbox that walks from this search's members reached: a part of the set that no "
-             "walk reaches is missing, so another seed can give wider ends (issue 14). An end "
+             "gearbox that walks reached, from this search's members and from the near-optimal "
+             "points of its archive (descended into the set: %d of %d reached it). The set can be "
+             "in pieces; an interval is then the hull of every piece found, and a gap can lie "
+             "inside it. A piece whose neighbourhood the search never drew is missing, so an end "
+             "is a lower bound of the set's extent (issue 14). An end "
              "set by the search box (start/1.5 to 1.5·start) is a ratio the objective does not "
              "bound (%d more evaluations).\n\n",
-          100 * car->optimiser.sensitivity_loss, o->sens.limit, o->sensitivity_evaluations);
+          100 * car->optimiser.sensitivity_loss, o->sens.limit, o->sens.anchors_in, o->sens.anchors,
+          o->sensitivity_evaluations);
   fprintf(f, "Downshift speeds per track (eq. 123, %s):\n\n",
           car->optimiser.downshift ? "the faster of Δt_shift and 2·Δt_shift per track"
                                    : "lap.downshift_shift_times");
