@@ -39,17 +39,27 @@
  * bounds a ratio the objective does not: a first gear used only off the laps
  * that count.
  *
- * Cost (sens5, load ~15): 84 and 83 evaluations for seeds 1 and 2 on the
- * default car (60–72 before), 64–72 on the flat valley of test_optimise.
+ * The set can be in pieces: on the default car the line between two seeds'
+ * lowest third gears rises ~1 loss above the limit in the middle (sens5),
+ * and a walk, which follows the floor from one member, never leaves its
+ * piece; one seed's walks found a low third gear with a high first and
+ * second that the other's never reached (intervals 37–57 % of the width
+ * apart). So before the walks, anchors from the search's archive (points
+ * near the limit beyond the members' extent and away from them, the start
+ * among them when it qualifies) are descended into the set by Newton steps
+ * on the real objective (pick_anchors, descend), and each walk starts from
+ * the farthest member of any piece. An interval is then the hull of every
+ * piece found (a gap can lie inside it); anchors_in says how many anchors
+ * reached the set. On test_optimise's two-basin set, seeds 1–6 agree within
+ * 5.1 % of the hull's width (50.9 % without the anchors).
+ *
+ * Cost (test_optimise, evaluations per sensitivity): the anchors add 7–14
+ * each, ~15–20 in all on the valley (87–95 against 64–85 without) and 0–14
+ * on the banana (155–169 against 155–167).
  *
  * Every end is a real member of the set, so an interval is a lower bound of
- * the set's extent. Not met yet: on the default car two seeds still disagree
- * (sens5: third gear 8.049–9.904 against 9.104–9.906, second 9.255–12.875
- * against 9.244–11.538; the first agrees, 9.36/9.34–19.28): one seed's walks
- * find a part of the set (a low third gear with a high first and second)
- * that the other's never reach. On the banana the Newton step makes seeds 11
- * and 12 agree to 2.3 % of the width, but other seeds (1, 21, 31) still leave
- * an end 13–27 % short where the old walks left 21–37 %.
+ * the set's extent: a piece whose neighbourhood (3 losses) the search never
+ * drew is still missed.
  *
  * The ends run in parallel on the optimiser's team; each walk uses only the
  * history and its own evaluations, so the result does not depend on the

@@ -114,7 +114,10 @@ void sim_opt_result_free(sim_opt_result *r);
  * hi[k] are the lowest and highest ratio k takes over that set, the other
  * ratios free (a profile of the set, not a move of one ratio from one
  * optimum: the objective is a flat valley, and two seeds stop at different
- * points of it). Each end is found by a walk on the real objective, the
+ * points of it). The set can be in pieces: the walks start from the
+ * search's members and from anchors of its archive descended into the set,
+ * and an interval is the hull of every piece found (a gap can lie inside
+ * it). Each end is found by a walk on the real objective, the
  * others placed on the valley floor by a quadratic surrogate fitted to the
  * search's history and the walk's evaluations, and checked across the walk
  * by a Newton step on the real objective before a point counts as outside;
