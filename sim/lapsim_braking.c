@@ -133,6 +133,40 @@ int lapsim_retry_braking(sim_lap *w, car_state *c, int force_late) {
   double tol = c->lap == 0 && !last_of_lap1 ? 0.03 : BRAKE_TOL_S;
   double sl = w->zslope[c->bs_zone];
   if (!(sl < -0.3 && sl > -50.0)) sl = -3.0;
+  /* An early attempt that began while the brake was on for the corner
+   * before (it took that braking over) cannot come closer by a later start
+   * inside that braking: the brake is on there already, the car follows the
+   * same path and ends at the same point (its residual, a time, even grows
+   * as the speed at the start falls). Its braking is not binding: the
+   * braking before decides it, and the two are one braking, as a late
+   * attempt inside it is made one (below). Recognised when the residual did
+   * not fall with a later start (a measured slope above −0.3, the bound of a
+   * usable slope below), the attempt is accepted as it is and the corner
+   * remembers it for the next laps, whose first such attempt is then
+   * accepted at once, its point kept (no Newton step). Searched on, the
+   * start crept by the residual (13 ms) per try through the other braking,
+   * left it in lap 4 late and settled early, 70 ms slower (gen_endurance_2,
+   * zone 990 inside zone 974's braking; issue 14). */
+  int inside_other = 0;
+  if (!force_late && dt1 > tol) {
+    size_t back;
+    const car_state *at = lapsim_hist_find(w, c->bs_t, &back);
+    inside_other = at && at->drv == DRV_BRAKE && at->bs_zone != c->bs_zone && at->bs_zone != SIZE_MAX &&
+                   at->bs_t < c->bs_t;
+  }
+  if (inside_other) {
+    int flat = bp->merged;
+    if (!flat && isfinite(bp->g_prev) && bp->g_prev > 0 && c->bs_t - bp->t_prev > 1e-7)
+      flat = (dt1 - bp->g_prev) / (c->bs_t - bp->t_prev) > -0.3;
+    if (flat) {
+      bp->merged = 1;
+      bp->next_ds = 0;
+#ifdef SIM_LAP_TRACE
+      fprintf(stderr, "MERGED t=%.3f lap=%d zone=%zu dt1=%.5f tries=%d\n", c->t, c->lap, c->bs_zone, dt1, bp->tries);
+#endif
+      return 0;
+    }
+  }
   if (!force_late && !(fabs(dt1) > tol)) {
     /* converged: keep the slope of the last two attempts for the next lap */
     if (isfinite(bp->g_prev) && fabs(c->bs_t - bp->t_prev) > 1e-7) {

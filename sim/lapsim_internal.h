@@ -101,6 +101,8 @@ typedef struct {
   double uscale;          /* share of u_max aimed at (lowered when the car cannot make it) */
   int lowered;            /* how often it was lowered in this lap */
   double done_t;          /* when its attempt ended in this lap (NaN: not yet) */
+  int merged;             /* kept over laps: its braking was found not binding inside the
+                           * braking for the corner before (lapsim_retry_braking) */
 } brake_plan;
 
 struct sim_lap {
