@@ -419,6 +419,14 @@ static void lap_time_continuous_in_the_ratios(void **state) {
   scan_window(f, t, "gen_endurance_2", 3, 9.3531, &jump4, &resid4, &spread4);
   scan_window(f, t, "gen_endurance_2", 4, 7.127 * 1.005, &jump5, &resid5, &spread5);
   scan_window(f, t3, "gen_endurance_3", 3, 9.3531 * 1.0012, &jump3, &resid3, &spread3);
+  /* gen_endurance_2, r1 at -0.09 %: zone 990 (s_be 495.2 m) begins its
+   * braking inside zone 974's, where a later start changes nothing; the
+   * search crept through that braking by its residual per try, out of its
+   * tries, and settled early (lap 4 70 ms slow). On 7a7a194 the centre of
+   * this window is a +23 ms spike (jump 3.6e-4, residual 2.9e-4); now that
+   * braking is taken as one with 974's (~1.5e-5 / 1e-5). */
+  double jump1, resid1, spread1;
+  scan_window(f, t, "gen_endurance_2", 0, 20.357 * 0.9991, &jump1, &resid1, &spread1);
   /* FSI, r3 of the design box: on c16b260 this window jumped by 2.1e-4
    * with a residual of 1.1e-4 (sticky slip solves at the differential's
    * bias torque, braking points kept within 3 ms and searched within 1 ms,
@@ -433,9 +441,9 @@ static void lap_time_continuous_in_the_ratios(void **state) {
   assert_int_equal(sim_lap_set_gears(f->w, 4, RATIOS4, &e), 0);
   sim_track_free(&t);
   sim_track_free(&t3);
-  assert_true(jump4 < 1e-4 && jump5 < 1e-4 && jump3 < 1e-4);
-  assert_true(resid4 < 1e-4 && resid5 < 1e-4 && resid3 < 1e-4);
-  assert_true(spread4 < 1e-3 && spread5 < 1e-3 && spread3 < 1e-3);
+  assert_true(jump4 < 1e-4 && jump5 < 1e-4 && jump3 < 1e-4 && jump1 < 1e-4);
+  assert_true(resid4 < 1e-4 && resid5 < 1e-4 && resid3 < 1e-4 && resid1 < 1e-4);
+  assert_true(spread4 < 1e-3 && spread5 < 1e-3 && spread3 < 1e-3 && spread1 < 1e-3);
 }
 
 /* Issue 14: eq. (123) with 2 Δt_shift (§5.5) puts the default design's
