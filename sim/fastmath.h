@@ -16,8 +16,6 @@
  * ulp at a small fraction of arguments (test_tyre measures both: every value
  * within 1 ulp of glibc, and its share of exact agreement).
  *
- * sim_exp (e_exp.c) serves B_x of eq. (84)/(85), four times a step.
- *
  * sim_sin covers |x| <= 3π/4 (sin(C arctan u) with C <= 1.5, and the step's
  * angles); beyond that it calls libm.
  * SPDX-License-Identifier: GPL-3.0-or-later */
@@ -146,39 +144,6 @@ static inline void sim_sincos(double x, double *s, double *c) {
   /* x = ±π/2 + y: sin x = ±cos y, cos x = ∓sin y */
   *s = n > 0 ? cy : -cy;
   *c = n > 0 ? -sy : sy;
-}
-
-/* fdlibm e_exp.c: exp x, error < 1 ulp; inline for |x| < 700, libm beyond */
-static inline double sim_exp(double x) {
-  const double ln2hi[2] = {6.93147180369123816490e-01, -6.93147180369123816490e-01},
-               ln2lo[2] = {1.90821492927058770002e-10, -1.90821492927058770002e-10},
-               invln2 = 1.44269504088896338700e+00, P1 = 1.66666666666666019037e-01,
-               P2 = -2.77777777770155933842e-03, P3 = 6.61375632143793436117e-05,
-               P4 = -1.65339022054652515390e-06, P5 = 4.13813679705723846039e-08;
-  if (!(fabs(x) < 700.0)) return exp(x);
-  uint32_t hx = sim_fm_high_word(x), ix = hx & 0x7fffffffu;
-  int xsb = (int)(hx >> 31), k = 0;
-  double hi = 0, lo = 0;
-  if (ix > 0x3fd62e42u) {   /* |x| > 0.5 ln 2 */
-    if (ix < 0x3ff0a2b2u) { /* |x| < 1.5 ln 2 */
-      hi = x - ln2hi[xsb], lo = ln2lo[xsb], k = 1 - xsb - xsb;
-    } else {
-      k = (int)(invln2 * x + (xsb ? -0.5 : 0.5));
-      double t = k;
-      hi = x - t * ln2hi[0], lo = t * ln2lo[0];
-    }
-    x = hi - lo;
-  } else if (ix < 0x3e300000u) { /* |x| < 2^-28 */
-    return 1.0 + x;
-  }
-  double t = x * x;
-  double c = x - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
-  if (k == 0) return 1.0 - ((x * c) / (c - 2.0) - x);
-  double y = 1.0 - ((lo - (x * c) / (2.0 - c)) - hi);
-  uint64_t b = (uint64_t)(0x3ff + k) << 52; /* 2^k, k in [-1010, 1010] */
-  double p2;
-  memcpy(&p2, &b, sizeof p2);
-  return y * p2;
 }
 
 #endif

@@ -76,7 +76,7 @@ static inline void sim_mf_init_bx(const sim_tyre_params *t, sim_mf *c) {
   double dfz = sim_mf_dfz(t, c->Fz);
   /* eq. (84), (85): B_x = K_x/(C_x D_x F_z), K_x = pKx1 F_z exp(pKx3 dfz):
    * F_z cancels */
-  c->Bx = t->pKx1 * sim_exp(t->pKx3 * dfz) / (c->Cx * c->Dx); /* fastmath.h */
+  c->Bx = t->pKx1 * exp(t->pKx3 * dfz) / (c->Cx * c->Dx);
 }
 
 /* sin(1.5 arctan u) by square roots (Table 7: pCx1 = 1.5). With θ =

@@ -236,7 +236,7 @@ static void closed_forms_match_the_equations(void **state) {
   }
 }
 
-/* fastmath.h's fdlibm atan, sin, sincos and exp (issue 17: inline for the lap
+/* fastmath.h's fdlibm atan, sin and sincos (issue 17: inline for the lap
  * step) against glibc's: within 1 ulp of glibc's value everywhere sampled
  * (fdlibm's and glibc's are each within 1 ulp of the true value), equal to it
  * at most arguments (the same accuracy class, not a cruder approximation),
@@ -289,18 +289,6 @@ static void fastmath_within_an_ulp_of_libm(void **state) {
   assert_true(worst <= 1.0 && worst_c <= 1.0);
   assert_true(same >= 0.9 * n);
   assert_true(sim_sin(0.0) == 0.0 && signbit(sim_sin(-0.0)) && sim_sin(1e-300) == 1e-300);
-
-  /* exp over [−700, 700] (B_x's argument, eq. 85, is within ±1), and
-   * libm's beyond */
-  n = same = 0, worst = 0;
-  for (int i = -400000; i <= 400000; ++i) {
-    double x = i % 2 ? 1.75e-3 * i : 2.5e-6 * i;
-    double u = ulps_off(sim_exp(x), exp(x));
-    worst = fmax(worst, u), same += u == 0, ++n;
-  }
-  assert_true(worst <= 1.0);
-  assert_true(same >= 0.85 * n);
-  assert_true(sim_exp(0.0) == 1.0 && sim_exp(-800.0) == exp(-800.0) && sim_exp(INFINITY) == INFINITY);
 
   worst = 0;
   for (int i = 0; i <= 100000; ++i) {
