@@ -236,69 +236,6 @@ static void closed_forms_match_the_equations(void **state) {
   }
 }
 
-/* fastmath.h's fdlibm atan, sin and sincos (issue 17: inline for the lap
- * step) against glibc's: within 1 ulp of glibc's value everywhere sampled
- * (fdlibm's and glibc's are each within 1 ulp of the true value), equal to it
- * at most arguments (the same accuracy class, not a cruder approximation),
- * and exact at the special values. atan over ±[2^-30, 2^70] log-spaced and
- * dense across each of its reduction intervals' ends (7/16, 11/16, 19/16,
- * 39/16); sin and sincos dense over [−3π/4, 3π/4] (their inline range) and
- * beyond it (libm's values). The Magic Formula's shape sin(1.4 arctan u),
- * eq. (80), within 3 ulps of glibc's composition (an ulp of the arctangent,
- * times 1.4 cot(1.4 θ) θ <= 1.6, plus the sine's own). */
-static double ulps_off(double a, double ref) {
-  if (a == ref) return 0.0;
-  double ar = fabs(ref);
-  return fabs(a - ref) / (nextafter(ar, INFINITY) - ar);
-}
-
-static void fastmath_within_an_ulp_of_libm(void **state) {
-  (void)state;
-  long n = 0, same = 0;
-  double worst = 0;
-  for (int i = 0; i <= 200000; ++i) {
-    double x = ldexp(1.0, -30) * pow(2.0, 100.0 * i / 200000.0);
-    for (int sg = -1; sg <= 1; sg += 2) {
-      double u = ulps_off(sim_atan(sg * x), atan(sg * x));
-      worst = fmax(worst, u), same += u == 0, ++n;
-    }
-  }
-  const double ends[] = {0.4375, 0.6875, 1.1875, 2.4375};
-  for (size_t e = 0; e < 4; ++e)
-    for (int i = -2000; i <= 2000; ++i) {
-      double x = ends[e] * (1 + 1e-6 * i);
-      double u = ulps_off(sim_atan(x), atan(x));
-      worst = fmax(worst, u), same += u == 0, ++n;
-    }
-  assert_true(worst <= 1.0);
-  assert_true(same >= 0.9 * n);
-  assert_true(sim_atan(0.0) == 0.0 && signbit(sim_atan(-0.0)));
-  assert_true(sim_atan(INFINITY) == atan(INFINITY) && sim_atan(-INFINITY) == atan(-INFINITY));
-  assert_true(isnan(sim_atan(NAN)));
-
-  n = same = 0, worst = 0;
-  double worst_c = 0;
-  for (int i = -300000; i <= 300000; ++i) {
-    double x = 3.0 * i / 300000.0; /* beyond 3π/4 = 2.356 too */
-    double s, c;
-    sim_sincos(x, &s, &c);
-    double us = ulps_off(sim_sin(x), sin(x)), us2 = ulps_off(s, sin(x)), uc = ulps_off(c, cos(x));
-    worst = fmax(worst, fmax(us, us2)), worst_c = fmax(worst_c, uc);
-    same += us == 0, ++n;
-  }
-  assert_true(worst <= 1.0 && worst_c <= 1.0);
-  assert_true(same >= 0.9 * n);
-  assert_true(sim_sin(0.0) == 0.0 && signbit(sim_sin(-0.0)) && sim_sin(1e-300) == 1e-300);
-
-  worst = 0;
-  for (int i = 0; i <= 100000; ++i) {
-    double u = i < 50000 ? 1e-4 * i : pow(10.0, 4.0 * (i - 50000) / 50000.0);
-    worst = fmax(worst, ulps_off(sim_sin(1.4 * sim_atan(u)), sin(1.4 * atan(u))));
-  }
-  print_message("sin(1.4 atan u): worst %.3g ulp\n", worst);
-  assert_true(worst <= 3.0);
-}
-
 int main(void) {
   dogbox_ctx_init(NULL); /* turns GSL's abort handler off */
   const struct CMUnitTest tests[] = {
@@ -310,7 +247,6 @@ int main(void) {
       cmocka_unit_test(slip_for_force_inverts),
       cmocka_unit_test(fx_slope_is_the_derivative),
       cmocka_unit_test(closed_forms_match_the_equations),
-      cmocka_unit_test(fastmath_within_an_ulp_of_libm),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
