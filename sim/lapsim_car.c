@@ -193,7 +193,7 @@ static double peak_tan_alpha(sim_lap *w, const sim_mf *m) {
   double us = w->peak_u, x = us / m->By;
   for (int it = 0; it < 3 && m->Ey != 0.0; ++it) {
     double bx = m->By * x;
-    double g = (1 - m->Ey) * bx + m->Ey * sim_atan(bx) - us;
+    double g = (1 - m->Ey) * bx + m->Ey * atan(bx) - us;
     double dg = m->By * ((1 - m->Ey) + m->Ey / (1 + bx * bx));
     if (!(dg > 0)) break;
     x -= g / dg;
@@ -232,7 +232,7 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
   double ds_ = c->steer;
   double sa_ = v->steer_c1 * ds_ + v->steer_c3 * ds_ * ds_ * ds_, sb_ = v->steer_c2 * ds_ * ds_;
   double sin_a, cos_a, sin_b, cos_b;
-  sim_sincos(sa_, &sin_a, &cos_a); /* fastmath.h: fdlibm's, inline */
+  sin_a = sin(sa_), cos_a = cos(sa_); /* one sincos call (GCC) */
   if (fabs(sb_) <= 0.05) {
     double b2 = sb_ * sb_;
     sin_b = sb_ * (1 - b2 / 6 * (1 - b2 / 20 * (1 - b2 / 42 * (1 - b2 / 72))));
@@ -481,10 +481,8 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
   if (c->ux < 0) c->ux = 0, c->uy = 0, c->r = 0; /* no reversing */
   double den = 1 - kap * c->sn;
   if (den < 0.05) return 1;
-  double sin_be, cos_be;
-  sim_sincos(c->beta, &sin_be, &cos_be);
-  double sdot = (c->ux * cos_be - c->uy * sin_be) / den; /* eq. (31) */
-  double sndot = c->ux * sin_be + c->uy * cos_be;        /* eq. (32) */
+  double sdot = (c->ux * cos(c->beta) - c->uy * sin(c->beta)) / den; /* eq. (31) */
+  double sndot = c->ux * sin(c->beta) + c->uy * cos(c->beta);        /* eq. (32) */
   double bdot = c->r - kap * sdot;                                   /* eq. (33) */
   c->s += sdot * dt, c->s_total += sdot * dt;
   c->sn += sndot * dt, c->beta += bdot * dt;
@@ -510,7 +508,7 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
      * to rounding, with one libm call instead of atan2 and atan on the step's
      * critical path (the steering feeds the next step's wheel angles). */
     double X = lap_fmax(c->ux, 1e-6), wv = kps * c->sn / Us, den_be = X - wv * c->uy;
-    double psi_w = den_be > 0 ? sim_atan((c->uy + wv * X) / den_be) : atan2(c->uy, X) + atan(wv);
+    double psi_w = den_be > 0 ? atan((c->uy + wv * X) / den_be) : atan2(c->uy, X) + atan(wv);
     double be = c->beta + psi_w;
     double bed = (be - c->be_prev) / dt;
     c->be_prev = be;

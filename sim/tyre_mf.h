@@ -11,7 +11,6 @@
 
 #include <math.h>
 
-#include "fastmath.h"
 #include "sim_tyre.h"
 
 /* Magic Formula coefficients of one tyre at one load (eq. 81–90), so that a
@@ -104,9 +103,9 @@ static inline double sim_mf_sin_three_halves_atan(double u) {
 /* sin[C arctan((1 − E) B σ + E arctan(B σ))], the shape of eq. (79)/(80) */
 static inline double sim_mf_shape(double B, double C, double E, double sigma) {
   double Bs = B * sigma;
-  double u = E == 0.0 ? Bs : (1.0 - E) * Bs + E * sim_atan(Bs); /* Table 7: pEy1 = 0 */
+  double u = E == 0.0 ? Bs : (1.0 - E) * Bs + E * atan(Bs); /* Table 7: pEy1 = 0 */
   if (C == 1.5) return sim_mf_sin_three_halves_atan(u);
-  return sim_sin(C * sim_atan(u)); /* fastmath.h: fdlibm's, inline */
+  return sin(C * atan(u));
 }
 
 /* The combined-slip quantities of eq. (76)–(78) shared by both forces. */
@@ -146,14 +145,14 @@ static inline double sim_mf_fx_eval(const sim_mf *c, double K, double tan_alpha,
   /* sim_mf_shape(c->Bx, c->Cx, c->Ex, sg), written out */
   double E = c->Ex;
   p->Bs = c->Bx * p->sg;
-  p->u = E == 0.0 ? p->Bs : (1.0 - E) * p->Bs + E * sim_atan(p->Bs);
+  p->u = E == 0.0 ? p->Bs : (1.0 - E) * p->Bs + E * atan(p->Bs);
   if (c->Cx == 1.5) {
     p->S = sim_mf_sin_three_halves_atan_qr(p->u, &p->q, &p->r);
     p->th = 0.0; /* not needed */
   } else {
     p->q = p->r = 0.0; /* not needed */
-    p->th = sim_atan(p->u);
-    p->S = sim_sin(c->Cx * p->th);
+    p->th = atan(p->u);
+    p->S = sin(c->Cx * p->th);
   }
   if (p->sx == 0.0) return 0.0;
   return p->sx / p->sg * c->Fz * c->Dx * p->S; /* eq. (79) */
