@@ -54,6 +54,12 @@ void sim_mf_forces(const sim_mf *c, double K, double tan_alpha, double *Fx, doub
  * of sim_mf_forces alone, bit for bit the same values */
 double sim_mf_slip_for_force(const sim_mf *c, double tan_alpha, double Fx, double K_guess,
                              int *saturated, double *Fy);
+/* two solves of sim_mf_slip_for_force at once, for wheels 0 and 1 of the
+ * arrays (ta, F, K, sat, Fy; K holds the warm starts on entry, the slip
+ * ratios on return): the same results bit for bit, their Newton iterations
+ * in lockstep so that the two latency chains overlap (tyre.c) */
+void sim_mf_slip_for_force2(const sim_mf *m0, const sim_mf *m1, const double *ta, const double *F,
+                            double *K, int *sat, double *Fy);
 
 /* Steering PID gains of eq. (189) (λ = 1) for the linear bicycle model
  * ω̇ + Aω = Bδ (eq. 175–177), desired rate τ (capped at A) and damping ζ,

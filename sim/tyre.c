@@ -159,3 +159,57 @@ double sim_mf_slip_for_force(const sim_mf *t, double ta, double Fx, double K_gue
   *Fy = sim_mf_fy(t, sgn * k, ta);
   return sgn * k;
 }
+
+/* Two independent slip solves (the front pair, the rear pair of a slipping
+ * differential) as sim_mf_slip_for_force each, their warm-started Newton
+ * iterations run in lockstep: the step is latency-bound, and one wheel's
+ * chain of divisions, square roots and arctangents can then overlap the
+ * other's, where two calls ran one after the other. Per wheel the same
+ * operations in the same order as sim_mf_slip_for_force's fast path (below),
+ * so bit for bit its results; a wheel the fast path does not settle runs the
+ * whole search (sim_mf_slip_for_force, which starts again from the warm
+ * start). */
+void sim_mf_slip_for_force2(const sim_mf *m0, const sim_mf *m1, const double *ta, const double *F,
+                            double *K, int *sat, double *Fy) {
+  const sim_mf *m[2] = {m0, m1};
+  double sgn[2], target[2], tol[2], k[2], kacc[2];
+  int state[2]; /* 0: iterating, 1: accepted at kacc, 2: settled, 3: the whole search */
+  for (int j = 0; j < 2; ++j) {
+    sat[j] = 0;
+    if (!(m[j]->Fz > 0.0) || F[j] == 0.0) {
+      state[j] = 2, K[j] = 0.0, Fy[j] = sim_mf_fy(m[j], 0.0, ta[j]);
+      continue;
+    }
+    sgn[j] = F[j] > 0 ? 1.0 : -1.0, target[j] = fabs(F[j]);
+    k[j] = fabs(K[j]);
+    tol[j] = 3e-3 * target[j] + 0.5;
+    state[j] = K[j] * sgn[j] > 0.0 ? 0 : 3;
+  }
+  for (int it = 0; it < 4 && (state[0] == 0 || state[1] == 0); ++it) {
+    double g[2] = {0, 0}, dg[2] = {0, 0};
+    for (int j = 0; j < 2; ++j) {
+      if (state[j] != 0) continue;
+      sim_mf_fx_point p;
+      g[j] = sgn[j] * sim_mf_fx_eval(m[j], sgn[j] * k[j], ta[j], &p) - target[j];
+      dg[j] = sim_mf_fx_dk(m[j], &p);
+    }
+    for (int j = 0; j < 2; ++j) {
+      if (state[j] != 0) continue;
+      if (fabs(g[j]) <= tol[j]) {
+        double kp = dg[j] > 0.0 ? k[j] - g[j] / dg[j] : k[j];
+        if (!(kp > 0.0)) kp = k[j];
+        state[j] = 1, kacc[j] = kp;
+        continue;
+      }
+      if (!(dg[j] > 0.0)) { state[j] = 3; continue; }
+      double kn = k[j] - g[j] / dg[j];
+      if (!(kn > 0.0)) { state[j] = 3; continue; }
+      if (fabs(kn - k[j]) <= 1e-10 + 1e-8 * k[j]) { state[j] = 1, kacc[j] = kn; continue; }
+      k[j] = kn;
+    }
+  }
+  for (int j = 0; j < 2; ++j) {
+    if (state[j] == 1) K[j] = sgn[j] * kacc[j], Fy[j] = sim_mf_fy(m[j], K[j], ta[j]);
+    else if (state[j] != 2) K[j] = sim_mf_slip_for_force(m[j], ta[j], F[j], K[j], &sat[j], &Fy[j]);
+  }
+}

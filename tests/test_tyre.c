@@ -236,6 +236,51 @@ static void closed_forms_match_the_equations(void **state) {
   }
 }
 
+/* sim_mf_slip_for_force2 (the lap step's two solves of an axle in lockstep,
+ * issue 17) against two calls of sim_mf_slip_for_force, bit for bit: slip
+ * ratio, lateral force and the saturation flag of each wheel, over pairs of
+ * loads (one without load), slip angles of either sign, targets from zero
+ * through drive and brake to beyond the peak (the whole search), and warm
+ * starts near the answer, of the wrong sign and none, so that every path of
+ * the fast Newton (accepted, converged, refused, 4 iterations spent) is met
+ * on either wheel while the other takes another. */
+static void two_slip_solves_equal_two_calls(void **state) {
+  (void)state;
+  sim_vehicle_params v = fixture_vehicle();
+  const double loads[] = {0.0, 400, 900, 1500};
+  const double tas[] = {0.0, 0.02, -0.05, 0.15};
+  const double shares[] = {0.0, 0.3, -0.3, 0.8, -0.9, 1.5, -1.5};
+  const double guesses[] = {0.0, 0.02, -0.02, 0.1, -0.3, 1.2};
+  long n = 0, fast = 0;
+  for (size_t l = 0; l < 4; ++l)
+    for (size_t a = 0; a < 4; ++a)
+      for (size_t f = 0; f < 7; ++f)
+        for (size_t g = 0; g < 6; ++g) {
+          /* wheel 1 takes the next entries of each table: another path */
+          size_t l1 = (l + 1) % 4, a1 = (a + 3) % 4, f1 = (f + 2) % 7, g1 = (g + 5) % 6;
+          sim_mf m[2];
+          sim_mf_init(&v.tyre, loads[l], &m[0]);
+          sim_mf_init(&v.tyre, loads[l1], &m[1]);
+          double ta[2] = {tas[a], tas[a1]};
+          double F[2] = {shares[f] * 2.0 * loads[l], shares[f1] * 2.0 * loads[l1]};
+          double K[2] = {guesses[g], guesses[g1]}, Fy[2];
+          int sat[2];
+          double K1[2], Fy1[2];
+          int sat1[2];
+          for (int j = 0; j < 2; ++j)
+            K1[j] = sim_mf_slip_for_force(&m[j], ta[j], F[j], K[j], &sat1[j], &Fy1[j]);
+          sim_mf_slip_for_force2(&m[0], &m[1], ta, F, K, sat, Fy);
+          for (int j = 0; j < 2; ++j) {
+            assert_memory_equal(&K[j], &K1[j], sizeof(double));
+            assert_memory_equal(&Fy[j], &Fy1[j], sizeof(double));
+            assert_int_equal(sat[j], sat1[j]);
+            fast += sat1[j] == 0 && F[j] != 0.0;
+            ++n;
+          }
+        }
+  assert_true(n == 2 * 4 * 4 * 7 * 6 && fast > n / 4);
+}
+
 int main(void) {
   dogbox_ctx_init(NULL); /* turns GSL's abort handler off */
   const struct CMUnitTest tests[] = {
@@ -245,6 +290,7 @@ int main(void) {
       cmocka_unit_test(friction_scaling),
       cmocka_unit_test(lifted_wheel_has_no_force),
       cmocka_unit_test(slip_for_force_inverts),
+      cmocka_unit_test(two_slip_solves_equal_two_calls),
       cmocka_unit_test(fx_slope_is_the_derivative),
       cmocka_unit_test(closed_forms_match_the_equations),
   };
