@@ -21,8 +21,12 @@ static int diff_slipping(sim_lap *w, car_state *c, double T_in, double Fb, doubl
   if (T_in == 0) T3 = T4 = 0;
   int s3, s4;
   double f3 = T3 / R - Fb, f4 = T4 / R - Fb;
-  c->K[2] = sim_mf_slip_for_force(&mf[2], c->ta[2], f3, c->K[2], &s3, &c->Fy[2]);
-  c->K[3] = sim_mf_slip_for_force(&mf[3], c->ta[3], f4, c->K[3], &s4, &c->Fy[3]);
+  {
+    double F[2] = {f3, f4};
+    int s[2];
+    sim_mf_slip_for_force2(&mf[2], &mf[3], &c->ta[2], F, &c->K[2], s, &c->Fy[2]);
+    s3 = s[0], s4 = s[1];
+  }
   /* the demanded forces, as for the front brakes; a saturated tyre gives
    * what it can */
   c->Fx[2] = f3, c->Fx[3] = f4;
@@ -412,8 +416,12 @@ int lapsim_step(sim_lap *w, car_state *c, step_io *io) {
     if (k >= 2 || Fbf != 0.0) sim_mf_init_bx(ty, &mf[k]);
   }
   int sat0 = 0, sat1 = 0;
-  c->K[0] = sim_mf_slip_for_force(&mf[0], c->ta[0], -Fbf, c->K[0], &sat0, &c->Fy[0]);
-  c->K[1] = sim_mf_slip_for_force(&mf[1], c->ta[1], -Fbf, c->K[1], &sat1, &c->Fy[1]);
+  {
+    double F[2] = {-Fbf, -Fbf};
+    int s[2];
+    sim_mf_slip_for_force2(&mf[0], &mf[1], c->ta, F, c->K, s, c->Fy);
+    sat0 = s[0], sat1 = s[1];
+  }
   /* the tyres also accelerate the rotating parts: eq. (107) */
   double mr = m_rot(w, c);
   double T_in = (F_drive - mr * c->ax_prev) * R; /* eq. (102), wheel-referred */
