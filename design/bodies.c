@@ -128,6 +128,10 @@ dogbox_status design_body(dogbox_ctx *ctx, const design_car *car, const design_p
                                  pair + 1);
     }
     g->cases[n_eng].max_von_mises = ro.max_von_mises;
+    /* the body's times are both solves' (the report's solve column, results.json) */
+    own.mesh_s += g->model.mesh_s, g->model.mesh_s = own.mesh_s;
+    ro.assemble_s += g->result.assemble_s, g->result.assemble_s = ro.assemble_s;
+    ro.solve_s += g->result.solve_s, g->result.solve_s = ro.solve_s;
     if (ro.max_von_mises > g->cases[g->worst_case].max_von_mises) { /* keep the worse */
       fea_result_free(&g->result), fea_gear_model_free(&g->model);
       g->result = ro, g->model = own;
