@@ -300,6 +300,56 @@ static void tolerances_and_stock(void **state) {
   }
 }
 
+/* ISO 6336 rates the nominal tooth, as the KISSsoft reports do (issue 15):
+ * the same pairs (every x1 given, so the undercut rule cannot move it with
+ * the cut point) cut at the top of the thickness band (gears.cut_in_band 0)
+ * and at its bottom (1), teeth whose thickness at d differs by the band,
+ * get the same safeties bit for bit, at the sized width and at the car's. */
+static void rating_keeps_the_nominal_tooth(void **state) {
+  (void)state;
+  double S[2][8][8], s_cut[2] = {0, 0};
+  size_t n[2] = {0, 0};
+  for (int b = 0; b < 2; ++b) {
+    io_override ov[2] = {{"gears.pairs=[{teeth: [14, 36], x1: 0.25, x2: -0.25, face_width_mm: 12, "
+                          "body1: none, body2: pockets, stock: yes}, {teeth: [18, 27], x1: 0.3, "
+                          "face_width_mm: 12, body1: none, body2: pockets}, {teeth: [18, 24], x1: "
+                          "0.3, face_width_mm: 12, body1: none, body2: pockets}, {teeth: [22, 26], "
+                          "x1: 0.2, face_width_mm: 12, body1: none, body2: dogs}, {teeth: [29, 26], "
+                          "x1: -0.1, face_width_mm: 12, body1: pockets, body2: dogs}]"},
+                         {b ? "gears.cut_in_band=1" : "gears.cut_in_band=0"}};
+    design_car car;
+    dogbox_ctx ctx;
+    test_car(0, ov, 2, &car, &ctx);
+    design_material mat;
+    material(&ctx, &car, &mat);
+    design_pairs_result *p = pairs_of(&ctx, &car, &mat, PAIRS_STEP);
+    design_rating_result *r = calloc(1, sizeof *r);
+    assert_non_null(r);
+    design_rating_in in = {p, &mat, NULL};
+    CHECK_OK(&ctx, design_rating(&ctx, &car, &in, r));
+    n[b] = r->n;
+    assert_true(r->n == 5);
+    for (size_t k = 0; k < r->n; ++k)
+      for (int i = 0; i < 2; ++i) {
+        const design_rating_pair *q = &r->pair[k];
+        S[b][k][i] = q->life.S_H[i], S[b][k][2 + i] = q->life.S_F[i];
+        S[b][k][4 + i] = q->life_car.S_H[i], S[b][k][6 + i] = q->life_car.S_F[i];
+      }
+    const geartooth_gear *g = &p->pair[1].cut.g[0];
+    s_cut[b] = geartooth_thickness_at(g, g->d);
+    free_pairs(p);
+    free(r);
+  }
+  /* the cut teeth differ by the band (cd25 on this pinion: tens of µm) */
+  assert_true(s_cut[0] - s_cut[1] > 10e-6);
+  assert_int_equal(n[0], n[1]);
+  for (size_t k = 0; k < n[0]; ++k)
+    for (int j = 0; j < 8; ++j)
+      if (!(S[0][k][j] == S[1][k][j]))
+        fail_msg("pair %zu, safety %d: %.17g at the band's top, %.17g at its bottom", k + 1, j,
+                 S[0][k][j], S[1][k][j]);
+}
+
 /* The dogs' arrangement (§7.2): on the default car the file's (a slider on
  * the 18-tooth input pinion) is refused because 5 pockets of 36 + 18° with
  * 4 mm corners do not fit between its hub and rim, and the search engages
@@ -624,7 +674,8 @@ int main(void) {
       PER_CAR(analytic_optimum, NULL, 0),      cmocka_unit_test(analytic_refuses_sizes),
       PER_CAR(tooth_counts, NULL, 0),          cmocka_unit_test(tooth_count_refusals),
       PER_CAR(pairs_and_profile_shift, NULL, 0), cmocka_unit_test(pair_refusal_names_the_row),
-      cmocka_unit_test(tolerances_and_stock), cmocka_unit_test(dog_arrangement),
+      cmocka_unit_test(tolerances_and_stock), cmocka_unit_test(rating_keeps_the_nominal_tooth),
+      cmocka_unit_test(dog_arrangement),
       PER_CAR(rating, NULL, 0),                PER_CAR(drum, NULL, 0),
       cmocka_unit_test(drum_refusal_names_the_slider), PER_CAR(bodies, coarse, 3),
       PER_CAR(bodies_on_the_context_threads, pcg, 1),
