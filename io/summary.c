@@ -155,6 +155,15 @@ static const char *base_name(const char *p) {
   return s ? s + 1 : p;
 }
 
+/* text in a Markdown table cell: its own '|' escaped, or it splits the row
+ * (the rings are named "ring 2|5") */
+static void md_cell(FILE *f, const char *s) {
+  for (; *s; ++s) {
+    if (*s == '|') fputc('\\', f);
+    fputc(*s, f);
+  }
+}
+
 void io_summary_md(FILE *f, const io_summary *s) {
   fprintf(f, "## Summary\n\n");
   if (s->failed)
@@ -198,11 +207,20 @@ void io_summary_md(FILE *f, const io_summary *s) {
     int e = k, fails = 0;
     while (e < s->n_checks && !strcmp(s->checks[e].group, s->checks[k].group))
       fails += !s->checks[e++].pass;
-    fprintf(f, "| %s | %s | ", s->checks[k].group, fails ? "**FAIL**" : "PASS");
+    fprintf(f, "| ");
+    md_cell(f, s->checks[k].group);
+    fprintf(f, " | %s | ", fails ? "**FAIL**" : "PASS");
     for (int j = k; j < e; ++j) {
       const io_check *c = &s->checks[j];
-      if (c->pass) fprintf(f, "%s%s PASS", j > k ? "; " : "", c->name);
-      else fprintf(f, "%s%s **FAIL** (%s)", j > k ? "; " : "", c->name, c->value);
+      if (j > k) fprintf(f, "; ");
+      md_cell(f, c->name);
+      if (c->pass) {
+        fprintf(f, " PASS");
+      } else {
+        fprintf(f, " **FAIL** (");
+        md_cell(f, c->value);
+        fprintf(f, ")");
+      }
     }
     fprintf(f, " |\n");
     k = e;

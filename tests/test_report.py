@@ -48,7 +48,8 @@ def md_tables(md):
     tables, cur = [], []
     for line in md.split('\n'):
         if line.startswith('|'):
-            cells = [c.strip() for c in line.strip().strip('|').split('|')]
+            # a cell's own '|' is written '\\|' (Markdown's escape): not a column
+            cells = [c.strip() for c in re.split(r'(?<!\\)\|', line.strip()[1:-1])]
             if not all(re.fullmatch(r'-+', c) for c in cells):
                 cur.append(cells)
         elif cur:
@@ -130,6 +131,12 @@ def main():
     check(not bad, 'report.md prints no nan or inf: %s' % bad[:2])
     st = md_tables(summary)
     check(len(st[0]) - 1 == len(r['gears']), 'summary gearbox table: one row per gear')
+    # every row of the summary's tables has its header's columns (a ring's
+    # name, "ring 2|5", once split its row)
+    for t in st:
+        for row in t[1:]:
+            check(len(row) == len(t[0]), 'summary table row has %d columns, not %d: %s' %
+                  (len(row), len(t[0]), ' | '.join(row)[:80]))
     for k, g in enumerate(r['gears']):
         teeth = '%d:%d' % tuple(g['teeth'])
         check(st[0][k + 1][1] == teeth, 'summary gear %d teeth %s' % (k + 1, teeth))
