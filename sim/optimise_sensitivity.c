@@ -528,25 +528,55 @@ static int newton_across(const setup *s, pool *P, int thread, int k, double *y, 
   memcpy((double *)y0, y, sizeof y0);
   memcpy(ybest, y, sizeof ybest);
   int moved = 0;
-  for (int a = 0; a < n && *evals < budget; ++a) {
-    double v[MAXG] = {0}, h = SENS_PROBE_MAX;
+  /* The probes first, all from y0: which ones are evaluated depends only on
+   * the budget and eq. (197) (each admissible probe costs one evaluation,
+   * whatever its value), not on any probe's value, so the 2·n of them are
+   * independent. They run as tasks of the walks' team (issue 17: a walk
+   * left alone at the end of a round, or an anchor's descent, no longer
+   * runs its probes one after the other on one core while the other
+   * idles); their values are then taken in the order the sequential loop
+   * took them (the pool's order, the best on a tie), so the step, the pool
+   * and every later fit are the same to the bit on any number of threads.
+   * A task uses the workspaces of the thread that runs it (sim_opt_eval_fn:
+   * `thread` is omp_get_thread_num()). */
+  double dir_v[MAXG][MAXG], dir_h[MAXG];
+  point pq[2 * MAXG];
+  int p_of[MAXG][2], np = 0, nd = 0, e = *evals;
+  for (int a = 0; a < n && e < budget; ++a, ++nd) {
+    double *v = dir_v[a], h = SENS_PROBE_MAX;
+    memset(v, 0, sizeof dir_v[a]);
     if (have) {
       for (int b = 0; b < n; ++b) v[o[b]] = V[a * n + b];
       if (lam[a] > 0) h = sqrt(2 * SENS_PROBE_RISE / lam[a]); /* ½ λ h² = rise, loss units */
     } else {
       v[o[a]] = 1;
     }
-    h = fmin(fmax(h, SENS_PROBE_MIN), SENS_PROBE_MAX);
+    dir_h[a] = h = fmin(fmax(h, SENS_PROBE_MIN), SENS_PROBE_MAX);
+    for (int sg = 0; sg < 2; ++sg) {
+      p_of[a][sg] = -1;
+      if (e >= budget) continue;
+      point *q = &pq[np];
+      memcpy(q->y, y0, sizeof q->y);
+      for (int j = 0; j < nf; ++j) q->y[j] += (sg ? h : -h) * v[j];
+      if (!admissible(s, q->y)) continue;
+      p_of[a][sg] = np++, ++e;
+    }
+  }
+  for (int i = 0; i < np; ++i) {
+#pragma omp task default(none) firstprivate(i) shared(pq, s)
+    eval_at(s, omp_get_thread_num(), pq[i].y, &pq[i].f);
+  }
+#pragma omp taskwait
+  for (int a = 0; a < nd; ++a) {
+    const double *v = dir_v[a], h = dir_h[a];
     double fs[2] = {INFINITY, INFINITY};
-    for (int sg = 0; sg < 2 && *evals < budget; ++sg) {
-      point q;
-      memcpy(q.y, y0, sizeof q.y);
-      for (int j = 0; j < nf; ++j) q.y[j] += (sg ? h : -h) * v[j];
-      if (!admissible(s, q.y)) continue;
-      eval_at(s, thread, q.y, &q.f), ++*evals;
-      if (pool_add(P, &q)) return -1;
-      fs[sg] = q.f;
-      if (q.f < fbest) fbest = q.f, memcpy(ybest, q.y, sizeof ybest);
+    for (int sg = 0; sg < 2; ++sg) {
+      if (p_of[a][sg] < 0) continue;
+      const point *q = &pq[p_of[a][sg]];
+      ++*evals;
+      if (pool_add(P, q)) return -1;
+      fs[sg] = q->f;
+      if (q->f < fbest) fbest = q->f, memcpy(ybest, q->y, sizeof ybest);
     }
     /* the parabola through (−h, f−), (0, f0), (h, f+), in units of h */
     double x = 0;

@@ -23,7 +23,7 @@ endfunction()
 
 dogbox_test(test_engine)
 dogbox_test(test_analytic)
-dogbox_test(test_optimise)
+dogbox_test(test_optimise OpenMP::OpenMP_C Threads::Threads)
 # the plots' axis ranges; a hang in PLplot's tick loop is a failure, not a wait
 dogbox_test(test_plot)
 set_tests_properties(test_plot PROPERTIES TIMEOUT 120)

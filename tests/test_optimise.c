@@ -4,6 +4,8 @@
  * and the event points of eq. (1)–(3).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <omp.h>
+#include <pthread.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -692,6 +694,68 @@ static void sensitivity_same_on_any_threads(void **st) {
   sim_opt_result_free(&r);
 }
 
+/* The same evaluations on any number of threads (issue 17): a walk's probes
+ * across it (newton_across) run as tasks of the walks' team, on whichever
+ * thread is free. Every point evaluated is recorded (its ratios, bit for
+ * bit); the sorted lists from 1, 2 and 3 threads must be equal, as many as
+ * the result counts, and each call's `thread` must be the thread that runs
+ * it (sim_opt_eval_fn: a lap workspace per thread). */
+typedef struct {
+  valley v;
+  pthread_mutex_t mu;
+  double *r; /* n × 3 ratios */
+  int n, cap, wrong_thread;
+} recorder;
+
+static int recording_eval(void *ctx, int thread, int gears, const double *r, double *obj,
+                          dogbox_error *err) {
+  recorder *q = ctx;
+  pthread_mutex_lock(&q->mu);
+  if (thread != omp_get_thread_num()) q->wrong_thread++;
+  if (q->n == q->cap) {
+    q->cap = q->cap ? 2 * q->cap : 512;
+    q->r = realloc(q->r, (size_t)q->cap * 3 * sizeof *q->r);
+    assert_non_null(q->r);
+  }
+  memcpy(q->r + 3 * q->n++, r, 3 * sizeof *r);
+  pthread_mutex_unlock(&q->mu);
+  return valley_eval(&q->v, thread, gears, r, obj, err);
+}
+
+static int cmp_point(const void *a, const void *b) {
+  return memcmp(a, b, 3 * sizeof(double));
+}
+
+static void sensitivity_same_evaluations_on_any_threads(void **st) {
+  (void)st;
+  valley v = {0, 1e-4 / 2};
+  sim_opt_sensitivity_result sr[3];
+  sim_opt_params p;
+  sim_opt_result r;
+  dogbox_error e;
+  valley_search(&v, 2, &p, &r, &sr[0]);
+  recorder q[3];
+  for (int t = 0; t < 3; ++t) {
+    memset(&q[t], 0, sizeof q[t]);
+    q[t].v = v;
+    pthread_mutex_init(&q[t].mu, NULL);
+    p.threads = t + 1;
+    assert_int_equal(sim_opt_sensitivity(&p, recording_eval, &q[t], &r, VL, &sr[t], &e), 0);
+    assert_int_equal(q[t].wrong_thread, 0);
+    assert_int_equal(q[t].n, sr[t].evaluations);
+    qsort(q[t].r, (size_t)q[t].n, 3 * sizeof(double), cmp_point);
+    pthread_mutex_destroy(&q[t].mu);
+  }
+  for (int t = 1; t < 3; ++t) {
+    assert_memory_equal(&sr[0], &sr[t], sizeof sr[0]);
+    assert_int_equal(q[0].n, q[t].n);
+    assert_memory_equal(q[0].r, q[t].r, (size_t)q[0].n * 3 * sizeof(double));
+  }
+  printf("# %d evaluations, the same on 1, 2 and 3 threads\n", q[0].n);
+  for (int t = 0; t < 3; ++t) free(q[t].r);
+  sim_opt_result_free(&r);
+}
+
 /* The surrogate-assisted search (issue 17) against §4's on a coupled bowl
  * that is not a quadratic, with a lap-like noise of 1e-4, u = ln(r/r*):
  *   f = 1 + uᵀQu + 2 u1³ + 1e-4 sin(1e5 (r1 + 2.1 r2 + 3.3 r3)),
@@ -792,6 +856,7 @@ int main(void) {
       cmocka_unit_test(sensitivity_follows_a_fork),
       cmocka_unit_test(sensitivity_flat_ratio_and_coupled_end),
       cmocka_unit_test(sensitivity_same_on_any_threads),
+      cmocka_unit_test(sensitivity_same_evaluations_on_any_threads),
       cmocka_unit_test(surrogate_beats_thesis_on_noisy_bowl),
       cmocka_unit_test(event_points),
   };
