@@ -23,7 +23,7 @@ add_dependencies(bench_threads dogbox)
 # folder in the build tree's test-tmp (tests/test_util.h)
 function(dogbox_command_bench name)
   add_executable(${name} ${name}.c load.c)
-  target_link_libraries(${name} PRIVATE dogbox_static)
+  target_link_libraries(${name} PRIVATE dogbox_static Threads::Threads)
   target_compile_definitions(${name} PRIVATE DOGBOX_EXE="$<TARGET_FILE:dogbox>"
                              DOGBOX_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp")
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests) # test_util.h

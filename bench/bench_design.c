@@ -13,10 +13,17 @@
  * on one thread), a lower bound that assumes no thread ever waits.
  * Not a test: it asserts nothing about time.
  *
+ * The machine may be a virtual one whose host is shared: its load average
+ * near 0 and still only one core's worth of CPU for two busy threads. So
+ * the cores this process gets (bench_cores_available: one busy thread per
+ * core for 1 s) are printed before and after; a stage's cpu/wall is its
+ * parallel efficiency only when they are the machine's cores.
+ *
  *   build/bench/bench_design [car=PATH] [set=KEY=VALUE]... [pdf=no]
- *                            [threads=N] [keep=DIR]
+ *                            [threads=N] [keep=DIR] [exe=DOGBOX]
  * keep=DIR leaves the design folder at DIR (for scripts/compare-results.py);
- * otherwise it is made in the build tree's test-tmp and removed.
+ * otherwise it is made in the build tree's test-tmp and removed. exe=DOGBOX
+ * runs another build's dogbox (an old one beside the new, in one session).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _GNU_SOURCE
 #include <fcntl.h>
@@ -39,7 +46,7 @@ static int on_team(const char *stage) {
 }
 
 int main(int argc, char **argv) {
-  const char *car = NULL, *keep = NULL;
+  const char *car = NULL, *keep = NULL, *exe = DOGBOX_EXE;
   const char *sets[MAX_ARGS];
   int n_sets = 0, pdf = 1, threads = 0;
   for (int i = 1; i < argc; ++i) {
@@ -48,9 +55,11 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "pdf=no")) pdf = 0;
     else if (!strncmp(argv[i], "threads=", 8)) threads = atoi(argv[i] + 8);
     else if (!strncmp(argv[i], "keep=", 5)) keep = argv[i] + 5;
+    else if (!strncmp(argv[i], "exe=", 4)) exe = argv[i] + 4;
     else {
       fprintf(stderr,
-              "usage: %s [car=PATH] [set=KEY=VALUE]... [pdf=no] [threads=N] [keep=DIR]\n",
+              "usage: %s [car=PATH] [set=KEY=VALUE]... [pdf=no] [threads=N] [keep=DIR] "
+              "[exe=DOGBOX]\n",
               argv[0]);
       return 2;
     }
@@ -66,7 +75,7 @@ int main(int argc, char **argv) {
   snprintf(log, sizeof log, "%s.log", dir);
   const char *args[2 * MAX_ARGS + 8];
   int na = 0;
-  args[na++] = DOGBOX_EXE;
+  args[na++] = exe;
   args[na++] = "design";
   if (car) args[na++] = car;
   args[na++] = "-o";
@@ -83,6 +92,7 @@ int main(int argc, char **argv) {
   printf("\n(%ld cores; %s%d threads; progress in %s)\n", cores,
          threads > 0 ? "OMP_NUM_THREADS=" : "default ", threads > 0 ? threads : (int)cores, log);
   char la0[64], la1[64];
+  double cores0 = bench_cores_available((int)cores, 1.0);
   bench_loadavg(la0, sizeof la0);
   double t0 = bench_now_s();
   pid_t pid = fork();
@@ -97,7 +107,7 @@ int main(int argc, char **argv) {
       snprintf(t, sizeof t, "%d", threads);
       setenv("OMP_NUM_THREADS", t, 1);
     }
-    execv(DOGBOX_EXE, (char *const *)args);
+    execv(exe, (char *const *)args);
     _exit(127);
   }
   int status;
@@ -107,6 +117,7 @@ int main(int argc, char **argv) {
   double cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
                (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
   bench_loadavg(la1, sizeof la1);
+  double cores1 = bench_cores_available((int)cores, 1.0);
   if (!WIFEXITED(status) || WEXITSTATUS(status)) {
     fprintf(stderr, "bench_design: the design failed (status %d); see %s\n",
             WIFEXITED(status) ? WEXITSTATUS(status) : -1, log);
@@ -127,7 +138,7 @@ int main(int argc, char **argv) {
     printf("optimiser: %lld evaluations, objective %.4f s\n",
            (long long)json_integer_value(json_object_get(opt, "evaluations")),
            json_real_value(json_object_get(opt, "objective_s")));
-  printf("load average before: %s\n", la0);
+  printf("load average before: %s; cores available: %.2f of %ld\n", la0, cores0, cores);
   printf("%-12s %9s %9s %8s %10s\n", "stage", "wall_s", "cpu_s", "cpu/wall", "idle est.");
   double sw = 0, sc = 0, se = 0;
   for (size_t k = 0; k < json_array_size(times); ++k) {
@@ -144,7 +155,7 @@ int main(int argc, char **argv) {
          wall - sw, cpu - sc, "", cpu - sc);
   printf("%-12s %9.2f %9.2f %8.2f %10.2f\n", "process", wall, cpu, cpu / wall,
          se + (cpu - sc));
-  printf("load average after: %s\n", la1);
+  printf("load average after: %s; cores available: %.2f of %ld\n", la1, cores1, cores);
   json_decref(root);
   if (!keep) test_rm_rf(scratch);
   return 0;

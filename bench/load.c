@@ -3,6 +3,7 @@
 #include "load.h"
 
 #include <errno.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -48,4 +49,39 @@ double bench_now_s(void) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+typedef struct {
+  double secs, cpu;
+} spin_arg;
+
+static void *spin(void *p) {
+  spin_arg *a = p;
+  double t0 = bench_now_s();
+  volatile double x = 1.0;
+  while (bench_now_s() - t0 < a->secs)
+    for (int i = 0; i < 100000; ++i) x = x * 1.0000001 + 1e-9;
+  struct timespec c;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c);
+  a->cpu = (double)c.tv_sec + 1e-9 * (double)c.tv_nsec;
+  return NULL;
+}
+
+double bench_cores_available(int threads, double secs) {
+  enum { MAX = 64 };
+  if (threads <= 0) threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  if (threads < 1) threads = 1;
+  if (threads > MAX) threads = MAX;
+  pthread_t th[MAX];
+  spin_arg a[MAX];
+  int n = 0;
+  double t0 = bench_now_s();
+  for (; n < threads; ++n) {
+    a[n].secs = secs, a[n].cpu = 0;
+    if (pthread_create(&th[n], NULL, spin, &a[n])) break;
+  }
+  double cpu = 0;
+  for (int k = 0; k < n; ++k) pthread_join(th[k], NULL), cpu += a[k].cpu;
+  double wall = bench_now_s() - t0;
+  return wall > 0 ? cpu / wall : 0;
 }

@@ -19,6 +19,14 @@ void bench_load_stop(pid_t pid);
 /* "/proc/loadavg" without its last field: the 1, 5 and 15 min averages and
  * running/total tasks, e.g. "1.52 1.20 0.98 3/170". */
 const char *bench_loadavg(char *buf, size_t len);
+/* The cores this process gets right now: `threads` threads (<= 0: one per
+ * online core) of plain arithmetic for `secs` seconds, the sum of their CPU
+ * seconds over the wall. On a virtual machine whose host is shared, the
+ * guest's load average can be near 0 while its second core is not there
+ * (measured on the 2-core machine: two busy threads at 0.51 CPU s per s
+ * each, nothing else running in the guest); a stage's cpu/wall is then no
+ * measure of its parallel efficiency. */
+double bench_cores_available(int threads, double secs);
 /* Wall clock, s. */
 double bench_now_s(void);
 
