@@ -15,7 +15,6 @@
 
 static void design_body_free_parts(design_body_model *g);
 
-/* the body's figures from its solved model, and its last step */
 /* One more load case of a body solved into (m, r): the body's times become
  * every solve's (the report's solve column, results.json), and the body keeps
  * the model and result of the worse case, freeing the other. Returns 1 when
@@ -33,6 +32,7 @@ static int keep_the_worse_case(design_body_model *g, fea_gear_model *m, fea_resu
   return 0;
 }
 
+/* the body's figures from its solved model, and its last step */
 static dogbox_status body_done_solving(dogbox_ctx *ctx, design_body_model *g, double t0) {
   g->body_max = fea_gear_body_max(&g->model, &g->result, NULL);
   g->safety_factor = g->yield / g->result.max_von_mises;
