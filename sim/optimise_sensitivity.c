@@ -81,8 +81,9 @@
  * (below), seeds 1 and 2 cost 256 / 209 evaluations (195 / 170 on
  * 2e84d60) and agree at every end within 0.7 % of the joint width (gear 2's
  * high end the box for both, seed 1's witnessed at r3 = 9.664, 0.79 loss).
- * Walks from every other start (walks_from, -DSENS_STARTS=1) moved no end
- * there and cost 332 / 261, so they are off.
+ * Walks from every other start (the optimum, the anchors, the other ends'
+ * witnesses; commit 2ff1cf0 had them behind -DSENS_STARTS=1) moved no end
+ * there and cost 332 / 261, so they were removed.
  *
  * Every end is a real member of the set, so an interval is a lower bound of
  * the set's extent: a piece whose neighbourhood (3 losses) the search never
@@ -130,13 +131,8 @@
 #define SENS_ANCHOR_LEVEL 3.0 /* an anchor's objective: at most f* (1 + this · loss) */
 #define SENS_ANCHOR_SEP 0.02 /* ln r (largest over the free gears) from every member and anchor */
 #define SENS_DESCENTS 2      /* Newton steps per anchor at most */
-#ifndef SENS_STARTS /* -DSENS_STARTS=1: each end walked again from its other starts */
-#define SENS_STARTS 0        /* off: measured to cost 32–96 evaluations a seed on the default
-                                car and move no end the rounds did not (see walks_from) */
-#endif
-#define SENS_MERGE 0.01      /* ln r: a walk on another's path (on_path) */
+#define SENS_MERGE 0.01      /* ln r: how far the tangent may move a point outside's floor (a recheck) */
 #define SENS_RECHECKS 2      /* points outside tried again from a nearer tangent, a walk */
-#define SENS_START_EVALS 16  /* evaluations per end for its other starts at most */
 
 typedef struct {
   double y[MAXG]; /* ln r of every gear */
@@ -435,8 +431,7 @@ static void floor_at(const setup *s, const pool *P, const double *centre, int k,
 typedef struct {
   double end, witness[MAXG], f;
   int limit, evals;
-  int merged; /* a walk from another start met the reference walk's path */
-  int open;   /* the walk ran out of evaluations before its end was closed */
+  int open; /* the walk ran out of evaluations before its end was closed */
 } walk_result;
 
 /* the ratios of y: a fixed gear exactly as the optimum has it */
@@ -692,56 +687,20 @@ static int descend(const setup *s, const pool *hist, int thread, const point *a,
   return 0;
 }
 
-/* the point of the path at y_k = t, interpolated (its members, in any order: the
- * other gears interpolated linearly in y_k between the members on either
- * side of t); 0 where
- * the path does not reach t */
-static int path_at(const setup *s, const pool *path, int k, double t, double *y) {
-  int a = -1, b = -1;
-  for (int i = 0; i < path->n; ++i) {
-    double u = path->v[i].y[k];
-    if (u <= t && (a < 0 || u > path->v[a].y[k])) a = i;
-    if (u >= t && (b < 0 || u < path->v[b].y[k])) b = i;
-  }
-  if (a < 0 || b < 0) return 0;
-  const double *ya = path->v[a].y, *yb = path->v[b].y;
-  double w = yb[k] > ya[k] ? (t - ya[k]) / (yb[k] - ya[k]) : 0;
-  for (int j = 0; j < s->m; ++j) y[j] = ya[j] + w * (yb[j] - ya[j]);
-  y[k] = t;
-  return 1;
-}
-
-/* Whether y lies on a walk's path: within SENS_MERGE (ln r, every other
- * free gear) of the path's point at y's own y_k (path_at); 0 where the path
- * does not reach y_k. */
-static int on_path(const setup *s, const pool *path, int k, const double *y) {
-  double q[MAXG], d = 0;
-  if (!path_at(s, path, k, y[k], q)) return 0;
-  for (int j = 0; j < s->nf; ++j)
-    if (j != k) d = fmax(d, fabs(y[j] - q[j]));
-  return d < SENS_MERGE;
-}
-
 /* One end: gear k in direction dir (+1 up, −1 down), from the pool hist;
  * the walk's own evaluations are added to *mine. Returns 0, -1 out of
  * memory, -2 when hist has no member of the set. */
 static int walk(const setup *s, const pool *hist, int thread, int k, int dir, int again,
-                const point *from, const pool *ref, double step0, int budget, walk_result *out,
-                pool *mine, pool *path) {
+                walk_result *out, pool *mine) {
+  const int budget = SENS_MAX_EVALS;
   pool P = {0};
   for (int i = 0; i < hist->n; ++i)
     if (pool_add(&P, &hist->v[i])) return free(P.v), -1;
-  /* the start: the given member, else the member farthest along dir */
-  const point *st = from;
-  if (!st) {
-    int e = extreme(s, &P, k, dir);
-    if (e < 0) return free(P.v), -2;
-    st = &P.v[e];
-  }
-  double good[MAXG], fgood = st->f;
-  memcpy(good, st->y, sizeof good);
-  out->merged = 0;
-  if (path && pool_add(path, st)) return free(P.v), -1;
+  /* the start: the member farthest along dir */
+  int e = extreme(s, &P, k, dir);
+  if (e < 0) return free(P.v), -2;
+  double good[MAXG], fgood = P.v[e].f;
+  memcpy(good, P.v[e].y, sizeof good);
   double tlo, thi;
   int own_lo, own_hi;
   reach_of(s, k, &tlo, &thi, &own_lo, &own_hi);
@@ -751,8 +710,6 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, in
    * SENS_STEP0; on a walk again, from another walk's member near its end,
    * 4 tolerances; doubled while inside */
   double step = fmax(SENS_STEP0, (again ? 4 * end_tol(s, k, tgood) : 0.25 * fabs(tgood - s->yfix[k])));
-  if (step0 > 0) step = step0;
-  int tested = 0; /* the midpoint test against ref made (once a walk) */
   double ybad[MAXG] = {0}; /* where the point outside was searched (its others) */
   int rechecks = 0;
   int own = dir > 0 ? own_hi : own_lo, evals = 0, have_tan = 0;
@@ -833,31 +790,6 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, in
           ++rechecks;
         }
       }
-      point g;
-      memcpy(g.y, y, sizeof g.y), g.f = f;
-      if (path && pool_add(path, &g)) return free(P.v), -1;
-      /* on the reference walk's floor: the same piece from here on, whose
-       * end that walk has found */
-      double q[MAXG];
-      if (ref && path_at(s, ref, k, t, q)) {
-        int merged = on_path(s, ref, k, y);
-        if (!merged && !tested && evals < budget) {
-          /* once: the midpoint with the path's point here inside the
-           * limit, one piece across (see walks_from) */
-          point mid;
-          for (int j = 0; j < MAXG; ++j) mid.y[j] = 0.5 * (y[j] + q[j]);
-          tested = 1;
-          if (admissible(s, mid.y)) {
-            eval_at(s, thread, mid.y, &mid.f), ++evals;
-            if (pool_add(&P, &mid)) return free(P.v), -1;
-            merged = mid.f <= s->limit;
-          }
-        }
-        if (merged) {
-          out->merged = 1;
-          break;
-        }
-      }
     } else {
       tbad = t, fbad = f;
       memcpy(ybad, y, sizeof ybad);
@@ -868,7 +800,7 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, in
   if (evals >= budget && isnan(tbad) && out->limit == SIM_SENS_OBJECTIVE)
     out->limit = SIM_SENS_BUDGET;
   /* out of evaluations with the bracket still open: a next round walks on */
-  out->open = evals >= budget && !out->merged &&
+  out->open = evals >= budget &&
               (isnan(tbad) ? out->limit == SIM_SENS_BUDGET : fabs(tbad - tgood) >= end_tol(s, k, tgood));
   out->end = tgood, out->f = fgood, out->evals = evals;
   memcpy(out->witness, good, sizeof good);
@@ -881,7 +813,7 @@ static int walk(const setup *s, const pool *hist, int thread, int k, int dir, in
 /* Round r of the walks over the tasks flagged in run[]: each from `from`,
  * its evaluations into mine[t] (emptied first). */
 static int walks(const setup *s, const pool *from, const int *run, int again, walk_result *wr,
-                 pool *mine, pool *paths) {
+                 pool *mine) {
   const int tasks = 2 * s->nf;
   int rc_of[2 * MAXG] = {0};
   int nt = par_threads(s->p->threads, tasks);
@@ -890,9 +822,7 @@ static int walks(const setup *s, const pool *from, const int *run, int again, wa
     if (!run[t]) continue;
     mine[t].n = 0;
     walk_result w;
-    if (paths) paths[t].n = 0;
-    rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, again, NULL, NULL, 0,
-                    SENS_MAX_EVALS, &w, &mine[t], paths ? &paths[t] : NULL);
+    rc_of[t] = walk(s, from, omp_get_thread_num(), t / 2, t % 2 ? 1 : -1, again, &w, &mine[t]);
     int evals = wr[t].evals; /* a second round adds to the first's */
     if (!rc_of[t]) wr[t] = w, wr[t].evals += evals;
   }
@@ -910,129 +840,6 @@ static int union_of(const pool *from, const pool *mine, int tasks, pool *u) {
     for (int i = 0; i < mine[t].n; ++i)
       if (pool_add(u, &mine[t].v[i])) return -1;
   return 0;
-}
-
-/* ------------------------------------------------------- other starts
- *
- * A walk follows the floor from where it starts, and the floor can fork:
- * on the default car the second gear's high end was reached by one seed
- * with a high first gear (14.76 / 13.29 / 9.68) while the other's walk kept
- * r1 next to eq. (197) (r1 = 1.015 r2) and stopped inside the limit, where
- * local steps across it could not reach the other branch (issue 14). Which
- * branch a walk takes depends on its seed's members. So each end is walked
- * again from every other start the sensitivity has: the optimum, the
- * anchors' members and the other ends' witnesses, and the farthest end
- * found is kept. Cost is kept down three ways: a start on the end's first
- * walk's path (on_path: within SENS_MERGE at its own y_k) is not walked; a
- * start beside the path whose midpoint with the path's point at the same
- * y_k is inside the limit (one evaluation: the cross-section joins them) is
- * not walked; and a walk that meets the first walk's path stops there (the
- * same piece, whose end that walk found). Off by default (SENS_STARTS): on
- * the default car it moved no end that the open walks of the rounds did
- * not, at 32–96 evaluations a seed. */
-
-typedef struct {
-  int t;       /* the end: gear t / 2, direction t % 2 ? +1 : −1 */
-  point from;  /* the start */
-} start_task;
-
-/* the starts of end t, into tk (returns how many) */
-static int starts_of(const setup *s, int t, const point *cand, int nc, const walk_result *wr,
-                     const pool *path, start_task *tk) {
-  const int k = t / 2, dir = t % 2 ? 1 : -1;
-  int n = 0;
-  for (int c = 0; c < nc; ++c) {
-    const point *q = &cand[c];
-    if (!(q->f <= s->limit) || !admissible(s, q->y)) continue;
-    /* at or beyond the end: not a start (a member beyond is the end) */
-    if (dir * (q->y[k] - wr[t].end) > -end_tol(s, k, wr[t].end)) continue;
-    if (on_path(s, path, k, q->y)) continue;
-    int dup = 0;
-    for (int a = 0; a < n && !dup; ++a) dup = dist_free(s, q->y, tk[a].from.y) < SENS_ANCHOR_SEP;
-    if (dup) continue;
-    tk[n].t = t, tk[n].from = *q;
-    ++n;
-  }
-  return n;
-}
-
-/* End t walked from its starts tk[0..n) in turn, within SENS_START_EVALS
- * evaluations in all; *w becomes the farthest end found (w->evals adds
- * these evaluations), every evaluation goes into *mine. */
-static int walk_starts(const setup *s, const pool *from, int thread, const start_task *tk, int n,
-                       const pool *path, walk_result *w, pool *mine) {
-  const int k = tk[0].t / 2, dir = tk[0].t % 2 ? 1 : -1;
-  int used = 0;
-  for (int i = 0; i < n && used < SENS_START_EVALS; ++i) {
-    double q[MAXG];
-    /* beside the path at its own y_k: one piece across with it when the
-     * midpoint is inside the limit (one evaluation), then not walked */
-    if (path_at(s, path, k, tk[i].from.y[k], q)) {
-      point mid;
-      for (int j = 0; j < MAXG; ++j) mid.y[j] = 0.5 * (tk[i].from.y[j] + q[j]);
-      if (admissible(s, mid.y)) {
-        eval_at(s, thread, mid.y, &mid.f), ++used;
-        if (pool_add(mine, &mid)) return -1;
-        if (mid.f <= s->limit) continue;
-      }
-    }
-    /* the first step halfway to the end found: the stretch behind it is
-     * known to be in the set along the path */
-    double step0 = fmax(SENS_STEP0, 0.5 * dir * (w->end - tk[i].from.y[k]));
-    walk_result r;
-    int rc = walk(s, from, thread, k, dir, 0, &tk[i].from, path, step0, SENS_START_EVALS - used,
-                  &r, mine, NULL);
-    if (rc) return rc;
-    used += r.evals;
-    if (!r.merged && dir * (r.end - w->end) > 0) {
-      int evals = w->evals;
-      *w = r, w->evals = evals;
-    }
-  }
-  w->evals += used;
-  return 0;
-}
-
-/* Every end bracketed by the objective walked from its other starts (cand:
- * the optimum, the anchors' members, the witnesses, nearest the end first),
- * one task per end on the team; each end keeps the farthest end found;
- * every evaluation is appended to *all in the ends' order. */
-static int walks_from(const setup *s, const point *cand, int nc, const pool *paths,
-                      walk_result *wr, pool *all) {
-  const int ends = 2 * s->nf;
-  start_task *tk = malloc((size_t)(ends * nc + 1) * sizeof *tk);
-  if (!tk) return -1;
-  int first[2 * MAXG + 1], n_of[2 * MAXG], nt = 0;
-  for (int t = 0; t < ends; ++t) {
-    first[t] = nt;
-    n_of[t] = wr[t].limit == SIM_SENS_OBJECTIVE ? starts_of(s, t, cand, nc, wr, &paths[t], tk + nt) : 0;
-    /* nearest the end first: the likeliest to pass it */
-    const int k = t / 2, dir = t % 2 ? 1 : -1;
-    for (int a = 1; a < n_of[t]; ++a)
-      for (int b = a; b > 0 && dir * (tk[nt + b].from.y[k] - tk[nt + b - 1].from.y[k]) > 0; --b) {
-        start_task x = tk[nt + b];
-        tk[nt + b] = tk[nt + b - 1], tk[nt + b - 1] = x;
-      }
-    nt += n_of[t];
-  }
-  pool mine[2 * MAXG], from = {0};
-  memset(mine, 0, sizeof mine);
-  int rc_of[2 * MAXG] = {0}, rc = union_of(all, NULL, 0, &from);
-  int th = par_threads(s->p->threads, ends);
-  if (!rc) {
-#pragma omp parallel for schedule(dynamic, 1) num_threads(th) if (th > 1)
-    for (int t = 0; t < ends; ++t)
-      if (n_of[t])
-        rc_of[t] = walk_starts(s, &from, omp_get_thread_num(), tk + first[t], n_of[t], &paths[t],
-                               &wr[t], &mine[t]);
-    for (int t = 0; t < ends && !rc; ++t) {
-      rc = rc_of[t];
-      for (int j = 0; j < mine[t].n && !rc; ++j) rc = pool_add(all, &mine[t].v[j]);
-    }
-  }
-  for (int t = 0; t < ends; ++t) free(mine[t].v);
-  free(from.v), free(tk);
-  return rc;
 }
 
 const char *sim_sens_limit_name(int limit) {
@@ -1097,11 +904,6 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
    * at 13.21 while the second gear's had a member at 15.35). So a further
    * round (up to SENS_ROUNDS) walks each such end again, from every point so
    * far; and every end is at least the farthest member any walk evaluated. */
-  /* the other starts of walks_from: the optimum, the anchors' best members,
-   * the witnesses (added after the first round) */
-  point cand[1 + SENS_ANCHORS + 2 * MAXG];
-  int ncand = 0;
-  cand[ncand++] = best;
   /* other pieces of the set, from the archive (see pick_anchors) */
   {
     int pick[SENS_ANCHORS + 1], na = pick_anchors(&s, &hist, pick), rc_a[SENS_ANCHORS + 1] = {0};
@@ -1117,15 +919,12 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
     for (int a = 0; a < na; ++a) {
       bad |= rc_a[a];
       out->evaluations += ev_a[a];
-      int in = -1;
+      int in = 0;
       for (int i = 0; i < got[a].n && !bad; ++i) {
-        if (got[a].v[i].f <= s.limit && admissible(&s, got[a].v[i].y) &&
-            (in < 0 || got[a].v[i].f < got[a].v[in].f))
-          in = i;
+        in |= got[a].v[i].f <= s.limit && admissible(&s, got[a].v[i].y);
         bad |= pool_add(&hist, &got[a].v[i]);
       }
-      if (in >= 0) cand[ncand++] = got[a].v[in]; /* its best member: a start (walks_from) */
-      out->anchors_in += in >= 0;
+      out->anchors_in += in;
       free(got[a].v);
     }
     if (bad) {
@@ -1136,22 +935,12 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
   const int tasks = 2 * s.nf;
   walk_result wr[2 * MAXG];
   memset(wr, 0, sizeof wr);
-  pool mine[2 * MAXG], all = {0}, paths[2 * MAXG];
+  pool mine[2 * MAXG], all = {0};
   memset(mine, 0, sizeof mine);
-  memset(paths, 0, sizeof paths);
   int run[2 * MAXG], rc = 0;
   for (int t = 0; t < tasks; ++t) run[t] = 1;
-  rc = walks(&s, &hist, run, 0, wr, mine, paths);
+  rc = walks(&s, &hist, run, 0, wr, mine);
   if (!rc) rc = union_of(&hist, mine, tasks, &all);
-  if (!rc && SENS_STARTS) {
-    for (int t = 0; t < tasks; ++t) {
-      point w;
-      memcpy(w.y, wr[t].witness, sizeof w.y), w.f = wr[t].f;
-      cand[ncand++] = w;
-    }
-    rc = walks_from(&s, cand, ncand, paths, wr, &all);
-  }
-  for (int t = 0; t < tasks; ++t) free(paths[t].v);
   for (int round = 2; round <= SENS_ROUNDS && !rc; ++round) {
     int again = 0;
     for (int t = 0; t < tasks; ++t) {
@@ -1163,7 +952,7 @@ dogbox_status sim_opt_sensitivity(const sim_opt_params *p, sim_opt_eval_fn f, vo
     if (!again) break;
     pool before = {0};
     rc = union_of(&all, NULL, 0, &before);
-    if (!rc) rc = walks(&s, &before, run, 1, wr, mine, NULL);
+    if (!rc) rc = walks(&s, &before, run, 1, wr, mine);
     /* the union again: the earlier rounds' points and this round's walks
      * (mine[t] of a task not run holds points already in before) */
     for (int t = 0; t < tasks && !rc; ++t)
